@@ -1,0 +1,104 @@
+"""The default kitchen: every container, tool and appliance the robot can use, with its pose.
+
+Poses are in metres in the robot's frame: the UR5e base stands at the origin on the table
+top (z = 0 is the table surface), the arm faces +x. Every object lies within the arm's reach
+(0.3 m to 0.8 m from the base axis). `pose` is the centre of the object's footprint on the
+table; `size` its bounding box (dx, dy, dz). Raw-ingredient packages (jar, bottle, bag, ...)
+are not fixed objects: a recipe names them, and the scene puts each one in a pantry slot.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from domains.errors import UnknownNameError
+
+Vec3 = tuple[float, float, float]
+
+# kinds
+CONTAINER = "container"   # holds ingredients: bowls, pans, pots, plates, cups, boards
+TOOL = "tool"             # held to act on an ingredient: knives, spoons, whisks
+APPLIANCE = "appliance"   # switched on or off; some heat what is on or in them
+
+
+@dataclass(frozen=True)
+class KitchenObject:
+    name: str
+    kind: str
+    category: str
+    pose: Vec3
+    size: Vec3
+
+    @property
+    def is_heat_source(self) -> bool:
+        return self.category in ("stove", "oven", "toaster", "microwave", "grill")
+
+
+@dataclass(frozen=True)
+class Kitchen:
+    objects: tuple[KitchenObject, ...]
+    pantry_slots: tuple[Vec3, ...]
+
+    def __post_init__(self) -> None:
+        names = [o.name for o in self.objects]
+        duplicates = sorted({n for n in names if names.count(n) > 1})
+        if duplicates:
+            raise ValueError(f"kitchen objects named twice: {duplicates}")
+
+    def get(self, name: str) -> KitchenObject:
+        for obj in self.objects:
+            if obj.name == name:
+                return obj
+        raise UnknownNameError(f"no kitchen object named {name!r}")
+
+    def __contains__(self, name: object) -> bool:
+        return any(o.name == name for o in self.objects)
+
+    def names(self, kind: str | None = None) -> tuple[str, ...]:
+        return tuple(o.name for o in self.objects if kind is None or o.kind == kind)
+
+
+def _obj(name: str, kind: str, category: str, x: float, y: float, size: Vec3) -> KitchenObject:
+    return KitchenObject(name, kind, category, (x, y, 0.0), size)
+
+
+# Laid out in rings in front of the arm: prep area close, heat sources to the left,
+# serving to the right, tools along the near edge.
+DEFAULT_KITCHEN = Kitchen(
+    objects=(
+        _obj("cutting board", CONTAINER, "board", 0.45, 0.00, (0.30, 0.20, 0.02)),
+        _obj("mixing bowl", CONTAINER, "bowl", 0.55, 0.25, (0.20, 0.20, 0.10)),
+        _obj("large bowl", CONTAINER, "bowl", 0.40, 0.40, (0.22, 0.22, 0.11)),
+        _obj("small bowl", CONTAINER, "bowl", 0.65, 0.05, (0.12, 0.12, 0.06)),
+        _obj("salad bowl", CONTAINER, "bowl", 0.25, 0.50, (0.22, 0.22, 0.10)),
+        _obj("measuring cup", CONTAINER, "cup", 0.70, 0.20, (0.09, 0.09, 0.10)),
+        _obj("glass", CONTAINER, "cup", 0.60, -0.20, (0.07, 0.07, 0.12)),
+        _obj("mug", CONTAINER, "cup", 0.70, -0.10, (0.08, 0.08, 0.10)),
+        _obj("plate", CONTAINER, "plate", 0.40, -0.30, (0.24, 0.24, 0.02)),
+        _obj("serving plate", CONTAINER, "plate", 0.25, -0.50, (0.26, 0.26, 0.02)),
+        _obj("frying pan", CONTAINER, "pan", 0.15, 0.62, (0.26, 0.26, 0.05)),
+        _obj("saucepan", CONTAINER, "pot", 0.68, 0.40, (0.18, 0.18, 0.10)),
+        _obj("pot", CONTAINER, "pot", 0.50, 0.55, (0.22, 0.22, 0.16)),
+        _obj("baking pan", CONTAINER, "tray", 0.55, -0.45, (0.26, 0.20, 0.05)),
+        _obj("baking dish", CONTAINER, "tray", 0.70, -0.30, (0.22, 0.16, 0.06)),
+        _obj("stove", APPLIANCE, "stove", -0.05, 0.55, (0.40, 0.30, 0.04)),
+        _obj("oven", APPLIANCE, "oven", -0.05, -0.60, (0.40, 0.30, 0.30)),
+        _obj("toaster", APPLIANCE, "toaster", 0.10, -0.65, (0.25, 0.15, 0.18)),
+        _obj("microwave", APPLIANCE, "microwave", 0.75, 0.00, (0.20, 0.20, 0.05)),
+        _obj("blender", APPLIANCE, "blender", 0.75, 0.30, (0.12, 0.12, 0.25)),
+        _obj("knife", TOOL, "knife", 0.35, 0.15, (0.25, 0.03, 0.02)),
+        _obj("bread knife", TOOL, "knife", 0.35, -0.15, (0.30, 0.03, 0.02)),
+        _obj("spoon", TOOL, "spoon", 0.30, 0.25, (0.18, 0.04, 0.02)),
+        _obj("ladle", TOOL, "spoon", 0.30, 0.33, (0.28, 0.07, 0.04)),
+        _obj("whisk", TOOL, "whisk", 0.50, 0.12, (0.28, 0.06, 0.06)),
+        _obj("spatula", TOOL, "spatula", 0.30, -0.25, (0.28, 0.06, 0.02)),
+        _obj("grater", TOOL, "grater", 0.60, -0.05, (0.10, 0.06, 0.20)),
+        _obj("peeler", TOOL, "peeler", 0.30, 0.05, (0.15, 0.03, 0.02)),
+        _obj("fork", TOOL, "fork", 0.30, -0.05, (0.18, 0.03, 0.02)),
+    ),
+    # Where raw-ingredient packages stand, in the order a recipe first names them.
+    pantry_slots=tuple(
+        (round(0.62 + 0.09 * row, 3), round(-0.62 + 0.10 * col, 3), 0.0)
+        for row in range(2) for col in range(6)
+    ),
+)

@@ -17,6 +17,7 @@ class State:
     name: str
     relative: str | None = None
     contents: tuple[str, ...] = ()
+    state_id: int | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)
@@ -27,6 +28,9 @@ class ObjectNode:
     states: tuple[State, ...] = ()
     moves: bool = False
     node_id: int | None = field(default=None, compare=False)
+    # FOON-111's 2023 annotation adds a fourth number to the O line of the recipe's
+    # finished dish (a dish-category code); it marks the goal node. Not compared.
+    goal_mark: int | None = field(default=None, compare=False)
 
     def state(self, name: str) -> State | None:
         return next((s for s in self.states if s.name == name), None)

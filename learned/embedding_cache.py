@@ -1,0 +1,86 @@
+"""An on-disk cache of phrase embeddings, keyed by encoder name and phrase.
+
+Training and evaluation embed the same few hundred names again and again; encoding them
+once and reading them back keeps the language model out of the training loop entirely.
+One file per encoder, replaced atomically so a crash never leaves half a cache.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Sequence
+
+import torch
+
+from learned.encoders import TextEncoder, _check_phrases, get_encoder
+
+DEFAULT_ROOT = Path(__file__).resolve().parents[1] / "data" / "cache" / "embeddings"
+
+
+def _file_for(root: Path, encoder_name: str) -> Path:
+    safe = re.sub(r"[^A-Za-z0-9_.-]+", "_", encoder_name).strip("_")
+    return root / f"{safe}.pt"
+
+
+def atomic_save(obj: object, path: Path) -> None:
+    """torch.save to a temporary file beside `path`, then rename over it."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+    os.close(fd)
+    try:
+        torch.save(obj, tmp)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+@dataclass
+class EmbeddingCache:
+    """Phrase -> vector for one encoder. The encoder is built only when a phrase is missing,
+    so a warm cache never loads the language model. `root=None` keeps it in memory only."""
+
+    encoder_name: str
+    root: Path | None = DEFAULT_ROOT
+    factory: Callable[[str], TextEncoder] = get_encoder
+    vectors: dict[str, torch.Tensor] = field(default_factory=dict)
+    _encoder: TextEncoder | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        path = self.path
+        if path is not None and path.exists():
+            stored = torch.load(path, map_location="cpu", weights_only=True)
+            self.vectors.update(stored)
+
+    @property
+    def path(self) -> Path | None:
+        return None if self.root is None else _file_for(Path(self.root), self.encoder_name)
+
+    @property
+    def encoder(self) -> TextEncoder:
+        if self._encoder is None:
+            self._encoder = self.factory(self.encoder_name)
+        return self._encoder
+
+    def embed(self, phrases: Sequence[str]) -> torch.Tensor:
+        """(len(phrases), dim) float32; encodes and stores only the phrases not cached yet."""
+        phrases = _check_phrases(phrases)
+        missing = sorted({p for p in phrases if p not in self.vectors})
+        if missing:
+            encoded = self.encoder.encode(missing)
+            self.vectors.update({p: v.clone() for p, v in zip(missing, encoded)})
+            if self.path is not None:
+                atomic_save(self.vectors, self.path)
+        if not phrases:
+            return torch.zeros(0, self.dim)
+        return torch.stack([self.vectors[p] for p in phrases]).float()
+
+    @property
+    def dim(self) -> int:
+        if self.vectors:
+            return int(next(iter(self.vectors.values())).shape[-1])
+        return self.encoder.dim

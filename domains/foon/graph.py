@@ -1,0 +1,162 @@
+"""The state graph of FOON: object-state nodes and motion nodes in one networkx DiGraph, and
+the roles objects play in a recipe (ingredient, container, tool).
+
+An object-state node is keyed by its label and the set of its states, so the same object in
+the same states is one node however many recipes mention it; that sharing is what lets a
+universal FOON chain one recipe's output into another recipe's input.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import networkx as nx
+
+from domains.foon.model import FunctionalUnit, ObjectNode, State, Subgraph
+
+StateKey = tuple[str, str | None, tuple[str, ...]]
+ObjectKey = tuple[str, str, frozenset[StateKey]]
+MotionKey = tuple[str, str, frozenset[ObjectKey], frozenset[ObjectKey]]
+
+
+# ----------------------------------------------------------------------------- roles
+
+
+@dataclass(frozen=True)
+class Roles:
+    """What each label of one subgraph is, decided from the `contains` states alone:
+
+    - food: named inside some `contains {...}` (raw ingredients and intermediate products);
+    - container: holds something (`contains` state) but is never held itself (bowl, pot);
+    - tool: never holds and is never held (knife, spoon without contents, stove, lid).
+    `produced` are labels that first appear as the output of a unit that did not take them
+    in (a new product such as "salad").
+    """
+
+    food: frozenset[str]
+    containers: frozenset[str]
+    tools: frozenset[str]
+    produced: frozenset[str]
+
+
+def object_roles(subgraph: Subgraph) -> Roles:
+    held: set[str] = set()
+    holders: set[str] = set()
+    labels: set[str] = set()
+    produced: set[str] = set()
+    for unit in subgraph.units:
+        inputs = {node.label for node in unit.inputs}
+        for node in unit.outputs:
+            if node.label not in labels and node.label not in inputs:
+                produced.add(node.label)
+        for node in unit.inputs + unit.outputs:
+            labels.add(node.label)
+            held.update(node.contents)
+            if node.state("contains") is not None:
+                holders.add(node.label)
+    return Roles(frozenset(held), frozenset(holders - held),
+                 frozenset(labels - holders - held), frozenset(produced))
+
+
+def is_ingredient(label: str, subgraph: Subgraph) -> bool:
+    """Food of this recipe: something some object contains (intermediates included).
+    For many labels, call `object_roles` once instead."""
+    return label in object_roles(subgraph).food
+
+
+def is_container(label: str, subgraph: Subgraph) -> bool:
+    return label in object_roles(subgraph).containers
+
+
+def is_tool(label: str, subgraph: Subgraph) -> bool:
+    """Utensils and appliances: objects that never contain and are never contained."""
+    return label in object_roles(subgraph).tools
+
+
+def ingredients(subgraph: Subgraph) -> list[str]:
+    """Raw ingredients in first-appearance order: food that no unit produced."""
+    roles = object_roles(subgraph)
+    seen: list[str] = []
+    for unit in subgraph.units:
+        for node in unit.inputs + unit.outputs:
+            label = node.label
+            if label in roles.food and label not in roles.produced and label not in seen:
+                seen.append(label)
+    return seen
+
+
+def goal_nodes(subgraph: Subgraph) -> list[ObjectNode]:
+    """The finished dish's object-state nodes.
+
+    FOON-111's 2023 files mark the dish with a fourth number on its O line (`goal_mark`):
+    the marked outputs of the last unit that has any are the goal, less containers and
+    tools (0073 also marks its drinking glass). Files without marks fall back to the last
+    unit's outputs that are neither containers nor tools, and to all of its outputs if
+    that leaves none.
+    """
+    roles = object_roles(subgraph)
+    for unit in reversed(subgraph.units):
+        marked = [n for n in unit.outputs if n.goal_mark is not None]
+        food = [n for n in marked if n.label not in roles.containers | roles.tools]
+        if food or marked:
+            return food or marked
+    last = subgraph.units[-1].outputs
+    return [n for n in last if n.label not in roles.containers | roles.tools] or list(last)
+
+
+def end_product(subgraph: Subgraph) -> str:
+    """The label of the finished dish (the last goal node)."""
+    return goal_nodes(subgraph)[-1].label
+
+
+# ----------------------------------------------------------------------------- the graph
+
+
+def _state_key(state: State) -> StateKey:
+    return state.name, state.relative, tuple(sorted(state.contents))
+
+
+def object_key(node: ObjectNode) -> ObjectKey:
+    """Label and the set of states: the identity of an object-state node."""
+    return "object", node.label, frozenset(_state_key(s) for s in node.states)
+
+
+def motion_key(unit: FunctionalUnit) -> MotionKey:
+    """A motion node is one functional unit; identical units (same motion, same input and
+    output object-states) are one node."""
+    return ("motion", unit.motion_name, frozenset(object_key(n) for n in unit.inputs),
+            frozenset(object_key(n) for n in unit.outputs))
+
+
+def _add_node(graph: nx.DiGraph, key: tuple, recipe: str, **attrs: object) -> None:
+    if key not in graph:
+        graph.add_node(key, recipes=set(), **attrs)
+    graph.nodes[key]["recipes"].add(recipe)
+
+
+def _add_object(graph: nx.DiGraph, node: ObjectNode, recipe: str) -> ObjectKey:
+    key = object_key(node)
+    _add_node(graph, key, recipe, kind="object", label=node.label, states=key[2])
+    return key
+
+
+def add_subgraph(graph: nx.DiGraph, subgraph: Subgraph) -> None:
+    """Merge one recipe into `graph`: inputs -> motion -> outputs for every unit."""
+    for unit in subgraph.units:
+        motion = motion_key(unit)
+        _add_node(graph, motion, subgraph.name, kind="motion", label=unit.motion_name,
+                  states=frozenset())
+        for node in unit.inputs:
+            graph.add_edge(_add_object(graph, node, subgraph.name), motion)
+        for node in unit.outputs:
+            graph.add_edge(motion, _add_object(graph, node, subgraph.name))
+
+
+def build_graph(subgraphs: Iterable[Subgraph]) -> nx.DiGraph:
+    """A universal FOON of the given recipes; node attributes `kind` ("object" or
+    "motion"), `label`, `states` and `recipes` (names of the recipes that use the node)."""
+    graph = nx.DiGraph()
+    for subgraph in subgraphs:
+        add_subgraph(graph, subgraph)
+    return graph

@@ -1,0 +1,52 @@
+"""`hybridplan train`: build the augmented dataset from the cooking knowledge base and train
+a proposer (the shipped default: ours, to data/models/ours.pt)."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from learned.baselines import MODELS
+from learned.checkpoint import DEFAULT_CHECKPOINT
+from learned.dataset import CARD_PATH, DatasetOptions, build_dataset, dataset_card, save_dataset
+from learned.knowledge import cooking_knowledge
+from learned.train import TrainOptions, embedding_table, fit
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser("train", help="train a subgoal proposer", description=__doc__)
+    p.add_argument("--model", choices=sorted(MODELS), default="ours")
+    p.add_argument("--epochs", type=int, default=TrainOptions.epochs)
+    p.add_argument("--batch-size", type=int, default=TrainOptions.batch_size)
+    p.add_argument("--lr", type=float, default=TrainOptions.lr)
+    p.add_argument("--seed", type=int, default=TrainOptions.seed)
+    p.add_argument("--samples-per-recipe", type=int, default=TrainOptions.samples_per_recipe)
+    p.add_argument("--encoder", default=TrainOptions.encoder, help="minilm, minilm-mean, bert:PATH, ...")
+    p.add_argument("--out", type=Path, default=None, help=f"checkpoint path (default {DEFAULT_CHECKPOINT} for ours)")
+    p.add_argument("--resume", action="store_true", help="continue from the last finished epoch")
+    p.add_argument("--write-card", action="store_true", help=f"also rewrite {CARD_PATH.name}")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    out = args.out or (DEFAULT_CHECKPOINT if args.model == "ours" else DEFAULT_CHECKPOINT.with_name(f"{args.model}.pt"))
+    options = TrainOptions(model=args.model, epochs=args.epochs, batch_size=args.batch_size, lr=args.lr,
+                           seed=args.seed, samples_per_recipe=args.samples_per_recipe, out=out,
+                           resume=args.resume, encoder=args.encoder, progress=not args.quiet)
+    options.check()
+    began = time.perf_counter()
+    recipes, roles, held_out = cooking_knowledge()
+    dataset = build_dataset(recipes, roles, held_out,
+                            DatasetOptions(seed=args.seed, samples_per_recipe=args.samples_per_recipe))
+    folder = save_dataset(dataset)
+    if args.write_card:
+        CARD_PATH.parent.mkdir(parents=True, exist_ok=True)
+        CARD_PATH.write_text(dataset_card(dataset, f"hybridplan train --write-card --seed {args.seed}"
+                                                   f" --samples-per-recipe {args.samples_per_recipe}"))
+    counts = {k: len(v) for k, v in dataset.splits.items()}
+    print(f"dataset {folder}: {counts}")
+    path = fit(options, dataset, embedding_table(dataset, options.encoder))
+    print(f"saved {path} ({path.stat().st_size / 1e6:.1f} MB) in {time.perf_counter() - began:.0f} s")
+    return 0

@@ -1,0 +1,95 @@
+"""The paper's baselines, on the same encoder, feedback and heads as ours (Table I).
+
+- RNN: a GRU over the queries, no external memory.
+- Trnsf: a causal transformer decoder over the generated prefix, cross-attending to the
+  object encoder's outputs.
+- Mem: external memory without the GRU gate: m_t = h_t + FF(h_t).
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import nn
+
+from domains.errors import UnknownNameError
+from learned.batch import Targets
+from learned.model import Context, IncrementalAttention, MemoryProposer, ModelConfig, Proposal, State
+
+
+class RNNProposer(Proposal):
+    def __init__(self, c: ModelConfig) -> None:
+        super().__init__(c)
+        self.gru = nn.GRUCell(c.hidden, c.hidden)
+
+    def start(self, ctx: Context) -> State:
+        return (ctx.e_tgt,)
+
+    def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
+        h = self.gru(query, state[0])
+        return h, (h,)
+
+
+class TransformerProposer(Proposal):
+    def __init__(self, c: ModelConfig) -> None:
+        super().__init__(c)
+        self.position = nn.Embedding(c.max_steps + 1, c.hidden)
+        layer = nn.TransformerDecoderLayer(c.hidden, c.heads, c.ff, c.dropout, activation="gelu",
+                                           batch_first=True, norm_first=True)
+        self.decoder = nn.TransformerDecoder(layer, 2)
+        self.norm = nn.LayerNorm(c.hidden)
+
+    def _run(self, ctx: Context, prefix: torch.Tensor) -> torch.Tensor:
+        steps = prefix.shape[1]
+        causal = nn.Transformer.generate_square_subsequent_mask(steps, device=prefix.device)
+        out = self.decoder(prefix, ctx.tokens, tgt_mask=causal, tgt_is_causal=True,
+                           memory_key_padding_mask=ctx.token_pad)
+        return self.norm(out)
+
+    def start(self, ctx: Context) -> State:
+        return (ctx.e_tgt.new_zeros(ctx.e_tgt.shape[0], 0, ctx.e_tgt.shape[1]),)
+
+    def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
+        x = query + self.position.weight[min(t, self.config.max_steps)]
+        prefix = torch.cat([state[0], x.unsqueeze(1)], dim=1)
+        return self._run(ctx, prefix)[:, -1], (prefix,)
+
+    def teacher(self, ctx: Context, targets: Targets) -> list[torch.Tensor]:
+        """All steps in one causal pass, the way a transformer decoder trains."""
+        steps = targets.stop.shape[1]
+        queries = [self.query(ctx, None)]
+        for t in range(1, steps):
+            queries.append(self.query(ctx, self.feedback(
+                ctx, targets.actions[:, t - 1], targets.objects[:, t - 1],
+                targets.relations[:, t - 1], targets.targets[:, t - 1])))
+        prefix = torch.stack(queries, 1) + self.position.weight[:steps].unsqueeze(0)
+        return list(self._run(ctx, prefix).unbind(1))
+
+
+class UngatedMemoryProposer(Proposal):
+    """Mem: the same external memory as ours, appended without the gate."""
+
+    def __init__(self, c: ModelConfig) -> None:
+        super().__init__(c)
+        self.memory0 = nn.Parameter(torch.randn(c.hidden) * 0.02)
+        self.attend = IncrementalAttention(c.hidden, c.heads)
+        self.attend_norm = nn.LayerNorm(c.hidden)
+        self.ff = nn.Sequential(nn.Linear(c.hidden, c.ff), nn.GELU(), nn.Linear(c.ff, c.hidden))
+
+    def start(self, ctx: Context) -> State:
+        batch = ctx.e_tgt.shape[0]
+        return self.attend.append(self.attend.empty(batch, ctx.e_tgt), self.memory0.expand(batch, -1))
+
+    def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
+        h = self.attend_norm(query + self.attend(query, state))
+        m = h + self.ff(h)
+        return m, self.attend.append(state, m)
+
+
+MODELS: dict[str, type[Proposal]] = {"ours": MemoryProposer, "rnn": RNNProposer,
+                                     "trnsf": TransformerProposer, "mem": UngatedMemoryProposer}
+
+
+def build_model(config: ModelConfig) -> Proposal:
+    if config.kind not in MODELS:
+        raise UnknownNameError(f"unknown model {config.kind!r}; choose from {sorted(MODELS)}")
+    return MODELS[config.kind](config)

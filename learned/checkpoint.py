@@ -1,0 +1,65 @@
+"""Saving and loading proposer checkpoints.
+
+A shipped checkpoint holds fp16 weights, the model config, the encoder's name, the
+vocabularies and the frozen embeddings of every name it trained on, so loading it never
+has to start the language model. The optimizer state for resuming lives in a separate,
+git-ignored file beside the dataset cache.
+"""
+
+from __future__ import annotations
+
+import zlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import torch
+
+from domains.errors import InvalidInputError, UnknownNameError
+from learned.baselines import build_model
+from learned.dataset import ROOT, Vocab
+from learned.embedding_cache import atomic_save
+from learned.model import ModelConfig, Proposal
+
+MODELS_DIR = ROOT / "data" / "models"
+DEFAULT_CHECKPOINT = MODELS_DIR / "ours.pt"
+RESUME_DIR = ROOT / "data" / "cache" / "checkpoints"
+
+
+@dataclass
+class Checkpoint:
+    model: Proposal
+    vocab: Vocab
+    encoder: str
+    embeddings: dict[str, torch.Tensor]
+    meta: dict = field(default_factory=dict)
+
+
+def resume_path(out: Path) -> Path:
+    """Where the optimizer state for resuming training towards `out` is kept."""
+    key = zlib.crc32(str(Path(out).resolve()).encode())
+    return RESUME_DIR / f"{Path(out).stem}-{key:08x}.resume.pt"
+
+
+def save_checkpoint(path: Path, ckpt: Checkpoint) -> Path:
+    weights = {k: (v.half() if v.is_floating_point() else v) for k, v in ckpt.model.state_dict().items()}
+    atomic_save({"config": ckpt.model.config.to_dict(), "vocab": ckpt.vocab.to_dict(),
+                 "encoder": ckpt.encoder, "state_dict": weights,
+                 "embeddings": {k: v.half() for k, v in ckpt.embeddings.items()},
+                 "meta": ckpt.meta}, Path(path))
+    return Path(path)
+
+
+def load_checkpoint(path: Path) -> Checkpoint:
+    path = Path(path)
+    if not path.is_file():
+        raise UnknownNameError(f"no checkpoint at {path}")
+    try:
+        data = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as error:  # a file that is not a torch checkpoint
+        raise InvalidInputError(f"{path} is not a proposer checkpoint: {error}") from error
+    model = build_model(ModelConfig(**data["config"]))
+    model.load_state_dict({k: v.float() if v.is_floating_point() else v
+                           for k, v in data["state_dict"].items()})
+    model.eval()
+    return Checkpoint(model, Vocab.from_dict(data["vocab"]), data["encoder"],
+                      {k: v.float() for k, v in data["embeddings"].items()}, data.get("meta", {}))

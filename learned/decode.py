@@ -1,0 +1,182 @@
+"""Decoding subgoal sequences from a trained proposer: greedy and beam search.
+
+Choices that cannot be right are masked: objects and targets outside the candidates (the
+input ingredients, the fixed products and kitchen objects), a target equal to the object,
+action sets never seen in training, and stopping before the first subgoal.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence
+
+import torch
+import torch.nn.functional as F
+
+from domains.core import Subgoal
+from domains.errors import InvalidInputError
+from learned.batch import Inputs, make_inputs
+from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, load_checkpoint
+from learned.embedding_cache import EmbeddingCache
+from learned.model import Context, Proposal, StepLogits
+
+MAX_INGREDIENTS = 500
+
+
+@dataclass(frozen=True)
+class Candidate:
+    subgoals: tuple[Subgoal, ...]
+    score: float  # total log-probability
+
+
+def check_request(recipe_name: object, ingredients: object, beams: object = 1, max_steps: object = 60) -> None:
+    """InvalidInputError, naming the input, for anything the proposer cannot take."""
+    if not isinstance(recipe_name, str) or not recipe_name.strip():
+        raise InvalidInputError(f"recipe name must be a non-blank string, got {recipe_name!r}")
+    if isinstance(ingredients, (str, bytes)) or not isinstance(ingredients, Sequence):
+        raise InvalidInputError(f"ingredients must be a list of names, got {ingredients!r}")
+    if not ingredients:
+        raise InvalidInputError("ingredients: the list is empty")
+    if len(ingredients) > MAX_INGREDIENTS:
+        raise InvalidInputError(f"ingredients: {len(ingredients)} given, at most {MAX_INGREDIENTS}")
+    for item in ingredients:
+        if not isinstance(item, str):
+            raise InvalidInputError(f"ingredient {item!r} is not a string")
+        if not item.strip():
+            raise InvalidInputError(f"ingredient {item!r} is blank")
+    seen = [i for n, i in enumerate(ingredients) if i in ingredients[:n]]
+    if seen:
+        raise InvalidInputError(f"ingredient {seen[0]!r} is given twice")
+    for name, value in (("beams", beams), ("max_steps", max_steps)):
+        if not isinstance(value, int) or isinstance(value, bool) or value < 1:
+            raise InvalidInputError(f"{name} must be a positive integer, got {value!r}")
+
+
+@dataclass
+class _Scores:
+    """Log-probabilities of every choice at one step, for a batch of hypotheses."""
+
+    actions: torch.Tensor    # (B, A) over the action-set vocabulary
+    objects: torch.Tensor    # (B, C)
+    relations: torch.Tensor  # (B, R)
+    targets: torch.Tensor    # (B, C)
+    stop: torch.Tensor       # (B,) log p(stop)
+    go: torch.Tensor         # (B,) log p(continue)
+
+
+class Proposer:
+    """A trained model with its vocabularies and embeddings; `propose` is the public call."""
+
+    def __init__(self, ckpt: Checkpoint, cache: EmbeddingCache | None = None) -> None:
+        self.model: Proposal = ckpt.model.eval()
+        self.vocab = ckpt.vocab
+        self.encoder_name = ckpt.encoder
+        self.meta = ckpt.meta
+        self.cache = cache or EmbeddingCache(ckpt.encoder)
+        for name, vec in ckpt.embeddings.items():
+            self.cache.vectors.setdefault(name, vec)
+        sets = torch.zeros(len(self.vocab.action_sets), len(self.vocab.skills))
+        index = {s: i for i, s in enumerate(self.vocab.skills)}
+        for a, actions in enumerate(self.vocab.action_sets):
+            for skill in actions:
+                sets[a, index[skill]] = 1.0
+        self.action_sets = sets
+
+    def inputs(self, recipes: Sequence[str], ingredients: Sequence[Sequence[str]]) -> Inputs:
+        return make_inputs(recipes, ingredients, self.vocab, self.cache.embed)
+
+    def _scores(self, logits: StepLogits, t: int) -> _Scores:
+        sig = self.action_sets
+        actions = F.logsigmoid(logits.actions) @ sig.T + F.logsigmoid(-logits.actions) @ (1 - sig).T
+        stop = F.logsigmoid(logits.stop)
+        go = F.logsigmoid(-logits.stop)
+        if t == 0:
+            stop, go = torch.full_like(stop, float("-inf")), torch.zeros_like(go)
+        return _Scores(actions, F.log_softmax(logits.objects, -1), F.log_softmax(logits.relations, -1),
+                       F.log_softmax(logits.targets, -1), stop, go)
+
+    def _feed(self, ctx: Context, a: torch.Tensor, o: torch.Tensor, r: torch.Tensor, g: torch.Tensor) -> torch.Tensor:
+        return self.model.feedback(ctx, self.action_sets[a], o, r, g)
+
+    def _subgoal(self, names: list[str], a: int, o: int, r: int, g: int) -> Subgoal:
+        return Subgoal(self.vocab.action_sets[a], names[o], self.vocab.relations[r], names[g])
+
+    @torch.no_grad()
+    def greedy(self, inputs: Inputs, max_steps: int = 60) -> list[tuple[Subgoal, ...]]:
+        """The most likely choice at every step, for a whole batch at once."""
+        ctx = self.model.context(inputs)
+        state, prev = self.model.start(ctx), None
+        batch = ctx.e_tgt.shape[0]
+        plans: list[list[Subgoal]] = [[] for _ in range(batch)]
+        live = torch.ones(batch, dtype=torch.bool)
+        for t in range(max_steps):
+            m, state = self.model.step(ctx, state, self.model.query(ctx, prev), t)
+            s = self._scores(self.model.heads(m, ctx), t)
+            live &= s.go >= s.stop
+            if not live.any():
+                break
+            a, o, r = s.actions.argmax(-1), s.objects.argmax(-1), s.relations.argmax(-1)
+            g = s.targets.scatter(1, o.unsqueeze(1), float("-inf")).argmax(-1)
+            for b in live.nonzero().flatten().tolist():
+                plans[b].append(self._subgoal(inputs.names[b], a[b].item(), o[b].item(), r[b].item(), g[b].item()))
+            prev = self._feed(ctx, a, o, r, g)
+        return [tuple(p) for p in plans]
+
+    @torch.no_grad()
+    def beam(self, inputs: Inputs, beams: int, max_steps: int = 60) -> list[Candidate]:
+        """Beam search over whole subgoals for one request (inputs of batch size 1)."""
+        root = self.model.context(inputs)
+        names = inputs.names[0]
+        ctx, state, prev = root, self.model.start(root), None
+        scores = torch.zeros(1)
+        plans: list[tuple[tuple[int, int, int, int], ...]] = [()]
+        done: list[Candidate] = []
+        for t in range(max_steps):
+            m, state = self.model.step(ctx, state, self.model.query(ctx, prev), t)
+            s = self._scores(self.model.heads(m, ctx), t)
+            for b in range(len(plans)):
+                if torch.isfinite(s.stop[b]):
+                    done.append(Candidate(self._decode(names, plans[b]), float(scores[b] + s.stop[b])))
+            k = beams
+            ta, ia = s.actions.topk(min(k, s.actions.shape[1]), -1)
+            to, io = s.objects.topk(min(k, int(ctx.candidate_mask[0].sum())), -1)
+            tr, ir = s.relations.topk(min(k, s.relations.shape[1]), -1)
+            tg, ig = s.targets.topk(min(k + 1, int(ctx.candidate_mask[0].sum())), -1)
+            total = (scores + s.go)[:, None, None, None, None] + ta[:, :, None, None, None] \
+                + to[:, None, :, None, None] + tr[:, None, None, :, None] + tg[:, None, None, None, :]
+            same = io[:, None, :, None, None] == ig[:, None, None, None, :]
+            total = total.masked_fill(same.expand_as(total), float("-inf"))
+            flat = total.reshape(-1)
+            best = flat.topk(min(k, int(torch.isfinite(flat).sum())))
+            done.sort(key=lambda c: -c.score)
+            if not best.values.numel() or (len(done) >= k and done[k - 1].score >= best.values[0]):
+                break
+            shape = total.shape
+            picks = torch.stack(torch.unravel_index(best.indices, shape), 1)
+            rows = picks[:, 0]
+            a, o = ia[rows, picks[:, 1]], io[rows, picks[:, 2]]
+            r, g = ir[rows, picks[:, 3]], ig[rows, picks[:, 4]]
+            plans = [plans[int(p)] + ((int(a[i]), int(o[i]), int(r[i]), int(g[i])),) for i, p in enumerate(rows)]
+            scores = best.values
+            ctx = root.select(torch.zeros(len(plans), dtype=torch.long))
+            state = tuple(x[rows] for x in state)
+            prev = self._feed(ctx, a, o, r, g)
+        else:
+            done.extend(Candidate(self._decode(names, p), float(sc)) for p, sc in zip(plans, scores))
+        done.sort(key=lambda c: -c.score)
+        return done[:beams]
+
+    def _decode(self, names: list[str], plan: tuple[tuple[int, int, int, int], ...]) -> tuple[Subgoal, ...]:
+        return tuple(self._subgoal(names, *choice) for choice in plan)
+
+    def propose(self, recipe_name: str, ingredients: Sequence[str], beams: int = 1,
+                max_steps: int = 60) -> list[Candidate]:
+        """Up to `beams` candidate plans, best first, each with its log-probability."""
+        check_request(recipe_name, ingredients, beams, max_steps)
+        return self.beam(self.inputs([recipe_name], [list(ingredients)]), beams, max_steps)
+
+
+def load_proposer(path: Path | None = None) -> Proposer:
+    """The shipped checkpoint (data/models/ours.pt) or the one at `path`."""
+    return Proposer(load_checkpoint(Path(path) if path is not None else DEFAULT_CHECKPOINT))

@@ -1,0 +1,263 @@
+"""The paper's proposer: object encoder, GRU-gated external-memory decoder, pointer heads.
+
+Object encoder: self-attention over [ingredient embeddings ‖ recipe embedding] (frozen text
+vectors projected to the hidden width); e_tgt is the output at the recipe token.
+Decoder (ours): h_t = MHA(q_t, M_{t-1}, M_{t-1}), m_t = GRU(e_tgt, h_t), M_t = [m_0..m_t],
+where q_t = e_tgt + the embedding of the subgoal chosen at t-1 (the feedback) and m_0 is
+learned. The GRU gate decides how much of the attended memory the new entry keeps.
+Heads from m_t: actions (multi-label), object and target (pointers over the candidates'
+frozen embeddings, so unseen names can be chosen), relation and stop.
+
+Every decoder shares one step interface: `start(ctx) -> state`, `step(ctx, state, query)
+-> (m_t, state)`, with states as tuples of batch-first tensors, so greedy and beam search
+work for the baselines too.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from learned.batch import IGNORE, Inputs, Targets
+
+State = tuple[torch.Tensor, ...]
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    kind: str = "ours"
+    text_dim: int = 384
+    hidden: int = 512
+    heads: int = 4
+    encoder_layers: int = 2
+    ff: int = 1024
+    dropout: float = 0.1
+    skills: int = 10
+    relations: int = 5
+    max_steps: int = 128
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass
+class Context:
+    """The encoder's output for a batch; every field is batch-first so beams can index it."""
+
+    e_tgt: torch.Tensor          # (B, H)
+    tokens: torch.Tensor         # (B, L, H) encoder outputs
+    token_pad: torch.Tensor      # (B, L) True where padding
+    candidates: torch.Tensor     # (B, C, D) frozen embeddings
+    candidate_mask: torch.Tensor  # (B, C) True where choosable
+    object_keys: torch.Tensor    # (B, C, H)
+    target_keys: torch.Tensor    # (B, C, H)
+
+    def select(self, index: torch.Tensor) -> "Context":
+        return Context(*(getattr(self, f)[index] for f in self.__dataclass_fields__))
+
+
+@dataclass
+class StepLogits:
+    actions: torch.Tensor   # (B, S)
+    objects: torch.Tensor   # (B, C), masked to -inf
+    relations: torch.Tensor  # (B, R)
+    targets: torch.Tensor   # (B, C), masked to -inf
+    stop: torch.Tensor      # (B,)
+
+
+class ObjectEncoder(nn.Module):
+    """Self-attention over the ingredients and the recipe name; no positions, so the
+    ingredient order carries nothing."""
+
+    def __init__(self, c: ModelConfig) -> None:
+        super().__init__()
+        self.project = nn.Sequential(nn.Linear(c.text_dim, c.hidden), nn.LayerNorm(c.hidden))
+        self.kind = nn.Embedding(2, c.hidden)  # 0 ingredient, 1 recipe
+        layer = nn.TransformerEncoderLayer(c.hidden, c.heads, c.ff, c.dropout, activation="gelu",
+                                           batch_first=True, norm_first=True)
+        self.layers = nn.TransformerEncoder(layer, c.encoder_layers, enable_nested_tensor=False)
+        self.norm = nn.LayerNorm(c.hidden)
+
+    def forward(self, inputs: Inputs) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        recipe = self.project(inputs.recipe).unsqueeze(1) + self.kind.weight[1]
+        ingredients = self.project(inputs.ingredients) + self.kind.weight[0]
+        tokens = torch.cat([recipe, ingredients], dim=1)
+        pad = torch.cat([torch.zeros_like(inputs.ingredient_mask[:, :1]), ~inputs.ingredient_mask], dim=1)
+        out = self.norm(self.layers(tokens, src_key_padding_mask=pad))
+        return out[:, 0], out, pad
+
+
+class IncrementalAttention(nn.Module):
+    """Multi-head attention of one query over a memory that grows one entry a step; keys and
+    values are projected once per entry and kept in the state (the decoder's K/V cache)."""
+
+    def __init__(self, hidden: int, heads: int) -> None:
+        super().__init__()
+        self.heads, self.width = heads, hidden // heads
+        self.q, self.k, self.v = (nn.Linear(hidden, hidden) for _ in range(3))
+        self.out = nn.Linear(hidden, hidden)
+
+    def _split(self, x: torch.Tensor) -> torch.Tensor:
+        return x.view(x.shape[0], 1, self.heads, self.width).transpose(1, 2)  # (B, h, 1, w)
+
+    def append(self, state: State, entry: torch.Tensor) -> State:
+        keys, values = state
+        return (torch.cat([keys, self._split(self.k(entry))], 2),
+                torch.cat([values, self._split(self.v(entry))], 2))
+
+    def empty(self, batch: int, like: torch.Tensor) -> State:
+        shape = (batch, self.heads, 0, self.width)
+        return like.new_zeros(shape), like.new_zeros(shape)
+
+    def forward(self, query: torch.Tensor, state: State) -> torch.Tensor:
+        keys, values = state
+        q = self._split(self.q(query))
+        attended = F.scaled_dot_product_attention(q, keys, values)  # (B, h, 1, w)
+        return self.out(attended.transpose(1, 2).reshape(query.shape[0], -1))
+
+
+class Heads(nn.Module):
+    """Actions, object, relation, target and stop from the decoder's output m_t."""
+
+    def __init__(self, c: ModelConfig) -> None:
+        super().__init__()
+        self.norm = nn.LayerNorm(c.hidden)
+        self.ff = nn.Sequential(nn.Linear(c.hidden, c.ff), nn.GELU(), nn.Linear(c.ff, c.hidden))
+        self.actions = nn.Linear(c.hidden, c.skills)
+        self.relations = nn.Linear(c.hidden, c.relations)
+        self.stop = nn.Linear(c.hidden, 1)
+        self.object_query = nn.Linear(c.hidden, c.hidden)
+        self.target_query = nn.Linear(c.hidden, c.hidden)
+        self.scale = 1.0 / math.sqrt(c.hidden)
+
+    def forward(self, m: torch.Tensor, ctx: Context) -> StepLogits:
+        """m is (B, H) for one step or (B, T, H) for all steps at once."""
+        z = self.norm(m)
+        z = z + self.ff(z)
+        mask = ctx.candidate_mask if m.dim() == 2 else ctx.candidate_mask.unsqueeze(1)
+
+        def point(query: nn.Linear, keys: torch.Tensor) -> torch.Tensor:
+            scores = torch.einsum("b...h,bch->b...c", query(z), keys) * self.scale
+            return scores.masked_fill(~mask, float("-inf"))
+
+        return StepLogits(self.actions(z), point(self.object_query, ctx.object_keys),
+                          self.relations(z), point(self.target_query, ctx.target_keys),
+                          self.stop(z).squeeze(-1))
+
+
+class Proposal(nn.Module):
+    """Encoder, feedback embedding and heads shared by every decoder; subclasses define
+    `start` and `step` (and may override `teacher` to run all steps at once)."""
+
+    def __init__(self, c: ModelConfig) -> None:
+        super().__init__()
+        self.config = c
+        self.encoder = ObjectEncoder(c)
+        self.object_key = nn.Sequential(nn.Linear(c.text_dim, c.hidden), nn.GELU(), nn.Linear(c.hidden, c.hidden))
+        self.target_key = nn.Sequential(nn.Linear(c.text_dim, c.hidden), nn.GELU(), nn.Linear(c.hidden, c.hidden))
+        self.feed_actions = nn.Linear(c.skills, c.hidden)
+        self.feed_relation = nn.Embedding(c.relations, c.hidden)
+        self.feed_object = nn.Linear(c.text_dim, c.hidden)
+        self.feed_target = nn.Linear(c.text_dim, c.hidden)
+        self.begin = nn.Parameter(torch.randn(c.hidden) * 0.02)
+        self.heads = Heads(c)
+
+    def context(self, inputs: Inputs) -> Context:
+        e_tgt, tokens, pad = self.encoder(inputs)
+        return Context(e_tgt, tokens, pad, inputs.candidates, inputs.candidate_mask,
+                       self.object_key(inputs.candidates), self.target_key(inputs.candidates))
+
+    def feedback(self, ctx: Context, actions: torch.Tensor, objects: torch.Tensor,
+                 relations: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
+        """The embedding of a chosen subgoal: its action set, relation, and the frozen
+        embeddings of its object and target (so an unseen name feeds back sensibly)."""
+        rows = torch.arange(ctx.candidates.shape[0], device=objects.device)
+        obj = ctx.candidates[rows, objects.clamp(min=0)]
+        tgt = ctx.candidates[rows, targets.clamp(min=0)]
+        return (self.feed_actions(actions) + self.feed_relation(relations.clamp(min=0))
+                + self.feed_object(obj) + self.feed_target(tgt))
+
+    def query(self, ctx: Context, prev: torch.Tensor | None) -> torch.Tensor:
+        start = self.begin.expand_as(ctx.e_tgt)
+        return ctx.e_tgt + (start if prev is None else prev)
+
+    def start(self, ctx: Context) -> State:
+        raise NotImplementedError
+
+    def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
+        raise NotImplementedError
+
+    def teacher(self, ctx: Context, targets: Targets) -> list[torch.Tensor]:
+        """m_t for every decode step t = 0..T, feeding back the gold subgoals."""
+        state, outputs = self.start(ctx), []
+        for t in range(targets.stop.shape[1]):
+            prev = None if t == 0 else self.feedback(
+                ctx, targets.actions[:, t - 1], targets.objects[:, t - 1],
+                targets.relations[:, t - 1], targets.targets[:, t - 1])
+            m, state = self.step(ctx, state, self.query(ctx, prev), t)
+            outputs.append(m)
+        return outputs
+
+    def loss(self, inputs: Inputs, targets: Targets) -> tuple[torch.Tensor, dict[str, float]]:
+        ctx = self.context(inputs)
+        outputs = torch.stack(self.teacher(ctx, targets), dim=1)  # (B, T + 1, H)
+        return _losses(self.heads(outputs, ctx), targets)
+
+
+def _pick(logits: torch.Tensor, gold: torch.Tensor) -> torch.Tensor:
+    """NLL of the gold choice; masked choices stay impossible but finite for the gradient."""
+    logits = logits[:, :gold.shape[1]]
+    logits = logits.masked_fill(torch.isinf(logits), -1e4)
+    return F.cross_entropy(logits.reshape(-1, logits.shape[-1]), gold.reshape(-1), ignore_index=IGNORE)
+
+
+def _losses(lg: StepLogits, t: Targets) -> tuple[torch.Tensor, dict[str, float]]:
+    mask = t.step_mask
+    n = mask.sum().clamp(min=1)
+    steps = mask.shape[1]
+    actions = F.binary_cross_entropy_with_logits(lg.actions[:, :steps], t.actions, reduction="none").sum(-1)
+    actions = (actions * mask).sum() / n
+    objects, targets = _pick(lg.objects, t.objects), _pick(lg.targets, t.targets)
+    relations = _pick(lg.relations, t.relations)
+    stop = (F.binary_cross_entropy_with_logits(lg.stop, t.stop, reduction="none") * t.stop_mask).sum()
+    stop = stop / t.stop_mask.sum().clamp(min=1)
+    total = actions + objects + relations + targets + stop
+    parts = {"actions": actions.item(), "object": objects.item(), "relation": relations.item(),
+             "target": targets.item(), "stop": stop.item()}
+    return total, parts
+
+
+class MemoryProposer(Proposal):
+    """Ours: the GRU-gated external memory."""
+
+    def __init__(self, c: ModelConfig) -> None:
+        super().__init__(c)
+        self.memory0 = nn.Parameter(torch.randn(c.hidden) * 0.02)
+        self.attend = IncrementalAttention(c.hidden, c.heads)
+        self.attend_norm = nn.LayerNorm(c.hidden)
+        self.gru = nn.GRUCell(c.hidden, c.hidden)
+
+    def start(self, ctx: Context) -> State:
+        """(keys, values) of M_0 = [m_0], and the GRU's input gates, which depend on e_tgt
+        alone and so are computed once per sequence rather than once per step."""
+        batch = ctx.e_tgt.shape[0]
+        keys, values = self.attend.append(self.attend.empty(batch, ctx.e_tgt), self.memory0.expand(batch, -1))
+        return keys, values, F.linear(ctx.e_tgt, self.gru.weight_ih, self.gru.bias_ih)
+
+    def _gru(self, gates_in: torch.Tensor, h: torch.Tensor) -> torch.Tensor:
+        """nn.GRUCell(e_tgt, h) with the input gates precomputed (same arithmetic)."""
+        r_i, z_i, n_i = gates_in.chunk(3, -1)
+        r_h, z_h, n_h = F.linear(h, self.gru.weight_hh, self.gru.bias_hh).chunk(3, -1)
+        r, z = torch.sigmoid(r_i + r_h), torch.sigmoid(z_i + z_h)
+        n = torch.tanh(n_i + r * n_h)
+        return (1 - z) * n + z * h
+
+    def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
+        keys, values, gates_in = state
+        h = self.attend_norm(query + self.attend(query, (keys, values)))
+        m = self._gru(gates_in, h)
+        return m, (*self.attend.append((keys, values), m), gates_in)

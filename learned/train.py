@@ -1,0 +1,124 @@
+"""Training a proposer: seeded, resumable each epoch, with a progress bar.
+
+`train` builds the augmented dataset from a knowledge base and fits one model; `fit` takes
+a dataset that is already built so several models can share it under one budget.
+"""
+
+from __future__ import annotations
+
+import random
+import time
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+from typing import Iterable, Sequence
+
+import torch
+from tqdm import tqdm
+
+from domains.errors import InvalidInputError
+from learned.batch import collate
+from learned.baselines import MODELS, build_model
+from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, resume_path, save_checkpoint
+from learned.dataset import Dataset, DatasetOptions, Roles, RecipeLike, build_dataset, save_dataset
+from learned.embedding_cache import EmbeddingCache, atomic_save
+from learned.model import ModelConfig
+
+
+@dataclass(frozen=True)
+class TrainOptions:
+    model: str = "ours"
+    epochs: int = 4
+    batch_size: int = 64
+    lr: float = 1e-4
+    seed: int = 0
+    samples_per_recipe: int = 1000
+    out: Path = DEFAULT_CHECKPOINT
+    resume: bool = False
+    encoder: str = "minilm"
+    train_size: int | None = None  # use only this many training samples (the size ablation)
+    hidden: int = 512
+    progress: bool = True
+
+    def check(self) -> None:
+        if self.model not in MODELS:
+            raise InvalidInputError(f"--model {self.model!r}: choose from {sorted(MODELS)}")
+        for name in ("epochs", "batch_size", "samples_per_recipe", "hidden"):
+            if getattr(self, name) < 1:
+                raise InvalidInputError(f"{name} must be at least 1, got {getattr(self, name)}")
+        if self.lr <= 0:
+            raise InvalidInputError(f"lr must be positive, got {self.lr}")
+
+
+def embedding_table(dataset: Dataset, encoder: str, cache: EmbeddingCache | None = None) -> dict[str, torch.Tensor]:
+    cache = cache or EmbeddingCache(encoder)
+    phrases = dataset.phrases()
+    return dict(zip(phrases, cache.embed(phrases)))
+
+
+def _batches(n: int, size: int, rng: random.Random) -> Iterable[list[int]]:
+    order = list(range(n))
+    rng.shuffle(order)
+    for start in range(0, n, size):
+        yield order[start:start + size]
+
+
+def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor]) -> Path:
+    """Train options.model on dataset["train"]; returns the checkpoint path."""
+    options.check()
+    torch.manual_seed(options.seed)
+    train = dataset.splits["train"]
+    if options.train_size is not None:
+        train = random.Random(options.seed).sample(train, min(options.train_size, len(train)))
+    if not train:
+        raise InvalidInputError("the training split is empty: no recipe has split 'train'")
+    dim = next(iter(table.values())).shape[-1]
+    config = ModelConfig(kind=options.model, text_dim=dim, hidden=options.hidden,
+                         skills=len(dataset.vocab.skills), relations=len(dataset.vocab.relations))
+    model = build_model(config)
+    optimizer = torch.optim.Adam(model.parameters(), lr=options.lr)
+    embed = lambda names: torch.stack([table[n] for n in names])
+    start, history, seconds = 0, [], 0.0
+    resume = resume_path(options.out)
+    if options.resume and resume.is_file():
+        state = torch.load(resume, map_location="cpu", weights_only=False)
+        model.load_state_dict(state["model"])
+        optimizer.load_state_dict(state["optimizer"])
+        start, history, seconds = state["epoch"], state["history"], state["seconds"]
+    for epoch in range(start, options.epochs):
+        began = time.perf_counter()
+        model.train()
+        rng = random.Random(options.seed * 1000 + epoch)
+        total, count = 0.0, 0
+        bar = tqdm(list(_batches(len(train), options.batch_size, rng)), desc=f"{options.model} epoch {epoch + 1}/{options.epochs}",
+                   disable=not options.progress, leave=False)
+        for idx in bar:
+            inputs, targets = collate([train[i] for i in idx], dataset.vocab, embed)
+            loss, _ = model.loss(inputs, targets)
+            optimizer.zero_grad()
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
+            optimizer.step()
+            total, count = total + loss.item(), count + 1
+            bar.set_postfix(loss=f"{total / count:.3f}")
+        seconds += time.perf_counter() - began
+        history.append({"epoch": epoch + 1, "loss": total / max(1, count), "seconds": seconds})
+        atomic_save({"model": model.state_dict(), "optimizer": optimizer.state_dict(),
+                     "epoch": epoch + 1, "history": history, "seconds": seconds}, resume)
+    model.eval()
+    meta = {"options": {k: str(v) for k, v in asdict(options).items()}, "history": history,
+            "train_samples": len(train), "dataset": asdict(dataset.options), "train_seconds": seconds}
+    return save_checkpoint(options.out, Checkpoint(model, dataset.vocab, options.encoder, table, meta))
+
+
+def train(options: TrainOptions, recipes: Sequence[RecipeLike], roles: Roles,
+          held_out: Iterable[str]) -> Path:
+    """Build the dataset from the knowledge base (cached under data/cache/datasets/<seed>/),
+    embed its names once, and fit the model."""
+    dataset = build_dataset(recipes, roles, held_out,
+                            DatasetOptions(seed=options.seed, samples_per_recipe=options.samples_per_recipe))
+    save_dataset(dataset)
+    return fit(options, dataset, embedding_table(dataset, options.encoder))
+
+
+def with_out(options: TrainOptions, out: Path) -> TrainOptions:
+    return replace(options, out=Path(out))

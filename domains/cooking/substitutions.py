@@ -144,7 +144,7 @@ _ROLES: dict[str, dict[str, tuple[str, ...]]] = {
         "cocoa powder": ("instant coffee", "matcha powder", "chocolate pudding mix"),
         "sugar": ("brown sugar", "coconut sugar", "maple syrup", "honey"),
         "vanilla extract": ("peppermint extract", "almond extract", "caramel sauce"),
-        "whipped cream": ("greek yogurt", "cream cheese", "ricotta"),
+        "cream": ("half and half", "heavy cream", "coconut milk"),
         "marshmallows": ("graham crackers", "shortbread cookies", "vanilla wafers"),
         "cinnamon": ("nutmeg", "sprinkles", "ginger powder"),
     },

@@ -75,14 +75,15 @@ def is_tool(label: str, subgraph: Subgraph) -> bool:
 
 
 def ingredients(subgraph: Subgraph) -> list[str]:
-    """Raw ingredients in first-appearance order: food that no unit produced."""
+    """Raw ingredients in first-appearance order, as an object or inside a `contains`
+    list (an ingredient may only ever be named there): food that no unit produced."""
     roles = object_roles(subgraph)
     seen: list[str] = []
     for unit in subgraph.units:
         for node in unit.inputs + unit.outputs:
-            label = node.label
-            if label in roles.food and label not in roles.produced and label not in seen:
-                seen.append(label)
+            for label in (node.label, *node.contents):
+                if label in roles.food and label not in roles.produced and label not in seen:
+                    seen.append(label)
     return seen
 
 

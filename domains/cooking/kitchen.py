@@ -2,13 +2,14 @@
 
 Poses are in metres in the robot's frame: the UR5e base stands at the origin on the table
 top (z = 0 is the table surface), the arm faces +x. Every object lies within the arm's reach
-(0.3 m to 0.8 m from the base axis). `pose` is the centre of the object's footprint on the
+(0.25 m to 0.75 m from the base axis). `pose` is the centre of the object's footprint on the
 table; `size` its bounding box (dx, dy, dz). Raw-ingredient packages (jar, bottle, bag, ...)
 are not fixed objects: a recipe names them, and the scene puts each one in a pantry slot.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from domains.errors import UnknownNameError
@@ -62,43 +63,47 @@ def _obj(name: str, kind: str, category: str, x: float, y: float, size: Vec3) ->
     return KitchenObject(name, kind, category, (x, y, 0.0), size)
 
 
-# Laid out in rings in front of the arm: prep area close, heat sources to the left,
-# serving to the right, tools along the near edge.
+# Laid out around the base within reach (0.25 m to 0.75 m from its axis), footprints
+# disjoint: prep area in front, bowls and pots to the left, plates and trays to the right,
+# flat tools near the base, the pantry in two arcs behind the arm.
 DEFAULT_KITCHEN = Kitchen(
     objects=(
-        _obj("cutting board", CONTAINER, "board", 0.45, 0.00, (0.30, 0.20, 0.02)),
-        _obj("mixing bowl", CONTAINER, "bowl", 0.55, 0.25, (0.20, 0.20, 0.10)),
-        _obj("large bowl", CONTAINER, "bowl", 0.40, 0.40, (0.22, 0.22, 0.11)),
-        _obj("small bowl", CONTAINER, "bowl", 0.65, 0.05, (0.12, 0.12, 0.06)),
-        _obj("salad bowl", CONTAINER, "bowl", 0.25, 0.50, (0.22, 0.22, 0.10)),
-        _obj("measuring cup", CONTAINER, "cup", 0.70, 0.20, (0.09, 0.09, 0.10)),
-        _obj("glass", CONTAINER, "cup", 0.60, -0.20, (0.07, 0.07, 0.12)),
-        _obj("mug", CONTAINER, "cup", 0.70, -0.10, (0.08, 0.08, 0.10)),
-        _obj("plate", CONTAINER, "plate", 0.40, -0.30, (0.24, 0.24, 0.02)),
-        _obj("serving plate", CONTAINER, "plate", 0.25, -0.50, (0.26, 0.26, 0.02)),
-        _obj("frying pan", CONTAINER, "pan", 0.15, 0.62, (0.26, 0.26, 0.05)),
-        _obj("saucepan", CONTAINER, "pot", 0.68, 0.40, (0.18, 0.18, 0.10)),
-        _obj("pot", CONTAINER, "pot", 0.50, 0.55, (0.22, 0.22, 0.16)),
-        _obj("baking pan", CONTAINER, "tray", 0.55, -0.45, (0.26, 0.20, 0.05)),
-        _obj("baking dish", CONTAINER, "tray", 0.70, -0.30, (0.22, 0.16, 0.06)),
-        _obj("stove", APPLIANCE, "stove", -0.05, 0.55, (0.40, 0.30, 0.04)),
-        _obj("oven", APPLIANCE, "oven", -0.05, -0.60, (0.40, 0.30, 0.30)),
-        _obj("toaster", APPLIANCE, "toaster", 0.10, -0.65, (0.25, 0.15, 0.18)),
-        _obj("microwave", APPLIANCE, "microwave", 0.75, 0.00, (0.20, 0.20, 0.05)),
-        _obj("blender", APPLIANCE, "blender", 0.75, 0.30, (0.12, 0.12, 0.25)),
-        _obj("knife", TOOL, "knife", 0.35, 0.15, (0.25, 0.03, 0.02)),
-        _obj("bread knife", TOOL, "knife", 0.35, -0.15, (0.30, 0.03, 0.02)),
-        _obj("spoon", TOOL, "spoon", 0.30, 0.25, (0.18, 0.04, 0.02)),
-        _obj("ladle", TOOL, "spoon", 0.30, 0.33, (0.28, 0.07, 0.04)),
-        _obj("whisk", TOOL, "whisk", 0.50, 0.12, (0.28, 0.06, 0.06)),
-        _obj("spatula", TOOL, "spatula", 0.30, -0.25, (0.28, 0.06, 0.02)),
-        _obj("grater", TOOL, "grater", 0.60, -0.05, (0.10, 0.06, 0.20)),
-        _obj("peeler", TOOL, "peeler", 0.30, 0.05, (0.15, 0.03, 0.02)),
-        _obj("fork", TOOL, "fork", 0.30, -0.05, (0.18, 0.03, 0.02)),
+        _obj("cutting board", CONTAINER, "board", 0.45, 0.00, (0.26, 0.18, 0.02)),
+        _obj("mixing bowl", CONTAINER, "bowl", 0.48, 0.22, (0.18, 0.18, 0.10)),
+        _obj("large bowl", CONTAINER, "bowl", 0.32, 0.40, (0.20, 0.20, 0.11)),
+        _obj("small bowl", CONTAINER, "bowl", 0.66, 0.08, (0.12, 0.12, 0.06)),
+        _obj("salad bowl", CONTAINER, "bowl", 0.60, 0.42, (0.20, 0.20, 0.10)),
+        _obj("measuring cup", CONTAINER, "cup", 0.66, 0.22, (0.09, 0.09, 0.10)),
+        _obj("glass", CONTAINER, "cup", 0.66, -0.10, (0.07, 0.07, 0.12)),
+        _obj("mug", CONTAINER, "cup", 0.55, -0.24, (0.08, 0.08, 0.10)),
+        _obj("plate", CONTAINER, "plate", 0.37, -0.28, (0.22, 0.22, 0.02)),
+        _obj("serving plate", CONTAINER, "plate", 0.12, -0.40, (0.24, 0.24, 0.02)),
+        _obj("frying pan", CONTAINER, "pan", 0.12, 0.62, (0.22, 0.22, 0.05)),
+        _obj("saucepan", CONTAINER, "pot", -0.24, 0.67, (0.16, 0.16, 0.10)),
+        _obj("pot", CONTAINER, "pot", 0.36, 0.62, (0.18, 0.18, 0.14)),
+        _obj("baking pan", CONTAINER, "tray", 0.42, -0.50, (0.24, 0.18, 0.05)),
+        _obj("baking dish", CONTAINER, "tray", 0.65, -0.35, (0.16, 0.12, 0.06)),
+        _obj("stove", APPLIANCE, "stove", -0.16, 0.45, (0.36, 0.26, 0.04)),
+        _obj("oven", APPLIANCE, "oven", -0.05, -0.68, (0.36, 0.30, 0.22)),
+        _obj("toaster", APPLIANCE, "toaster", -0.30, -0.45, (0.20, 0.12, 0.16)),
+        _obj("microwave", APPLIANCE, "microwave", 0.24, -0.68, (0.16, 0.16, 0.05)),
+        _obj("blender", APPLIANCE, "blender", -0.30, 0.10, (0.12, 0.12, 0.22)),
+        _obj("knife", TOOL, "knife", 0.27, 0.14, (0.22, 0.03, 0.02)),
+        _obj("bread knife", TOOL, "knife", 0.30, -0.13, (0.24, 0.03, 0.02)),
+        _obj("spoon", TOOL, "spoon", 0.30, 0.21, (0.16, 0.04, 0.02)),
+        _obj("ladle", TOOL, "spoon", 0.12, 0.29, (0.20, 0.06, 0.04)),
+        _obj("whisk", TOOL, "whisk", -0.22, 0.20, (0.20, 0.06, 0.06)),
+        _obj("spatula", TOOL, "spatula", 0.13, -0.22, (0.22, 0.06, 0.02)),
+        _obj("grater", TOOL, "grater", -0.32, -0.05, (0.10, 0.06, 0.16)),
+        _obj("peeler", TOOL, "peeler", 0.24, 0.07, (0.14, 0.03, 0.02)),
+        _obj("fork", TOOL, "fork", 0.24, -0.06, (0.16, 0.03, 0.02)),
     ),
-    # Where raw-ingredient packages stand, in the order a recipe first names them.
+    # Where raw-ingredient packages stand, in the order a recipe first names them: five on
+    # an inner arc (0.45 m) and seven on an outer one (0.62 m), behind the arm.
     pantry_slots=tuple(
-        (round(0.62 + 0.09 * row, 3), round(-0.62 + 0.10 * col, 3), 0.0)
-        for row in range(2) for col in range(6)
+        (round(r * math.cos(math.radians(a)), 3), round(r * math.sin(math.radians(a)), 3), 0.0)
+        for r, angles in ((0.45, (140, 160, 180, 200, 220)),
+                          (0.62, (140, 153, 167, 180, 193, 207, 220)))
+        for a in angles
     ),
 )

@@ -1,0 +1,66 @@
+"""Inverse kinematics for the tool centre point: damped least squares with Pinocchio.
+
+The first attempt starts from the seed (usually the previous waypoint's configuration), so
+consecutive waypoints get nearby solutions and the joint path between them stays short;
+random restarts within the joint limits follow when it fails or lands in collision.
+Iterations, restarts and wall time are all bounded, because an unreachable pose would
+otherwise spin forever.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+import pinocchio as pin
+
+from verify.motion.robot import PinRobot
+
+
+@dataclass(frozen=True)
+class IKOptions:
+    max_iterations: int = 100
+    tolerance: float = 1e-4      # on the 6-D pose error (metres and radians)
+    damping: float = 1e-4        # lambda^2 of damped least squares
+    max_step: float = 0.5        # radians per iteration, largest joint change
+    restarts: int = 25
+    max_seconds: float = 0.1
+    seed: int = 0
+
+
+def _descend(robot: PinRobot, target: pin.SE3, q: np.ndarray,
+             options: IKOptions) -> np.ndarray | None:
+    """Damped least squares from q; the converged configuration, or None."""
+    model, data = robot.model, robot.data
+    eye = np.eye(6)
+    for _ in range(options.max_iterations):
+        pin.framesForwardKinematics(model, data, q)
+        error = pin.log6(data.oMf[robot.tcp].actInv(target)).vector
+        if np.linalg.norm(error) < options.tolerance:
+            return q
+        jac = pin.computeFrameJacobian(model, data, q, robot.tcp, pin.LOCAL)
+        dq = jac.T @ np.linalg.solve(jac @ jac.T + options.damping * eye, error)
+        largest = np.abs(dq).max()
+        if largest > options.max_step:
+            dq *= options.max_step / largest
+        q = np.clip(q + dq, robot.lower, robot.upper)
+    return None
+
+
+def solve_ik(robot: PinRobot, target: pin.SE3, seed: np.ndarray,
+             is_valid: Callable[[np.ndarray], bool] | None = None,
+             options: IKOptions = IKOptions()) -> np.ndarray | None:
+    """A configuration whose TCP is at `target` and that `is_valid` accepts, or None."""
+    rng = np.random.default_rng(options.seed)
+    deadline = time.perf_counter() + options.max_seconds
+    start = np.clip(np.asarray(seed, dtype=float), robot.lower, robot.upper)
+    for _ in range(options.restarts + 1):
+        q = _descend(robot, target, start, options)
+        if q is not None and (is_valid is None or is_valid(q)):
+            return q
+        if time.perf_counter() > deadline:
+            return None
+        start = rng.uniform(robot.lower, robot.upper)
+    return None

@@ -1,0 +1,175 @@
+"""One motion primitive per robot skill: Cartesian TCP waypoints and gripper commands.
+
+A primitive is planned from what the step claims (the object is at its source), not from
+where the object really is, so a wrong claim shows up in execution: the gripper closes on
+nothing, or pours from a container that does not hold the object, and the effect check
+fails. Grasps are predefined: a top grasp across the narrow side of small bodies, a rim
+grasp on the edge nearest the robot for wide ones.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from verify.motion.scene import Body, Scene
+
+GRIPPER_SPAN = 0.075       # widest body the open 2F-85 closes across, with margin
+APPROACH = 0.10            # pre-grasp and retreat height above the grasp
+CLEARANCE = 0.05           # transit margin above the highest body
+POUR_TILT = 1.5            # radians about the finger axis
+SHAKE_TILT = 1.2
+
+
+@dataclass(frozen=True)
+class Move:
+    label: str
+    pose: pin.SE3
+    touch: frozenset[str] = frozenset()   # bodies the robot may touch on the way
+
+
+@dataclass(frozen=True)
+class Grasp:
+    label: str
+    body: str
+
+
+@dataclass(frozen=True)
+class Release:
+    label: str
+
+
+@dataclass(frozen=True)
+class Take:
+    """`body` moves onto the held tool if it lies on the surface under the tool."""
+    label: str
+    body: str
+
+
+@dataclass(frozen=True)
+class Empty:
+    """`body` leaves the held thing for the surface below, if tilted at least min_tilt."""
+    label: str
+    body: str
+    min_tilt: float
+
+
+@dataclass(frozen=True)
+class SetState:
+    """Pressing a switch or lifting a lid: `body` takes `state` if the TCP reaches `point`."""
+    label: str
+    body: str
+    state: str
+    point: np.ndarray
+
+
+@dataclass(frozen=True)
+class Stir:
+    """A mix: `product` appears in the vessel under the tool when it is new."""
+    label: str
+    product: str
+
+
+Op = Move | Grasp | Release | Take | Empty | SetState | Stir
+
+
+def down(xyz: np.ndarray, yaw: float) -> pin.SE3:
+    """A TCP pose pointing down, fingers closing along (cos yaw, sin yaw)."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return pin.SE3(np.array([[c, s, 0.0], [s, -c, 0.0], [0.0, 0.0, -1.0]]), np.asarray(xyz))
+
+
+def raised(pose: pin.SE3, height: float) -> pin.SE3:
+    return pin.SE3(pose.rotation, pose.translation + np.array([0.0, 0.0, height]))
+
+
+def at(pose: pin.SE3, xyz: np.ndarray) -> pin.SE3:
+    return pin.SE3(pose.rotation, np.asarray(xyz, dtype=float))
+
+
+def tilted(pose: pin.SE3, angle: float) -> pin.SE3:
+    """The pose rotated about its own finger axis (x): tips a held container."""
+    return pose * pin.SE3(pin.utils.rotate("x", angle), np.zeros(3))
+
+
+def grasp_pose(pose: pin.SE3, size: np.ndarray) -> pin.SE3:
+    """Top grasp across the narrow side (radial for square bodies, so that neighbours in
+    a pantry arc stay clear of the fingers), or a rim grasp on the edge nearest the base."""
+    centre = pose.translation
+    depth = min(0.015, size[2] / 2)
+    z = centre[2] + size[2] / 2 - depth
+    if min(size[0], size[1]) <= GRIPPER_SPAN:
+        if max(size[0], size[1]) < 1.3 * min(size[0], size[1]):
+            yaw = float(np.arctan2(centre[1], centre[0]))  # near-square: fingers radial
+        else:
+            yaw = 0.0 if size[0] <= size[1] else np.pi / 2
+        return down(np.array([centre[0], centre[1], z]), yaw)
+    edges = [(np.array([centre[0] + sx * (size[0] / 2 - 0.01), centre[1]]), 0.0)
+             for sx in (-1, 1)]
+    edges += [(np.array([centre[0], centre[1] + sy * (size[1] / 2 - 0.01)]), np.pi / 2)
+              for sy in (-1, 1)]
+    xy, yaw = min(edges, key=lambda e: np.linalg.norm(e[0]))
+    return down(np.array([xy[0], xy[1], z]), yaw)
+
+
+@dataclass
+class Planner:
+    """Builds the ops of each skill for one scene (read only here)."""
+
+    scene: Scene
+
+    def transit(self, hang: float, exclude: set[str]) -> float:
+        return self.scene.highest_top(exclude) + hang + CLEARANCE
+
+    def pick(self, name: str, expected: pin.SE3, label: str) -> tuple[list[Op], pin.SE3, float]:
+        """Pre-grasp, grasp, close, lift: the ops, the grasp pose and the held hang."""
+        body = self.scene.get(name)
+        grasp = grasp_pose(expected, body.size)
+        hang = grasp.translation[2] - (expected.translation[2] - body.size[2] / 2)
+        held = {name, *self.scene.dependents(name)}
+        lift = self.transit(hang, held)
+        touch = frozenset({name, *held, *([body.support] if body.support else [])})
+        ops: list[Op] = [Move(f"pre-grasp", raised(grasp, APPROACH)),
+                         Move(f"grasp", grasp, frozenset(held)),
+                         Grasp(label, name),
+                         Move("lift", raised(grasp, lift - grasp.translation[2]), touch)]
+        return ops, grasp, hang
+
+    def put(self, grasp: pin.SE3, hang: float, name: str, xy: np.ndarray, surface: float,
+            target: str) -> list[Op]:
+        """Transfer the held body over xy, lower it onto height `surface`, release, retreat."""
+        held = {name, *self.scene.dependents(name)}
+        high = self.transit(hang, held)
+        place = at(grasp, [xy[0], xy[1], surface + hang + 0.003])
+        touch = frozenset({target, *held})
+        return [Move("transfer", at(grasp, [xy[0], xy[1], high])),
+                Move("place", place, touch), Release("release"),
+                Move("retreat", raised(place, APPROACH), touch)]
+
+    def over(self, grasp: pin.SE3, hang: float, target: Body, above: float) -> pin.SE3:
+        """The held body's grasp pose with its bottom `above` over the target's centre."""
+        xy = target.pose.translation[:2]
+        return at(grasp, [xy[0], xy[1], target.top + hang + above])
+
+    def use_tool(self, tool: str, middle: list[Op]) -> list[Op]:
+        """Grasp the tool, do `middle` with it, put it back where it was."""
+        body = self.scene.get(tool)
+        ops, grasp, hang = self.pick(tool, body.pose, "grasp tool")
+        xy = body.pose.translation[:2]
+        surface = body.pose.translation[2] - body.size[2] / 2
+        return ops + middle + self.put(grasp, hang, tool, xy, surface, body.support or "table")
+
+    def tool_hang(self, tool: str) -> tuple[pin.SE3, float]:
+        body = self.scene.get(tool)
+        grasp = grasp_pose(body.pose, body.size)
+        return grasp, grasp.translation[2] - (body.pose.translation[2] - body.size[2] / 2)
+
+
+def expected_pose(scene: Scene, name: str, source: str | None) -> pin.SE3:
+    """Where the step says the object is: resting on its source, or where it is now."""
+    body = scene.get(name)
+    if source is None or source == body.support or source == name:
+        return body.pose
+    return scene.rest_pose(body.size, source)

@@ -1,0 +1,250 @@
+"""The ten skills as motion primitives, and the effect each must leave in the scene.
+
+A skill is a list of phases; each phase builds its ops from the scene as the previous
+phase left it (a pan carried to the stove has a new pose when the heat phase presses the
+switch).
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from domains.cooking.kitchen import APPLIANCE, TOOL
+from verify.motion.primitives import (APPROACH, POUR_TILT, SHAKE_TILT, Empty, Move, Op,
+                                      Planner, SetState, Stir, Take, at, down, expected_pose,
+                                      raised, tilted)
+from verify.motion.scene import Scene
+from verify.motion.step import EFFECT, Failure, MotionStep
+
+Phase = Callable[[], list[Op]]
+TOOL_CATEGORIES = {"cut": ("knife",), "spread": ("knife", "spatula"), "scoop": ("spoon",),
+                   "mix": ("whisk", "spoon", "spatula")}
+HEAT_SOURCE_FOR = {"tray": "oven", "pan": "stove", "pot": "stove"}
+
+
+def default_tool(scene: Scene, skill: str) -> str | None:
+    for category in TOOL_CATEGORIES.get(skill, ()):
+        for obj in scene.kitchen.objects:
+            if obj.kind == TOOL and obj.category == category and obj.name in scene.bodies:
+                return obj.name
+    return None
+
+
+def pick_and_place(plan: Planner, step: MotionStep) -> list[Op]:
+    ops, grasp, hang = plan.pick(step.object, expected_pose(plan.scene, step.object,
+                                                            step.source), "grasp")
+    target = plan.scene.get(step.target)
+    return ops + plan.put(grasp, hang, step.object, target.pose.translation[:2], target.top,
+                          step.target)
+
+
+def _container_of(plan: Planner, step: MotionStep) -> str:
+    return step.source or plan.scene.get(step.object).support or step.object
+
+
+def pour(plan: Planner, step: MotionStep, shake: bool = False) -> list[Op]:
+    """Grasp the container, hold it over the target, tip it (shake it), put it back."""
+    scene = plan.scene
+    vessel = scene.get(_container_of(plan, step))
+    home, home_support = vessel.pose.copy(), vessel.support or "table"
+    ops, grasp, hang = plan.pick(vessel.name, home, "grasp container")
+    over = plan.over(grasp, hang, scene.get(step.target), 0.08 if shake else 0.06)
+    tip = tilted(over, SHAKE_TILT if shake else POUR_TILT)
+    touch = frozenset({step.target, step.object})
+    ops += [Move("over target", over), Move("tilt", tip, touch)]
+    if shake:
+        ops += [Move("shake", raised(tip, 0.02), touch), Move("shake", tip, touch)]
+    ops += [Empty("pour", step.object, 0.8 if shake else 1.0), Move("untilt", over, touch)]
+    return ops + plan.put(grasp, hang, vessel.name, home.translation[:2],
+                          home.translation[2] - vessel.size[2] / 2, home_support)
+
+
+def _tool_over(plan: Planner, tool: str, body_name: str, above: float) -> object:
+    grasp, hang = plan.tool_hang(tool)
+    body = plan.scene.get(body_name)
+    xy = body.pose.translation[:2]
+    return at(grasp, [xy[0], xy[1], body.top + hang + above])
+
+
+def scoop(plan: Planner, step: MotionStep) -> list[Op]:
+    tool = step.tool or default_tool(plan.scene, "scoop")
+    source = _container_of(plan, step)
+    dip = _tool_over(plan, tool, source, 0.01)
+    over = _tool_over(plan, tool, step.target, 0.06)
+    middle: list[Op] = [Move("over source", raised(dip, APPROACH)),
+                        Move("dip", dip, frozenset({source, step.object})),
+                        Take("scoop", step.object),
+                        Move("lift", raised(dip, APPROACH), frozenset({source, step.object})),
+                        Move("over target", over), Move("tilt", tilted(over, 1.2)),
+                        Empty("tip", step.object, 0.8), Move("untilt", over)]
+    return plan.use_tool(tool, middle)
+
+
+def _strokes(pose, touch: frozenset[str], count: int = 2) -> list[Op]:
+    ops: list[Op] = []
+    for k in range(count):
+        shift = 0.03 if k % 2 == 0 else -0.03
+        ops.append(Move("stroke", at(pose, pose.translation + [shift, 0.0, 0.0]), touch))
+    return ops
+
+
+def spread(plan: Planner, step: MotionStep) -> list[Op]:
+    tool = step.tool or default_tool(plan.scene, "spread")
+    source = _container_of(plan, step)
+    dip = _tool_over(plan, tool, source, 0.01)
+    onto = _tool_over(plan, tool, step.target, 0.01)
+    touch = frozenset({step.target, step.object})
+    middle: list[Op] = [Move("over source", raised(dip, APPROACH)),
+                        Move("dip", dip, frozenset({source, step.object})),
+                        Take("load knife", step.object),
+                        Move("lift", raised(dip, APPROACH), frozenset({source, step.object})),
+                        Move("over target", raised(onto, APPROACH)), Move("lower", onto, touch),
+                        *_strokes(onto, touch), Empty("spread", step.object, 0.0),
+                        Move("lift", raised(onto, APPROACH), touch)]
+    return plan.use_tool(tool, middle)
+
+
+def cut(plan: Planner, step: MotionStep) -> list[Op]:
+    tool = step.tool or default_tool(plan.scene, "cut")
+    grasp, hang = plan.tool_hang(tool)
+    food = expected_pose(plan.scene, step.object, step.source)
+    top = food.translation[2] + plan.scene.get(step.object).size[2] / 2
+    blade = at(grasp, [food.translation[0], food.translation[1], top + hang + 0.005])
+    touch = frozenset({step.object, step.target})
+    middle: list[Op] = [Move("over food", raised(blade, APPROACH))]
+    for k in range(3):
+        stroke = at(blade, blade.translation + [0.0, 0.015 * (k - 1), 0.0])
+        middle += [Move("stroke", stroke, touch), Move("raise", raised(stroke, 0.03), touch)]
+    return plan.use_tool(tool, middle)
+
+
+def mix(plan: Planner, step: MotionStep) -> list[Op]:
+    tool = step.tool or default_tool(plan.scene, "mix")
+    vessel = plan.scene.get(step.target)
+    inside = _tool_over(plan, tool, step.target, 0.01)
+    radius = min(0.03, float(vessel.size[:2].min()) / 4)
+    touch = frozenset({step.target, step.object})
+    middle: list[Op] = [Move("over vessel", raised(inside, APPROACH)),
+                        Move("into vessel", inside, touch)]
+    for angle in np.linspace(0.0, 2 * np.pi, 7)[1:]:
+        offset = radius * np.array([np.cos(angle) - 1.0, np.sin(angle), 0.0])
+        middle.append(Move("stir", at(inside, inside.translation + offset), touch))
+    middle += [Stir("stir", step.object), Move("out of vessel", raised(inside, APPROACH), touch)]
+    return plan.use_tool(tool, middle)
+
+
+def switch_point(plan: Planner, name: str) -> np.ndarray:
+    """An appliance's switch: on its top, at the edge nearest the robot."""
+    body = plan.scene.get(name)
+    centre = body.pose.translation
+    inset = body.size[:2] / 2 - 0.03
+    candidates = [centre[:2] + np.array([sx * inset[0], 0.0]) for sx in (-1, 1)]
+    candidates += [centre[:2] + np.array([0.0, sy * inset[1]]) for sy in (-1, 1)]
+    xy = min(candidates, key=np.linalg.norm)
+    return np.array([xy[0], xy[1], body.top])
+
+
+def switch(plan: Planner, name: str, state: str) -> list[Op]:
+    point = switch_point(plan, name)
+    press = down(point + [0.0, 0.0, 0.01], 0.0)
+    touch = frozenset({name})
+    return [Move("over switch", raised(press, APPROACH)), Move("switch", press, touch),
+            SetState("press", name, state, point), Move("release switch",
+                                                        raised(press, APPROACH), touch)]
+
+
+def open_lid(plan: Planner, step: MotionStep) -> list[Op]:
+    body = plan.scene.get(step.object)
+    top = body.pose.translation + [0.0, 0.0, body.size[2] / 2]
+    grip = down(top - [0.0, 0.0, min(0.01, body.size[2] / 3)], 0.0)
+    touch = frozenset({step.object})
+    return [Move("over lid", raised(grip, APPROACH)), Move("lid", grip, touch),
+            SetState("lift lid", step.object, step.relation, top),
+            Move("lift lid", raised(grip, 0.05), touch), Move("retreat", raised(grip, APPROACH),
+                                                               touch)]
+
+
+def heat_source(plan: Planner, vessel: str) -> str | None:
+    """The appliance that heats `vessel`: itself, the one it stands on, or one that fits."""
+    scene = plan.scene
+    body = scene.get(vessel)
+    if body.role == APPLIANCE:
+        return vessel
+    if body.support and scene.get(body.support).role == APPLIANCE:
+        return body.support
+    category = next((o.category for o in scene.kitchen.objects if o.name == vessel), "")
+    wanted = HEAT_SOURCE_FOR.get(category, "stove")
+    sources = [o for o in scene.kitchen.objects if o.is_heat_source and o.name in scene.bodies]
+    chosen = next((o for o in sources if o.category == wanted), sources[0] if sources else None)
+    return chosen.name if chosen else None
+
+
+def bring(plan: Planner, step: MotionStep) -> list[Op]:
+    """Move the object into the target first: pour it out of a container, or carry it."""
+    body = plan.scene.get(step.object)
+    if plan.scene.rests(step.object, step.relation, step.target, 0.02):
+        return []
+    support = step.source or body.support
+    if support and plan.scene.get(support).role in ("container", "package"):
+        return pour(plan, MotionStep(("pour",), step.object, support, step.target, "in"))
+    return pick_and_place(plan, step)
+
+
+def heat_phases(plan: Planner, step: MotionStep) -> list[Phase]:
+    def onto_source() -> list[Op]:
+        source = heat_source(plan, step.target)
+        vessel = plan.scene.get(step.target)
+        if source is None or source == step.target or vessel.support == source:
+            return []
+        return pick_and_place(plan, MotionStep(("pick-and-place",), step.target, None, source,
+                                               "on"))
+
+    def turn_on() -> list[Op]:
+        source = heat_source(plan, step.target)
+        if source is None or plan.scene.get(source).state == "on":
+            return []
+        return switch(plan, source, "on")
+
+    return [lambda: bring(plan, step), onto_source, turn_on]
+
+
+def phases(plan: Planner, step: MotionStep) -> list[Phase]:
+    """The phases of a step, skill after skill in the order of SKILLS."""
+    table: dict[str, Callable[[], list[Phase]]] = {
+        "pick-and-place": lambda: [lambda: pick_and_place(plan, step)],
+        "pour": lambda: [lambda: pour(plan, step)],
+        "sprinkle": lambda: [lambda: pour(plan, step, shake=True)],
+        "scoop": lambda: [lambda: scoop(plan, step)],
+        "spread": lambda: [lambda: spread(plan, step)],
+        "cut": lambda: [lambda: cut(plan, step)],
+        "mix": lambda: [lambda: mix(plan, step)],
+        "heat": lambda: heat_phases(plan, step),
+        "switch": lambda: [lambda: switch(plan, step.object, step.relation)],
+        "open": lambda: [lambda: open_lid(plan, step)],
+    }
+    order = ("pour", "sprinkle", "scoop", "pick-and-place", "spread", "cut", "heat", "mix",
+             "switch", "open")
+    return [phase for skill in order if skill in step.skills for phase in table[skill]()]
+
+
+def effect_failure(scene: Scene, step: MotionStep, tolerance: float) -> Failure | None:
+    """None when the scene shows the step's effect; else why not."""
+    def fail(what: str, relation: str, target: str) -> Failure:
+        return Failure(EFFECT, f"effect not reached: {what} not {relation} {target}".rstrip())
+
+    if "switch" in step.skills or "open" in step.skills:
+        if scene.get(step.object).state != step.relation:
+            return fail(step.object, step.relation, "")
+        return None
+    if step.object not in scene.bodies or not scene.rests(step.object, step.relation,
+                                                          step.target, tolerance):
+        return fail(step.object, step.relation, step.target)
+    if "heat" in step.skills:
+        source = heat_source(Planner(scene), step.target)
+        if source is None or scene.get(source).state != "on":
+            return fail(step.target, "on", source or "a heat source")
+        if source != step.target and not scene.rests(step.target, "on", source, tolerance):
+            return fail(step.target, "on", source)
+    return None

@@ -281,7 +281,9 @@ def _check_moving(unit, skills, before, after, world, foods) -> list[str]:
     if before is not None and before.location:
         source = before.location[1]
         src = _node(unit.inputs, source)
-        if source in PACKAGES and src is not None and "closed" in src.state_names():
+        if source in PACKAGES and (src is None or before.label not in src.contents):
+            problems.append(f"{before.label} leaves a {source} that is not an input holding it")
+        elif source in PACKAGES and "closed" in src.state_names():
             problems.append(f"{before.label} taken out of a closed {source}")
     if "cut" in skills:
         tool = {"peel": "peeler", "grate": "grater"}.get(unit.motion_name)

@@ -1,8 +1,9 @@
 """Decoding subgoal sequences from a trained proposer: greedy and beam search.
 
 Choices that cannot be right are masked: objects and targets outside the candidates (the
-input ingredients, the fixed products and kitchen objects), a target equal to the object,
-action sets never seen in training, and stopping before the first subgoal.
+input ingredients, the fixed products and kitchen objects), action sets never seen in
+training, and stopping before the first subgoal. (A target may equal the object: a switch
+subgoal reads (switch, stove, on, stove).)
 """
 
 from __future__ import annotations
@@ -117,7 +118,7 @@ class Proposer:
             if not live.any():
                 break
             a, o, r = s.actions.argmax(-1), s.objects.argmax(-1), s.relations.argmax(-1)
-            g = s.targets.scatter(1, o.unsqueeze(1), float("-inf")).argmax(-1)
+            g = s.targets.argmax(-1)
             for b in live.nonzero().flatten().tolist():
                 plans[b].append(self._subgoal(inputs.names[b], a[b].item(), o[b].item(), r[b].item(), g[b].item()))
             prev = self._feed(ctx, a, o, r, g)
@@ -142,11 +143,9 @@ class Proposer:
             ta, ia = s.actions.topk(min(k, s.actions.shape[1]), -1)
             to, io = s.objects.topk(min(k, int(ctx.candidate_mask[0].sum())), -1)
             tr, ir = s.relations.topk(min(k, s.relations.shape[1]), -1)
-            tg, ig = s.targets.topk(min(k + 1, int(ctx.candidate_mask[0].sum())), -1)
+            tg, ig = s.targets.topk(min(k, int(ctx.candidate_mask[0].sum())), -1)
             total = (scores + s.go)[:, None, None, None, None] + ta[:, :, None, None, None] \
                 + to[:, None, :, None, None] + tr[:, None, None, :, None] + tg[:, None, None, None, :]
-            same = io[:, None, :, None, None] == ig[:, None, None, None, :]
-            total = total.masked_fill(same.expand_as(total), float("-inf"))
             flat = total.reshape(-1)
             best = flat.topk(min(k, int(torch.isfinite(flat).sum())))
             done.sort(key=lambda c: -c.score)

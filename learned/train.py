@@ -29,7 +29,7 @@ class TrainOptions:
     model: str = "ours"
     epochs: int = 4
     batch_size: int = 64
-    lr: float = 1e-4
+    lr: float = 3e-4  # the paper: 1e-4; 3e-4 fits the 60-minute CPU budget
     seed: int = 0
     samples_per_recipe: int = 1000
     out: Path = DEFAULT_CHECKPOINT

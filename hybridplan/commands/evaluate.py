@@ -9,6 +9,8 @@ import shlex
 import sys
 from pathlib import Path
 
+import torch
+
 from domains.errors import InvalidInputError
 from learned.checkpoint import DEFAULT_CHECKPOINT, load_checkpoint
 from learned.dataset import DatasetOptions, build_dataset
@@ -31,6 +33,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--ablation", choices=("size", "encoder"), action="append", default=[],
                    help="train and evaluate the paper's ablations")
     p.add_argument("--epochs", type=int, default=None, help="epochs for models trained here")
+    p.add_argument("--threads", type=int, default=1, help="torch threads (default 1)")
     p.set_defaults(run=run)
 
 
@@ -44,6 +47,7 @@ def _table(models: dict) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    torch.set_num_threads(args.threads)  # two threads on a shared machine ran many times slower
     ckpt = load_checkpoint(args.model or DEFAULT_CHECKPOINT)
     proposer = Proposer(ckpt)
     recipes, roles, held_out = cooking_knowledge()

@@ -7,6 +7,8 @@ import argparse
 import time
 from pathlib import Path
 
+import torch
+
 from learned.baselines import MODELS
 from learned.checkpoint import DEFAULT_CHECKPOINT
 from learned.dataset import CARD_PATH, DatasetOptions, build_dataset, dataset_card, save_dataset
@@ -27,10 +29,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--resume", action="store_true", help="continue from the last finished epoch")
     p.add_argument("--write-card", action="store_true", help=f"also rewrite {CARD_PATH.name}")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--threads", type=int, default=1, help="torch threads (default 1)")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    torch.set_num_threads(args.threads)  # two threads on a shared machine ran many times slower
     out = args.out or (DEFAULT_CHECKPOINT if args.model == "ours" else DEFAULT_CHECKPOINT.with_name(f"{args.model}.pt"))
     options = TrainOptions(model=args.model, epochs=args.epochs, batch_size=args.batch_size, lr=args.lr,
                            seed=args.seed, samples_per_recipe=args.samples_per_recipe, out=out,

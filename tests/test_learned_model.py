@@ -1,0 +1,167 @@
+"""Model shapes and masks, decoding (greedy, beam, input checks), and a tiny training run
+that must overfit a handful of synthetic samples, for ours and every baseline."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import torch
+
+from domains.errors import InvalidInputError, UnknownNameError
+from learned.baselines import MODELS, build_model
+from learned.batch import IGNORE, collate
+from learned.dataset import DatasetOptions, build_dataset
+from learned.checkpoint import Checkpoint
+from learned.decode import Proposer, load_proposer
+from learned.embedding_cache import EmbeddingCache
+from learned.model import ModelConfig
+from learned.train import TrainOptions, embedding_table, fit
+from test_learned_dataset import HashEncoder, small_dataset, synthetic_kb
+
+
+def _cache() -> EmbeddingCache:
+    return EmbeddingCache("hash", root=None, factory=lambda name: HashEncoder())
+
+
+def _embed(names):
+    return HashEncoder().encode(names)
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    """A few synthetic samples without order swaps, and a small model trained until it
+    reproduces them."""
+    recipes, roles, held = synthetic_kb()
+    data = build_dataset(recipes, roles, held, DatasetOptions(seed=1, samples_per_recipe=3, swap_tries=0,
+                                                              unseen_per_recipe=2))
+    table = embedding_table(data, "hash", _cache())
+    path = fit(TrainOptions(epochs=150, batch_size=8, lr=2e-3, hidden=32, progress=False, encoder="hash",
+                            out=tmp_path_factory.mktemp("ckpt") / "tiny.pt"), data, table)
+    proposer = load_proposer(path)
+    proposer.cache.factory = lambda name: HashEncoder()
+    proposer.cache.root = None
+    return data, proposer
+
+
+@pytest.fixture(scope="module")
+def untrained():
+    """An untrained proposer: decoding and input checks need no training."""
+    data = small_dataset(10)
+    model = build_model(ModelConfig(text_dim=16, hidden=32, ff=64, relations=len(data.vocab.relations))).eval()
+    table = embedding_table(data, "hash", _cache())
+    return data, Proposer(Checkpoint(model, data.vocab, "hash", table), _cache())
+
+
+def test_batch_shapes_and_candidate_masks():
+    data = small_dataset(10)
+    samples = data.splits["train"][:4]
+    inputs, targets = collate(samples, data.vocab, _embed)
+    n, fixed = max(len(s.ingredients) for s in samples), len(data.vocab.fixed)
+    assert inputs.candidates.shape == (4, n + fixed, 16)
+    assert targets.actions.shape == (4, max(len(s.subgoals) for s in samples), len(data.vocab.skills))
+    assert targets.stop.shape[1] == targets.actions.shape[1] + 1
+    for b, s in enumerate(samples):
+        assert inputs.candidate_mask[b, :len(s.ingredients)].all()
+        assert not inputs.candidate_mask[b, len(s.ingredients):n].any()  # padding
+        assert targets.stop[b, len(s.subgoals)] == 1 and targets.stop_mask[b].sum() == len(s.subgoals) + 1
+        for k, g in enumerate(s.subgoals):
+            assert inputs.names[b][targets.objects[b, k]] == g.object
+            assert inputs.names[b][targets.targets[b, k]] == g.target
+    assert (targets.objects != IGNORE).sum() == targets.step_mask.sum()
+
+
+@pytest.mark.parametrize("kind", sorted(MODELS))
+def test_every_model_gives_masked_step_logits(kind):
+    data = small_dataset(10)
+    inputs, targets = collate(data.splits["train"][:3], data.vocab, _embed)
+    model = build_model(ModelConfig(kind=kind, text_dim=16, hidden=32, ff=64, relations=len(data.vocab.relations)))
+    ctx = model.context(inputs)
+    m, state = model.step(ctx, model.start(ctx), model.query(ctx, None), 0)
+    logits = model.heads(m, ctx)
+    assert m.shape == (3, 32) and logits.actions.shape == (3, 10) and logits.stop.shape == (3,)
+    assert torch.isinf(logits.objects[~inputs.candidate_mask]).all()
+    assert torch.isfinite(logits.objects[inputs.candidate_mask]).all()
+    loss, parts = model.loss(inputs, targets)
+    loss.backward()
+    assert torch.isfinite(loss) and set(parts) == {"actions", "object", "relation", "target", "stop"}
+    teacher = torch.stack(model.teacher(ctx, targets), 1)
+    assert teacher.shape == (3, targets.stop.shape[1], 32)
+
+
+def test_transformer_teacher_matches_its_step_by_step_decoding():
+    data = small_dataset(10)
+    inputs, targets = collate(data.splits["train"][:2], data.vocab, _embed)
+    model = build_model(ModelConfig(kind="trnsf", text_dim=16, hidden=32, ff=64, dropout=0.0)).eval()
+    ctx = model.context(inputs)
+    parallel = torch.stack(model.teacher(ctx, targets), 1)
+    sequential = torch.stack(super(type(model), model).teacher(ctx, targets), 1)
+    assert torch.allclose(parallel, sequential, atol=1e-4)
+
+
+def test_unknown_model_is_named():
+    with pytest.raises(UnknownNameError, match="lstm"):
+        build_model(ModelConfig(kind="lstm"))
+    with pytest.raises(InvalidInputError, match="lstm"):
+        TrainOptions(model="lstm").check()
+
+
+@pytest.mark.slow
+def test_tiny_training_run_overfits_to_every_sample(tiny):
+    data, proposer = tiny
+    train = data.splits["train"]
+    plans = proposer.greedy(proposer.inputs([s.recipe for s in train], [s.ingredients for s in train]))
+    assert [p for p in plans] == [s.subgoals for s in train]
+    best = proposer.propose(train[0].recipe, list(train[0].ingredients))[0]
+    assert best.subgoals == train[0].subgoals and best.score <= 0
+
+
+def test_beam_returns_k_sorted_candidates_with_masks(untrained):
+    data, proposer = untrained
+    sample = data.splits["train"][0]
+    candidates = proposer.propose(sample.recipe, list(sample.ingredients), beams=3, max_steps=40)
+    assert 1 < len(candidates) <= 3
+    scores = [c.score for c in candidates]
+    assert scores == sorted(scores, reverse=True) and all(s <= 0 for s in scores)
+    allowed = set(sample.ingredients) | set(data.vocab.fixed)
+    for c in candidates:
+        assert c.subgoals  # no stop before the first step
+        assert all(g.object in allowed and g.target in allowed for g in c.subgoals)
+    assert len(proposer.propose(sample.recipe, list(sample.ingredients), max_steps=2)[0].subgoals) <= 2
+
+
+def test_unknown_recipe_and_ingredient_names_are_fine(untrained):
+    _, proposer = untrained
+    [best] = proposer.propose("a dish nobody wrote down", ["quinoa", "kale"], max_steps=5)
+    assert all(isinstance(g.object, str) for g in best.subgoals)
+
+
+@pytest.mark.parametrize("ingredients,match", [
+    ([], "empty"), (["milk", " "], "blank"), (["milk", "milk"], "twice"), (["milk", 3], "3"),
+    ([f"item {i}" for i in range(501)], "501"), ("milk", "list"),
+])
+def test_bad_ingredients_are_named(untrained, ingredients, match):
+    _, proposer = untrained
+    with pytest.raises(InvalidInputError, match=match):
+        proposer.propose("pancake", ingredients)
+
+
+def test_bad_recipe_and_beams_are_named(untrained):
+    _, proposer = untrained
+    with pytest.raises(InvalidInputError, match="recipe name"):
+        proposer.propose("  ", ["milk"])
+    with pytest.raises(InvalidInputError, match="beams"):
+        proposer.propose("pancake", ["milk"], beams=0)
+
+
+def test_checkpoint_is_fp16_and_resumes(tmp_path):
+    data = small_dataset(4)
+    table = embedding_table(data, "hash", _cache())
+    options = TrainOptions(epochs=1, batch_size=8, hidden=32, progress=False, encoder="hash", out=tmp_path / "m.pt")
+    fit(options, data, table)
+    stored = torch.load(tmp_path / "m.pt", weights_only=True)
+    assert all(v.dtype == torch.float16 for v in stored["state_dict"].values() if v.is_floating_point())
+    path = fit(TrainOptions(**{**options.__dict__, "epochs": 2, "resume": True}), data, table)
+    assert [h["epoch"] for h in load_proposer(path).meta["history"]] == [1, 2]
+    with pytest.raises(UnknownNameError, match="nowhere"):
+        load_proposer(Path("/nowhere/x.pt"))

@@ -70,7 +70,7 @@ DEFAULT_KITCHEN = Kitchen(
     objects=(
         _obj("cutting board", CONTAINER, "board", 0.45, 0.00, (0.26, 0.18, 0.02)),
         _obj("mixing bowl", CONTAINER, "bowl", 0.48, 0.22, (0.18, 0.18, 0.10)),
-        _obj("large bowl", CONTAINER, "bowl", 0.32, 0.40, (0.20, 0.20, 0.11)),
+        _obj("large bowl", CONTAINER, "bowl", 0.31, 0.41, (0.18, 0.18, 0.11)),
         _obj("small bowl", CONTAINER, "bowl", 0.66, 0.08, (0.12, 0.12, 0.06)),
         _obj("salad bowl", CONTAINER, "bowl", 0.60, 0.42, (0.20, 0.20, 0.10)),
         _obj("measuring cup", CONTAINER, "cup", 0.66, 0.22, (0.09, 0.09, 0.10)),
@@ -78,32 +78,33 @@ DEFAULT_KITCHEN = Kitchen(
         _obj("mug", CONTAINER, "cup", 0.55, -0.24, (0.08, 0.08, 0.10)),
         _obj("plate", CONTAINER, "plate", 0.37, -0.28, (0.22, 0.22, 0.02)),
         _obj("serving plate", CONTAINER, "plate", 0.12, -0.40, (0.24, 0.24, 0.02)),
-        _obj("frying pan", CONTAINER, "pan", 0.12, 0.62, (0.22, 0.22, 0.05)),
-        _obj("saucepan", CONTAINER, "pot", -0.24, 0.67, (0.16, 0.16, 0.10)),
+        _obj("frying pan", CONTAINER, "pan", 0.14, 0.62, (0.22, 0.22, 0.05)),
+        _obj("saucepan", CONTAINER, "pot", -0.44, 0.56, (0.16, 0.16, 0.10)),
         _obj("pot", CONTAINER, "pot", 0.36, 0.62, (0.18, 0.18, 0.14)),
         _obj("baking pan", CONTAINER, "tray", 0.42, -0.50, (0.24, 0.18, 0.05)),
         _obj("baking dish", CONTAINER, "tray", 0.65, -0.35, (0.16, 0.12, 0.06)),
         _obj("stove", APPLIANCE, "stove", -0.16, 0.45, (0.36, 0.26, 0.04)),
-        _obj("oven", APPLIANCE, "oven", -0.05, -0.68, (0.36, 0.30, 0.22)),
+        _obj("oven", APPLIANCE, "oven", -0.08, -0.66, (0.30, 0.24, 0.20)),
         _obj("toaster", APPLIANCE, "toaster", -0.30, -0.45, (0.20, 0.12, 0.16)),
         _obj("microwave", APPLIANCE, "microwave", 0.24, -0.68, (0.16, 0.16, 0.05)),
-        _obj("blender", APPLIANCE, "blender", -0.30, 0.10, (0.12, 0.12, 0.22)),
+        _obj("blender", APPLIANCE, "blender", 0.115, -0.62, (0.08, 0.08, 0.16)),
         _obj("knife", TOOL, "knife", 0.27, 0.14, (0.22, 0.03, 0.02)),
-        _obj("bread knife", TOOL, "knife", 0.30, -0.13, (0.24, 0.03, 0.02)),
-        _obj("spoon", TOOL, "spoon", 0.30, 0.21, (0.16, 0.04, 0.02)),
+        _obj("bread knife", TOOL, "knife", 0.30, -0.115, (0.24, 0.03, 0.02)),
+        _obj("spoon", TOOL, "spoon", 0.28, 0.235, (0.16, 0.04, 0.02)),
         _obj("ladle", TOOL, "spoon", 0.12, 0.29, (0.20, 0.06, 0.04)),
         _obj("whisk", TOOL, "whisk", -0.22, 0.20, (0.20, 0.06, 0.06)),
         _obj("spatula", TOOL, "spatula", 0.13, -0.22, (0.22, 0.06, 0.02)),
         _obj("grater", TOOL, "grater", -0.32, -0.05, (0.10, 0.06, 0.16)),
-        _obj("peeler", TOOL, "peeler", 0.24, 0.07, (0.14, 0.03, 0.02)),
-        _obj("fork", TOOL, "fork", 0.24, -0.06, (0.16, 0.03, 0.02)),
+        _obj("peeler", TOOL, "peeler", 0.18, 0.06, (0.14, 0.03, 0.02)),
+        _obj("fork", TOOL, "fork", 0.20, -0.02, (0.16, 0.03, 0.02)),
     ),
     # Where raw-ingredient packages stand, in the order a recipe first names them: five on
-    # an inner arc (0.45 m) and seven on an outer one (0.62 m), behind the arm.
+    # an inner arc (0.45 m) and seven on an outer one (0.62 m), behind the arm; fingers
+    # close radially, so neighbours along an arc stay clear of them.
     pantry_slots=tuple(
         (round(r * math.cos(math.radians(a)), 3), round(r * math.sin(math.radians(a)), 3), 0.0)
-        for r, angles in ((0.45, (140, 160, 180, 200, 220)),
-                          (0.62, (140, 153, 167, 180, 193, 207, 220)))
+        for r, angles in ((0.45, (150, 165, 180, 195, 210)),
+                          (0.62, (150, 162, 174, 186, 198, 210, 222)))
         for a in angles
     ),
 )

@@ -26,6 +26,7 @@ class Held:
 
     name: str
     tcp_to_body: pin.SE3
+    carried: frozenset[str] = frozenset()   # what rests in or on it, never checked
 
 
 def _bounds(geometry: coal.CollisionGeometry) -> tuple[np.ndarray, float]:
@@ -120,7 +121,7 @@ class CollisionWorld:
                 return SELF
         skip = set(ignore)
         if self.held is not None:
-            skip.add(self.held.name)
+            skip.update({self.held.name, *self.held.carried})
         near = self._near(centres, self._radii, skip)
         for a, column in zip(*near):
             if pin.computeCollision(self.geom_model, gdata, int(self._pair[a, column])):

@@ -17,7 +17,7 @@ import pybullet as p
 
 from verify.motion.collision import CollisionWorld, Held
 from verify.motion.ik import IKOptions, solve_ik
-from verify.motion.paths import PathOptions, plan_path
+from verify.motion.paths import PathOptions, densify, plan_path
 from verify.motion.primitives import Empty, Grasp, Move, Op, Release, SetState, Stir, Take
 from verify.motion.robot import BulletRobot, PinRobot
 from verify.motion.scene import Scene
@@ -27,6 +27,8 @@ CONTACT_DEPTH = 0.003     # pybullet penetration (m) that counts as a collision
 PLAYBACK_STRIDE = 2       # check contacts at every n-th configuration of a path
 GRASP_REACH = 0.025       # how far from the TCP a body may be and still be grasped
 PRESS_REACH = 0.03
+LINEAR_MOVE = 0.3         # moves up to this long (m) go in a Cartesian straight line
+LINEAR_STEP = 0.03
 
 
 @dataclass
@@ -56,12 +58,34 @@ class Executor:
         goal = solve_ik(self.robot, move.pose, self.q, valid, self.ik)
         if goal is None:
             return Failure(NO_IK, f"no IK solution for {move.label} of {self.subject}")
-        path = plan_path(self.q, goal, valid, self.robot.lower, self.robot.upper, self.paths)
+        path = self._linear(move.pose, valid)
+        if path is None:
+            path = plan_path(self.q, goal, valid, self.robot.lower, self.robot.upper,
+                             self.paths)
         if path is None:
             return Failure(NO_PATH, "no path in time")
         failure = self._play(path, move.touch)
-        self.q = goal
+        self.q = path[-1]
         return failure
+
+    def _linear(self, pose: pin.SE3, valid) -> list[np.ndarray] | None:
+        """A short move as a Cartesian straight line (IK every few cm from the last
+        solution), so approaches and lifts near a surface slide along it instead of
+        leaving RRTConnect a narrow passage; None when the move is long or this fails."""
+        start = self.robot.tcp_pose(self.q)
+        length = float(np.linalg.norm(pose.translation - start.translation))
+        if length > LINEAR_MOVE:
+            return None
+        count = max(1, int(np.ceil(length / LINEAR_STEP)))
+        configs, q = [self.q], self.q
+        for t in np.linspace(0.0, 1.0, count + 1)[1:]:
+            q = solve_ik(self.robot, pin.SE3.Interpolate(start, pose, float(t)), q, None,
+                         self.ik)
+            if q is None or np.linalg.norm(q - configs[-1]) > 0.5:
+                return None
+            configs.append(q)
+        path = densify(configs, self.paths.joint_step)
+        return path if all(valid(c) for c in path[1:]) else None
 
     def _play(self, path: list[np.ndarray], touch: frozenset[str]) -> Failure | None:
         """Play the path back in pybullet, carrying the held body; the first bad contact."""
@@ -126,7 +150,8 @@ class Executor:
             return
         if not body.bottom - GRASP_REACH <= tcp.translation[2] <= body.top + GRASP_REACH:
             return
-        self.world.held = Held(name, tcp.inverse() * body.pose)
+        self.world.held = Held(name, tcp.inverse() * body.pose,
+                               frozenset(self.scene.dependents(name)))
         body.support, body.relation = None, None
 
     def _release(self) -> None:
@@ -155,7 +180,8 @@ class Executor:
             return None
         tool = self.scene.get(held.name)
         exclude = {held.name, *self.scene.dependents(held.name)}
-        return self.scene.surface_below(tool.pose.translation, exclude, tool.bottom + 0.02)
+        return self.scene.surface_below(tool.pose.translation, exclude, tool.bottom + 0.02,
+                                        vessels_only=True)
 
     def _take(self, name: str) -> None:
         """The held tool picks up `name` when it lies in the body under the tool."""

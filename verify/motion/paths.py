@@ -15,6 +15,7 @@ from typing import Callable
 import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
+from ompl import util as ou
 
 Validity = Callable[[np.ndarray], bool]
 
@@ -54,6 +55,7 @@ def rrt_connect(q0: np.ndarray, q1: np.ndarray, valid: Validity, lower: np.ndarr
         bounds.setLow(i, float(lo))
         bounds.setHigh(i, float(hi))
     space.setBounds(bounds)
+    ou.setLogLevel(ou.LOG_ERROR)
     setup = og.SimpleSetup(space)
     dim = len(q0)
     setup.setStateValidityChecker(lambda s: valid(np.array([s[i] for i in range(dim)])))

@@ -14,7 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from verify.motion.scene import Body, Scene
+from verify.motion.robot import FINGERTIP_BELOW_TCP
+from verify.motion.scene import TABLE, Body, Scene
 
 GRIPPER_SPAN = 0.075       # widest body the open 2F-85 closes across, with margin
 APPROACH = 0.10            # pre-grasp and retreat height above the grasp
@@ -98,8 +99,8 @@ def grasp_pose(pose: pin.SE3, size: np.ndarray) -> pin.SE3:
     """Top grasp across the narrow side (radial for square bodies, so that neighbours in
     a pantry arc stay clear of the fingers), or a rim grasp on the edge nearest the base."""
     centre = pose.translation
-    depth = min(0.015, size[2] / 2)
-    z = centre[2] + size[2] / 2 - depth
+    bottom, top = centre[2] - size[2] / 2, centre[2] + size[2] / 2
+    z = max(top - 0.015, bottom + FINGERTIP_BELOW_TCP + 0.003)  # fingertips clear the table
     if min(size[0], size[1]) <= GRIPPER_SPAN:
         if max(size[0], size[1]) < 1.3 * min(size[0], size[1]):
             yaw = float(np.arctan2(centre[1], centre[0]))  # near-square: fingers radial
@@ -130,7 +131,7 @@ class Planner:
         hang = grasp.translation[2] - (expected.translation[2] - body.size[2] / 2)
         held = {name, *self.scene.dependents(name)}
         lift = self.transit(hang, held)
-        touch = frozenset({name, *held, *([body.support] if body.support else [])})
+        touch = frozenset({*held, body.support or TABLE})
         ops: list[Op] = [Move(f"pre-grasp", raised(grasp, APPROACH)),
                          Move(f"grasp", grasp, frozenset(held)),
                          Grasp(label, name),

@@ -189,11 +189,15 @@ class Scene:
         self.move(name, self.rest_pose(body.size, support))
         body.support, body.relation = support, relation
 
-    def surface_below(self, xy: np.ndarray, exclude: set[str], below: float) -> str:
-        """The highest body under the point xy whose top is below height `below`."""
+    def surface_below(self, xy: np.ndarray, exclude: set[str], below: float,
+                      vessels_only: bool = False) -> str:
+        """The highest body under the point xy whose top is below height `below`
+        (skipping food when `vessels_only`: a spoon stirs the bowl, not the flour in it)."""
         best, height = TABLE, -1.0
         for body in self.bodies.values():
             if body.name in exclude or body.role == TABLE:
+                continue
+            if vessels_only and body.role in ("ingredient", "product"):
                 continue
             if body.covers(xy) and height < body.top <= below + 1e-6:
                 best, height = body.name, body.top

@@ -24,6 +24,12 @@ TOOL_CATEGORIES = {"cut": ("knife",), "spread": ("knife", "spatula"), "scoop": (
 HEAT_SOURCE_FOR = {"tray": "oven", "pan": "stove", "pot": "stove"}
 
 
+def _around(plan: Planner, *names: str) -> frozenset[str]:
+    """The named bodies and everything resting in or on them: what a tool may touch there."""
+    return frozenset(n for name in names if name for n in (name, *plan.scene.dependents(name))
+                     if n in plan.scene.bodies or n == name)
+
+
 def default_tool(scene: Scene, skill: str) -> str | None:
     for category in TOOL_CATEGORIES.get(skill, ()):
         for obj in scene.kitchen.objects:
@@ -52,7 +58,7 @@ def pour(plan: Planner, step: MotionStep, shake: bool = False) -> list[Op]:
     ops, grasp, hang = plan.pick(vessel.name, home, "grasp container")
     over = plan.over(grasp, hang, scene.get(step.target), 0.08 if shake else 0.06)
     tip = tilted(over, SHAKE_TILT if shake else POUR_TILT)
-    touch = frozenset({step.target, step.object})
+    touch = _around(plan, step.target, step.object)
     ops += [Move("over target", over), Move("tilt", tip, touch)]
     if shake:
         ops += [Move("shake", raised(tip, 0.02), touch), Move("shake", tip, touch)]
@@ -74,9 +80,9 @@ def scoop(plan: Planner, step: MotionStep) -> list[Op]:
     dip = _tool_over(plan, tool, source, 0.01)
     over = _tool_over(plan, tool, step.target, 0.06)
     middle: list[Op] = [Move("over source", raised(dip, APPROACH)),
-                        Move("dip", dip, frozenset({source, step.object})),
+                        Move("dip", dip, _around(plan, source, step.object)),
                         Take("scoop", step.object),
-                        Move("lift", raised(dip, APPROACH), frozenset({source, step.object})),
+                        Move("lift", raised(dip, APPROACH), _around(plan, source, step.object)),
                         Move("over target", over), Move("tilt", tilted(over, 1.2)),
                         Empty("tip", step.object, 0.8), Move("untilt", over)]
     return plan.use_tool(tool, middle)
@@ -95,11 +101,11 @@ def spread(plan: Planner, step: MotionStep) -> list[Op]:
     source = _container_of(plan, step)
     dip = _tool_over(plan, tool, source, 0.01)
     onto = _tool_over(plan, tool, step.target, 0.01)
-    touch = frozenset({step.target, step.object})
+    touch = _around(plan, step.target, step.object)
     middle: list[Op] = [Move("over source", raised(dip, APPROACH)),
-                        Move("dip", dip, frozenset({source, step.object})),
+                        Move("dip", dip, _around(plan, source, step.object)),
                         Take("load knife", step.object),
-                        Move("lift", raised(dip, APPROACH), frozenset({source, step.object})),
+                        Move("lift", raised(dip, APPROACH), _around(plan, source, step.object)),
                         Move("over target", raised(onto, APPROACH)), Move("lower", onto, touch),
                         *_strokes(onto, touch), Empty("spread", step.object, 0.0),
                         Move("lift", raised(onto, APPROACH), touch)]
@@ -112,7 +118,7 @@ def cut(plan: Planner, step: MotionStep) -> list[Op]:
     food = expected_pose(plan.scene, step.object, step.source)
     top = food.translation[2] + plan.scene.get(step.object).size[2] / 2
     blade = at(grasp, [food.translation[0], food.translation[1], top + hang + 0.005])
-    touch = frozenset({step.object, step.target})
+    touch = _around(plan, step.object, step.target)
     middle: list[Op] = [Move("over food", raised(blade, APPROACH))]
     for k in range(3):
         stroke = at(blade, blade.translation + [0.0, 0.015 * (k - 1), 0.0])
@@ -125,7 +131,7 @@ def mix(plan: Planner, step: MotionStep) -> list[Op]:
     vessel = plan.scene.get(step.target)
     inside = _tool_over(plan, tool, step.target, 0.01)
     radius = min(0.03, float(vessel.size[:2].min()) / 4)
-    touch = frozenset({step.target, step.object})
+    touch = _around(plan, step.target, step.object)
     middle: list[Op] = [Move("over vessel", raised(inside, APPROACH)),
                         Move("into vessel", inside, touch)]
     for angle in np.linspace(0.0, 2 * np.pi, 7)[1:]:

@@ -106,6 +106,15 @@ class MotionChecker:
             executor.bullet.set_configuration(q)
         return failure
 
+    def add_obstacle(self, name: str, size: tuple[float, float, float],
+                     centre: tuple[float, float, float]) -> None:
+        """A fixed box in the scene (until the next reset): clutter, a shelf, a wall."""
+        if name in self.scene.bodies:
+            raise InvalidInputError(f"obstacle name {name!r} is already in the scene")
+        if min(size) <= 0:
+            raise InvalidInputError(f"obstacle {name!r} needs a positive size, not {size}")
+        self.scene.add_box(name, "obstacle", size, centre)
+
     def snapshot(self, path: Path) -> None:
         """The scene as a PNG (pybullet's TinyRenderer), written atomically."""
         render_png(self.client, Path(path))

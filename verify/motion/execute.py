@@ -9,7 +9,7 @@ surface below.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
@@ -193,6 +193,12 @@ class Executor:
         self.scene.move(name, pin.SE3(np.eye(3), tool.pose.translation
                                       + [0.0, 0.0, (tool.size[2] + body.size[2]) / 2]))
         body.support, body.relation = tool.name, "on"
+        self._refresh_carried()
+
+    def _refresh_carried(self) -> None:
+        held = self.world.held
+        if held is not None:
+            self.world.held = replace(held, carried=frozenset(self.scene.dependents(held.name)))
 
     def _empty(self, name: str, min_tilt: float, tcp: pin.SE3) -> None:
         """`name` leaves the held body for the surface under the TCP when tipped enough."""
@@ -205,8 +211,10 @@ class Executor:
         if tilt < min_tilt:
             return
         exclude = {held.name, *self.scene.dependents(held.name)}
-        surface = self.scene.surface_below(tcp.translation, exclude, tcp.translation[2])
+        surface = self.scene.surface_below(tcp.translation, exclude, tcp.translation[2],
+                                           vessels_only=True)
         self.scene.settle(name, surface, "in")
+        self._refresh_carried()
 
     def _stir(self, product: str) -> None:
         """A new product appears in the vessel under the tool."""

@@ -26,7 +26,7 @@ class IKOptions:
     damping: float = 1e-4        # lambda^2 of damped least squares
     max_step: float = 0.5        # radians per iteration, largest joint change
     restarts: int = 25
-    max_seconds: float = 0.1
+    max_seconds: float = 0.3
     seed: int = 0
 
 

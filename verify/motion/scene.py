@@ -137,6 +137,13 @@ class Scene:
         for obj in _support_order(initial_places):
             self.create(obj, "ingredient", initial_places[obj], "on")
 
+    def add_box(self, name: str, role: str, size: tuple[float, float, float],
+                centre: tuple[float, float, float]) -> Body:
+        body = Body(name, role, np.array(size, dtype=float),
+                    pin.SE3(np.eye(3), np.array(centre, dtype=float)))
+        self._add(body)
+        return body
+
     def create(self, name: str, role: str, support: str, relation: str) -> Body:
         """A new ingredient or product resting on `support`."""
         size = np.array(INGREDIENT_SIZE)

@@ -83,8 +83,10 @@ def scoop(plan: Planner, step: MotionStep) -> list[Op]:
                         Move("dip", dip, _around(plan, source, step.object)),
                         Take("scoop", step.object),
                         Move("lift", raised(dip, APPROACH), _around(plan, source, step.object)),
-                        Move("over target", over), Move("tilt", tilted(over, 1.2)),
-                        Empty("tip", step.object, 0.8), Move("untilt", over)]
+                        Move("over target", over),
+                        Move("tilt", tilted(over, 1.2), _around(plan, step.target)),
+                        Empty("tip", step.object, 0.8),
+                        Move("untilt", over, _around(plan, step.target, step.object))]
     return plan.use_tool(tool, middle)
 
 

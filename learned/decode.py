@@ -104,25 +104,29 @@ class Proposer:
         return Subgoal(self.vocab.action_sets[a], names[o], self.vocab.relations[r], names[g])
 
     @torch.no_grad()
-    def greedy(self, inputs: Inputs, max_steps: int = 60) -> list[tuple[Subgoal, ...]]:
-        """The most likely choice at every step, for a whole batch at once."""
+    def greedy(self, inputs: Inputs, max_steps: int = 60) -> list[Candidate]:
+        """The most likely choice at every step (stop when stopping beats going on), for a
+        whole batch at once."""
         ctx = self.model.context(inputs)
         state, prev = self.model.start(ctx), None
         batch = ctx.e_tgt.shape[0]
         plans: list[list[Subgoal]] = [[] for _ in range(batch)]
+        scores = torch.zeros(batch)
         live = torch.ones(batch, dtype=torch.bool)
         for t in range(max_steps):
             m, state = self.model.step(ctx, state, self.model.query(ctx, prev), t)
             s = self._scores(self.model.heads(m, ctx), t)
-            live &= s.go >= s.stop
+            stopping = live & (s.stop > s.go)
+            scores = scores + torch.where(stopping, s.stop, torch.zeros_like(scores))
+            live &= ~stopping
             if not live.any():
                 break
-            a, o, r = s.actions.argmax(-1), s.objects.argmax(-1), s.relations.argmax(-1)
-            g = s.targets.argmax(-1)
+            (ta, a), (to, o), (tr, r), (tg, g) = (x.max(-1) for x in (s.actions, s.objects, s.relations, s.targets))
+            scores = scores + torch.where(live, s.go + ta + to + tr + tg, torch.zeros_like(scores))
             for b in live.nonzero().flatten().tolist():
                 plans[b].append(self._subgoal(inputs.names[b], a[b].item(), o[b].item(), r[b].item(), g[b].item()))
             prev = self._feed(ctx, a, o, r, g)
-        return [tuple(p) for p in plans]
+        return [Candidate(tuple(p), float(sc)) for p, sc in zip(plans, scores)]
 
     @torch.no_grad()
     def beam(self, inputs: Inputs, beams: int, max_steps: int = 60) -> list[Candidate]:
@@ -171,9 +175,11 @@ class Proposer:
 
     def propose(self, recipe_name: str, ingredients: Sequence[str], beams: int = 1,
                 max_steps: int = 60) -> list[Candidate]:
-        """Up to `beams` candidate plans, best first, each with its log-probability."""
+        """Up to `beams` candidate plans, best first, each with its log-probability;
+        beams=1 is greedy decoding."""
         check_request(recipe_name, ingredients, beams, max_steps)
-        return self.beam(self.inputs([recipe_name], [list(ingredients)]), beams, max_steps)
+        inputs = self.inputs([recipe_name], [list(ingredients)])
+        return self.greedy(inputs, max_steps) if beams == 1 else self.beam(inputs, beams, max_steps)
 
 
 def load_proposer(path: Path | None = None) -> Proposer:

@@ -34,7 +34,7 @@ def generate(proposer: Proposer, samples: Sequence[Sample], batch: int = 64,
     for start in range(0, len(samples), batch):
         chunk = samples[start:start + batch]
         inputs = proposer.inputs([s.recipe for s in chunk], [s.ingredients for s in chunk])
-        plans.extend(proposer.greedy(inputs, max_steps))
+        plans.extend(c.subgoals for c in proposer.greedy(inputs, max_steps))
     return plans
 
 

@@ -126,7 +126,6 @@ class Heads(nn.Module):
     def __init__(self, c: ModelConfig) -> None:
         super().__init__()
         self.norm = nn.LayerNorm(c.hidden)
-        self.ff = nn.Sequential(nn.Linear(c.hidden, c.ff), nn.GELU(), nn.Linear(c.ff, c.hidden))
         self.actions = nn.Linear(c.hidden, c.skills)
         self.relations = nn.Linear(c.hidden, c.relations)
         self.stop = nn.Linear(c.hidden, 1)
@@ -137,7 +136,6 @@ class Heads(nn.Module):
     def forward(self, m: torch.Tensor, ctx: Context) -> StepLogits:
         """m is (B, H) for one step or (B, T, H) for all steps at once."""
         z = self.norm(m)
-        z = z + self.ff(z)
         mask = ctx.candidate_mask if m.dim() == 2 else ctx.candidate_mask.unsqueeze(1)
 
         def point(query: nn.Linear, keys: torch.Tensor) -> torch.Tensor:
@@ -169,7 +167,7 @@ class Proposal(nn.Module):
     def context(self, inputs: Inputs) -> Context:
         e_tgt, tokens, pad = self.encoder(inputs)
         return Context(e_tgt, tokens, pad, inputs.candidates, inputs.candidate_mask,
-                       self.object_key(inputs.candidates), self.target_key(inputs.candidates))
+                       _keys(self.object_key, inputs), _keys(self.target_key, inputs))
 
     def feedback(self, ctx: Context, actions: torch.Tensor, objects: torch.Tensor,
                  relations: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
@@ -206,6 +204,14 @@ class Proposal(nn.Module):
         ctx = self.context(inputs)
         outputs = torch.stack(self.teacher(ctx, targets), dim=1)  # (B, T + 1, H)
         return _losses(self.heads(outputs, ctx), targets)
+
+
+def _keys(project: nn.Module, inputs: Inputs) -> torch.Tensor:
+    """Pointer keys for every candidate; the fixed candidates are the same in every row of a
+    batch, so they are projected once, not once per sample."""
+    n, batch = inputs.ingredients.shape[1], inputs.candidates.shape[0]
+    fixed = project(inputs.candidates[0, n:])
+    return torch.cat([project(inputs.ingredients), fixed.unsqueeze(0).expand(batch, -1, -1)], dim=1)
 
 
 def _pick(logits: torch.Tensor, gold: torch.Tensor) -> torch.Tensor:

@@ -27,7 +27,7 @@ from learned.model import ModelConfig
 @dataclass(frozen=True)
 class TrainOptions:
     model: str = "ours"
-    epochs: int = 4
+    epochs: int = 3
     batch_size: int = 64
     lr: float = 3e-4  # the paper: 1e-4; 3e-4 fits the 60-minute CPU budget
     seed: int = 0

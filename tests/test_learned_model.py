@@ -111,9 +111,11 @@ def test_tiny_training_run_overfits_to_every_sample(tiny):
     data, proposer = tiny
     train = data.splits["train"]
     plans = proposer.greedy(proposer.inputs([s.recipe for s in train], [s.ingredients for s in train]))
-    assert [p for p in plans] == [s.subgoals for s in train]
+    assert [p.subgoals for p in plans] == [s.subgoals for s in train]
     best = proposer.propose(train[0].recipe, list(train[0].ingredients))[0]
     assert best.subgoals == train[0].subgoals and best.score <= 0
+    [beam] = proposer.propose(train[0].recipe, list(train[0].ingredients), beams=2)[:1]
+    assert beam.subgoals == train[0].subgoals
 
 
 def test_beam_returns_k_sorted_candidates_with_masks(untrained):

@@ -1,0 +1,52 @@
+"""Evaluation plumbing on the synthetic knowledge base, and FOON-111 sample extraction."""
+
+from __future__ import annotations
+
+import json
+
+from learned.checkpoint import Checkpoint
+from learned.decode import Proposer
+from learned.embedding_cache import EmbeddingCache
+from learned.evaluate import evaluate, foon_recipe_name, foon_samples, generate, save_results
+from learned.baselines import build_model
+from learned.model import ModelConfig
+from learned.train import embedding_table
+from test_learned_dataset import HashEncoder, small_dataset
+from verify.metrics import score
+
+
+def _proposer(data) -> Proposer:
+    cache = EmbeddingCache("hash", root=None, factory=lambda name: HashEncoder())
+    model = build_model(ModelConfig(text_dim=16, hidden=32, ff=64, relations=len(data.vocab.relations))).eval()
+    return Proposer(Checkpoint(model, data.vocab, "hash", embedding_table(data, "hash", cache)), cache)
+
+
+def test_evaluate_reports_both_splits_in_range():
+    data = small_dataset(10)
+    result = evaluate(_proposer(data), data, score, "ours")
+    assert result["model"] == "ours"
+    for key in ("unseen_ingredients", "unseen_recipes", "whole_plan_exact"):
+        assert 0.0 <= result[key] <= 1.0
+    assert result["samples"]["unseen_recipes"] == len(data.splits["unseen"])
+
+
+def test_batched_greedy_matches_one_at_a_time():
+    data = small_dataset(10)
+    proposer = _proposer(data)
+    samples = data.splits["test"][:3] + data.splits["unseen"][:2]
+    batched = generate(proposer, samples, batch=4, max_steps=12)
+    single = [proposer.propose(s.recipe, list(s.ingredients), max_steps=12)[0].subgoals for s in samples]
+    assert batched == single
+
+
+def test_results_file_records_the_command(tmp_path):
+    path = save_results("table1", {"ours": {"unseen_ingredients": 1.0}}, "hybridplan evaluate --all-models", tmp_path)
+    assert json.loads(path.read_text())["command"] == "hybridplan evaluate --all-models"
+
+
+def test_foon_samples_are_read_at_run_time(foon_dir):
+    samples, skipped = foon_samples(foon_dir)
+    assert len(samples) + skipped == len(list((foon_dir / "subgraphs").glob("*.txt")))
+    assert len(samples) > 50
+    assert all(s.subgoals and s.ingredients and len(set(s.ingredients)) == len(s.ingredients) for s in samples)
+    assert foon_recipe_name("0001-whipped_cream") == "whipped cream"

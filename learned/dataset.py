@@ -213,7 +213,7 @@ def _count_table(dataset: Dataset) -> list[str]:
 def dataset_card(dataset: Dataset, command: str) -> str:
     """The Markdown dataset card, written from the data itself."""
     v = dataset.vocab
-    held = sorted({a for s in dataset.splits["test"] for _, a in s.substitutions}
+    held = sorted({i for s in dataset.splits["test"] for i in s.ingredients}
                   - {i for s in dataset.splits["train"] for i in s.ingredients})
     lines = [
         "# Proposer dataset", "",
@@ -238,6 +238,6 @@ def dataset_card(dataset: Dataset, command: str) -> str:
         f"- action sets ({len(v.action_sets)}): " + ", ".join("+".join(a) for a in v.action_sets),
         f"- relations ({len(v.relations)}): {', '.join(v.relations)}",
         f"- fixed candidates ({len(v.fixed)}: kitchen objects, products, packages): {', '.join(v.fixed)}",
-        f"- held-out substitutes seen in test ({len(held)}): {', '.join(held)}", "",
+        f"- test ingredients never in training ({len(held)}): {', '.join(held)}", "",
     ]
     return "\n".join(lines)

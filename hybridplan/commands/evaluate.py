@@ -6,7 +6,6 @@ from __future__ import annotations
 import argparse
 import json
 import shlex
-import sys
 from pathlib import Path
 
 import torch
@@ -33,6 +32,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--ablation", choices=("size", "encoder"), action="append", default=[],
                    help="train and evaluate the paper's ablations")
     p.add_argument("--epochs", type=int, default=None, help="epochs for models trained here")
+    p.add_argument("--train-size", type=int, default=None,
+                   help="training samples for models trained here (a smaller budget, the same for all)")
     p.add_argument("--threads", type=int, default=1, help="torch threads (default 1)")
     p.set_defaults(run=run)
 
@@ -59,8 +60,8 @@ def run(args: argparse.Namespace) -> int:
         if not Path(args.foon_dir).is_dir():
             raise InvalidInputError(f"--foon-dir {args.foon_dir}: no such folder")
         result["foon"] = evaluate_foon(proposer, args.foon_dir, score)
-    command = "hybridplan evaluate " + shlex.join(sys.argv[2:] if len(sys.argv) > 2 else [])
-    options = _train_options(ckpt.meta, args.epochs)
+    command = _command(args)
+    options = _train_options(ckpt.meta, args.epochs, args.train_size)
     if args.all_models:
         result["models"] = compare_models(options, dataset, score)
         save_results("table1", result["models"], command)
@@ -77,7 +78,18 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _train_options(meta: dict, epochs: int | None) -> TrainOptions:
+def _command(args: argparse.Namespace) -> str:
+    """The command line that reproduces these results, for the results file."""
+    words = ["hybridplan", "evaluate"]
+    for flag, value in (("--model", args.model), ("--foon-dir", args.foon_dir), ("--epochs", args.epochs),
+                        ("--train-size", args.train_size)):
+        if value is not None:
+            words += [flag, str(value)]
+    words += ["--all-models"] * args.all_models + [w for kind in args.ablation for w in ("--ablation", kind)]
+    return shlex.join(words)
+
+
+def _train_options(meta: dict, epochs: int | None, train_size: int | None) -> TrainOptions:
     """The shipped model's training options, so comparisons run under the same budget."""
     saved = meta.get("options", {})
     base = TrainOptions()
@@ -85,4 +97,4 @@ def _train_options(meta: dict, epochs: int | None) -> TrainOptions:
                         batch_size=int(saved.get("batch_size", base.batch_size)),
                         lr=float(saved.get("lr", base.lr)), seed=int(saved.get("seed", base.seed)),
                         samples_per_recipe=int(saved.get("samples_per_recipe", base.samples_per_recipe)),
-                        encoder=saved.get("encoder", base.encoder), progress=False)
+                        encoder=saved.get("encoder", base.encoder), train_size=train_size, progress=False)

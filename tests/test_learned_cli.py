@@ -1,0 +1,31 @@
+"""`hybridplan train` and `hybridplan evaluate` end to end on the cooking knowledge base,
+with a tiny budget, and their user errors (exit 2, one line)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from hybridplan.cli import main
+
+
+def test_bad_options_exit_2_with_one_line(capsys, tmp_path):
+    assert main(["train", "--epochs", "0", "--out", str(tmp_path / "x.pt")]) == 2
+    err = capsys.readouterr().err
+    assert "epochs" in err and len(err.strip().splitlines()) == 1
+    assert main(["evaluate", "--model", str(tmp_path / "missing.pt")]) == 2
+    assert "missing.pt" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_train_then_evaluate_json(capsys, tmp_path):
+    out = tmp_path / "tiny.pt"
+    assert main(["train", "--samples-per-recipe", "2", "--epochs", "1", "--out", str(out), "--quiet"]) == 0
+    assert out.is_file()
+    capsys.readouterr()
+    assert main(["evaluate", "--model", str(out), "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["model"] == "ours"
+    assert set(result) >= {"unseen_ingredients", "unseen_recipes", "whole_plan_exact"}
+    assert all(0.0 <= result[k] <= 1.0 for k in ("unseen_ingredients", "unseen_recipes", "whole_plan_exact"))

@@ -34,26 +34,31 @@ def _map(skills: tuple[str, ...], *motions: str) -> None:
 _map(("pick-and-place",), "pick-and-place", "pick and place", "place", "put", "put inside",
      "insert", "remove", "take out", "move", "transfer", "flip", "turn over", "dip", "attach",
      "detach", "throw away", "discard", "tear and place", "stack", "serve", "wash", "rinse",
-     "soak", "chill", "shape", "press", "fill with water")
+     "soak", "chill", "shape", "press", "fill with water", "fold and pinch")
 _map(("pour",), "pour", "pour and scrape", "scrape and pour", "scrape", "fill", "drain",
-     "measure", "squeeze", "squeeze and scrape", "crack", "empty", "strain", "drizzle")
-_map(("scoop",), "scoop", "scoop and pour", "ladle", "spoon")
-_map(("sprinkle",), "sprinkle", "spray", "shake", "season", "dust", "sift", "salt")
+     "measure", "squeeze", "squeeze and scrape", "crack", "empty", "strain", "drizzle",
+     "drip", "pour and strain")
+_map(("scoop",), "scoop", "scoop and pour", "ladle", "spoon", "skim", "scoop and place")
+_map(("sprinkle",), "sprinkle", "spray", "shake", "season", "dust", "sift", "salt", "rim")
 _map(("mix",), "mix", "stir", "beat", "whisk", "fold", "blend", "knead", "mash", "combine",
-     "toss", "whip", "cream", "muddle")
+     "toss", "whip", "cream", "muddle", "mix and mash")
 _map(("cut",), "cut", "chop", "slice", "dice", "mince", "peel", "grate", "grind", "core",
      "cut open", "cut off ends", "tear", "tear apart", "halve", "quarter", "cube", "julienne",
-     "pull apart", "shred", "zest", "crush", "pit", "trim")
+     "pull apart", "shred", "zest", "crush", "pit", "trim", "take apart", "divide",
+     "make slits", "cut off skin", "break apart", "shave", "cut with slits", "poke", "cut in half")
 _map(("spread",), "spread", "brush", "coat", "roll", "smear", "butter", "flatten", "rub",
      "glaze", "frost")
 _map(("heat",), "cook", "heat", "bake", "boil", "fry", "simmer", "toast", "grill", "roast",
      "microwave", "melt", "saute", "sauté", "steam", "broil", "poach", "scramble", "warm",
-     "press and cook")
+     "press and cook", "defrost")
 _map(("switch",), "turn on", "turn off", "preheat", "light", "switch on", "switch off")
 _map(("open",), "open", "close", "cover", "uncover", "unwrap", "wrap", "rip open", "seal",
-     "unseal", "unscrew", "screw")
+     "unseal", "unscrew", "screw", "tear and cover")
 _map(("heat", "mix"), "cook and stir", "stir fry", "stir-fry")
-_map(("mix", "pour"), "pour and stir", "pour and mix")
+_map(("mix", "pour"), "pour and stir", "pour and mix", "pour and blend", "mix and pour")
+_map(("pour", "spread"), "pour and spread")
+_map(("pick-and-place", "spread"), "place and spread")
+_map(("heat", "pick-and-place"), "cook and flip")
 _map(("scoop", "spread"), "scoop and spread")
 _map(("cut", "sprinkle"), "grind and sprinkle", "grate and sprinkle")
 _map(("cut", "pour"), "grind and pour")

@@ -1,0 +1,177 @@
+"""Compile a recipe's world into a unified-planning problem, and subgoals into its actions.
+
+One object per thing of the world (instance names sanitised for PDDL), the shared
+vocabulary of `domains.pddl.schemas`, one action schema per skill and per compound skill
+FOON uses, the initial kitchen state and the finished dish as the goal.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+from unified_planning.model import InstantaneousAction, Object, Problem
+from unified_planning.plans import ActionInstance, SequentialPlan
+
+from domains.cooking.kitchen import APPLIANCE, CONTAINER, Kitchen
+from domains.core import Subgoal
+from domains.errors import CompileError
+from domains.pddl.schemas import Vocabulary, make_action, make_vocabulary
+from domains.pddl.world import ITEM, World, build_world
+from domains.recipe import Recipe
+from domains.skills import MOTION_SKILLS, SKILLS, skills_for
+
+# Every skill alone, and every compound a FOON motion names.
+SKILL_SETS: tuple[tuple[str, ...], ...] = tuple(sorted(
+    {(skill,) for skill in SKILLS} | {tuple(sorted(s)) for s in MOTION_SKILLS.values()}))
+
+
+@dataclass(frozen=True)
+class Grounding:
+    """A subgoal as an action instance, or the reason it cannot be one."""
+
+    action: ActionInstance | None
+    error: str | None = None
+
+
+@dataclass
+class CompiledProblem:
+    """A recipe's planning problem with the maps between its names and the problem's."""
+
+    world: World
+    problem: Problem
+    vocabulary: Vocabulary
+    objects: dict[str, Object]                       # instance name -> object
+    actions: dict[tuple[str, ...], InstantaneousAction]
+    names: dict[str, str] = field(default_factory=dict)  # object name -> instance name
+
+    def ground(self, subgoal: Subgoal) -> Grounding:
+        action = self.actions.get(subgoal.actions)
+        if action is None:
+            return Grounding(None, f"no skill combines {'+'.join(subgoal.actions)}")
+        missing = [n for n in (subgoal.object, subgoal.target) if self.world.resolve(n) is None]
+        if missing:
+            return Grounding(None, f"object {missing[0]!r} is not in the problem")
+        relation = self.vocabulary.relations.get(_relation_key(subgoal))
+        if relation is None:
+            return Grounding(None, f"relation {subgoal.relation!r} does not fit "
+                                   f"{'+'.join(subgoal.actions)}")
+        x = self.objects[self.world.resolve(subgoal.object)]
+        t = self.objects[self.world.resolve(subgoal.target)]
+        return Grounding(ActionInstance(action, (x, t, relation)))
+
+    def plan(self, subgoals: Sequence[Subgoal]) -> SequentialPlan:
+        """The plan of grounded subgoals; raises CompileError for one that cannot ground."""
+        instances = []
+        for index, subgoal in enumerate(subgoals):
+            grounding = self.ground(subgoal)
+            if grounding.action is None:
+                raise CompileError(f"step {index} {subgoal}: {grounding.error}")
+            instances.append(grounding.action)
+        return SequentialPlan(instances)
+
+    def subgoal_of(self, instance: ActionInstance) -> Subgoal:
+        """The subgoal an action instance of this problem stands for."""
+        skills = next(s for s, a in self.actions.items() if a.name == instance.action.name)
+        x, t, r = (p.object() for p in instance.actual_parameters)
+        relation = r.name.removeprefix("rel_").removeprefix("power_")
+        return Subgoal(skills, self.names[x.name], relation, self.names[t.name])
+
+
+def _relation_key(subgoal: Subgoal) -> str:
+    if "switch" in subgoal.actions:
+        return f"power_{subgoal.relation}"
+    return subgoal.relation
+
+
+def pddl_name(name: str) -> str:
+    """A PDDL-safe name: lower case letters, digits and underscores, starting with a letter."""
+    clean = re.sub(r"[^a-z0-9]+", "_", name.lower()).strip("_")
+    return clean if clean[:1].isalpha() else f"o_{clean}"
+
+
+def compile_recipe(recipe: Recipe, kitchen: Kitchen, affordances=None,
+                   extra_items: Iterable[str] = ()) -> CompiledProblem:
+    """The planning problem of `recipe` in `kitchen`. Raises UnsupportedMotionError for a
+    motion no skill covers, CompileError when the recipe leaves nothing to achieve."""
+    for index, unit in enumerate(recipe.subgraph.units):
+        skills_for(unit.motion, f"{recipe.name}, unit {index + 1}")
+    world = build_world(recipe.subgraph, kitchen, affordances, extra_items)
+    return compile_world(world)
+
+
+def compile_world(world: World) -> CompiledProblem:
+    v = make_vocabulary()
+    problem = Problem(pddl_name(world.name) or "recipe")
+    for fluent in (v.at, v.exists, v.has, v.powered, v.closed, v.item, v.container, v.appliance,
+                   v.product, v.component, v.heat_source, v.work_surface,
+                   *v.can.values(), *v.affords.values()):
+        problem.add_fluent(fluent, default_initial_value=False)
+    problem.add_objects([*v.relations.values(), *v.states.values()])
+    actions = {skills: make_action(skills, v) for skills in SKILL_SETS}
+    reserved = {f.name for f in problem.fluents} | {a.name for a in actions.values()}
+    objects, names = _objects(world, v, reserved | {"thing", "relation", "state"})
+    problem.add_objects(objects.values())
+    problem.add_actions(actions.values())
+    _initial_state(problem, world, v, objects)
+    _goals(problem, world, v, objects)
+    return CompiledProblem(world, problem, v, objects, actions, names)
+
+
+def _objects(world: World, v: Vocabulary, reserved: set[str]) -> tuple[dict[str, Object], dict[str, str]]:
+    """One object per thing, named apart from every fluent, action, type and constant."""
+    objects: dict[str, Object] = {}
+    names: dict[str, str] = {}
+    for name in sorted(world.kinds):
+        base = pddl_name(name)
+        unique = base
+        suffix = 2
+        while unique in names or unique in reserved or unique.startswith(("rel_", "state_")):
+            unique, suffix = f"{base}_{suffix}", suffix + 1
+        objects[name] = Object(unique, v.thing)
+        names[unique] = name
+    return objects, names
+
+
+def _initial_state(problem: Problem, world: World, v: Vocabulary, objects: dict[str, Object]) -> None:
+    for name, kind in world.kinds.items():
+        obj = objects[name]
+        if name not in world.products:
+            problem.set_initial_value(v.exists(obj), True)
+        flag = {ITEM: v.item, CONTAINER: v.container, APPLIANCE: v.appliance}.get(kind)
+        if flag is not None:
+            problem.set_initial_value(flag(obj), True)
+        if kind == ITEM:
+            allowed = world.affordances.get(name)
+            for affordance, fluent in v.affords.items():
+                if allowed is None or affordance in allowed:
+                    problem.set_initial_value(fluent(obj), True)
+    for name, (relation, place) in world.locations.items():
+        problem.set_initial_value(v.at(objects[name], objects[place], v.relations[relation]), True)
+    for name, state in world.states:
+        if name in objects:
+            problem.set_initial_value(v.has(objects[name], v.states[state]), True)
+    for product, components in world.products.items():
+        problem.set_initial_value(v.product(objects[product]), True)
+        for component in components:
+            if component in objects:
+                problem.set_initial_value(v.component(objects[component], objects[product]), True)
+    for flag, names in ((v.powered, world.powered), (v.closed, world.closed),
+                        (v.heat_source, world.heat_sources), (v.work_surface, world.work_surfaces)):
+        for name in names:
+            problem.set_initial_value(flag(objects[name]), True)
+    for tool, skills in world.tools.items():
+        for skill in skills:
+            if skill in v.can:
+                problem.set_initial_value(v.can[skill](objects[tool]), True)
+
+
+def _goals(problem: Problem, world: World, v: Vocabulary, objects: dict[str, Object]) -> None:
+    if not world.goal_locations and not world.goal_states:
+        raise CompileError(f"recipe {world.name!r} leaves nothing to achieve")
+    for name, (relation, place) in sorted(world.goal_locations.items()):
+        problem.add_goal(v.at(objects[name], objects[place], v.relations[relation]))
+        problem.add_goal(v.exists(objects[name]))
+    for name, state in sorted(world.goal_states):
+        problem.add_goal(v.has(objects[name], v.states[state]))

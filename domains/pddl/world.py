@@ -1,0 +1,349 @@
+"""The symbolic world of one recipe in one kitchen, read off the recipe's FOON subgraph.
+
+This is the planner-independent half of compilation: which physical things exist (one
+instance per physical container, so the salt shaker and the pepper shaker are two), what
+each thing is (ingredient or product, container, tool, appliance), where everything starts,
+which appliances are on and which containers closed, and what the finished dish is.
+`domains.pddl.compile` turns it into a unified-planning problem.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, field
+
+from domains.cooking.kitchen import APPLIANCE, CONTAINER, TOOL, Kitchen
+from domains.foon.model import ObjectNode, Subgraph
+from domains.foon.subgoals import (LID_CLOSED, POWER_OFF, POWER_ON, TABLE, ObjectRoles,
+                                   derive_subgoals, initial_places, is_appliance_label,
+                                   object_roles)
+
+ITEM = "item"
+
+# The physical states the skills produce, and FOON's many words for each.
+CANONICAL_STATES: dict[str, str] = {}
+for _canonical, _words in {
+    "cut": "chopped sliced diced minced grated peeled halved cubed quartered cut shredded "
+           "julienned crushed torn cored zested trimmed",
+    "cooked": "cooked fried boiled baked toasted melted roasted grilled steamed scrambled "
+              "simmered sauteed sautéed browned caramelized poached",
+    "mixed": "mixed beaten whipped whisked blended stirred combined folded kneaded mashed",
+}.items():
+    for _word in _words.split():
+        CANONICAL_STATES[_word] = _canonical
+SKILL_STATES = {"cut": "cut", "heat": "cooked", "mix": "mixed"}
+
+HEAT_SOURCE_WORDS = ("stove", "oven", "microwave", "toaster", "grill", "griddle", "burner",
+                     "cooker", "fryer", "waffle", "stovetop", "hot plate", "kettle", "broiler")
+TOOL_SKILLS: dict[str, tuple[str, ...]] = {
+    "knife": ("cut", "spread"), "cleaver": ("cut",), "grater": ("cut",), "peeler": ("cut",),
+    "zester": ("cut",), "slicer": ("cut",), "scissors": ("cut",), "grinder": ("cut",),
+    "spoon": ("scoop", "mix"), "ladle": ("scoop",), "scoop": ("scoop",),
+    "whisk": ("mix",), "fork": ("mix",), "spatula": ("mix", "spread"), "masher": ("mix",),
+    "mixer": ("mix",), "blender": ("mix",), "chopsticks": ("mix",), "tongs": ("mix",),
+    "brush": ("spread",),
+}
+WORK_SURFACE_WORDS = ("board",)
+
+Place = tuple[str, str]  # (relation, place name)
+
+
+@dataclass(frozen=True)
+class World:
+    """Everything the compiler needs, as plain data. Names are instance names."""
+
+    name: str
+    kinds: Mapping[str, str]                    # thing -> item | container | tool | appliance
+    products: Mapping[str, frozenset[str]]      # product -> its components
+    locations: Mapping[str, Place]              # where each thing starts
+    states: frozenset[tuple[str, str]]          # (thing, canonical state) true at the start
+    powered: frozenset[str]                     # appliances switched on at the start
+    closed: frozenset[str]                      # containers closed at the start
+    heat_sources: frozenset[str]
+    work_surfaces: frozenset[str]
+    tools: Mapping[str, frozenset[str]]         # tool -> skills it serves
+    affordances: Mapping[str, frozenset[str]]   # item -> affordances (absent: unrestricted)
+    goal_locations: Mapping[str, Place]
+    goal_states: frozenset[tuple[str, str]]
+    aliases: Mapping[str, str] = field(default_factory=dict)  # label -> first instance
+
+    def resolve(self, label: str) -> str | None:
+        """The instance a label names, or None when the world has no such thing."""
+        if label in self.kinds:
+            return label
+        return self.aliases.get(label)
+
+
+AffordanceLookup = Callable[[str], frozenset[str] | None]
+
+
+def build_world(subgraph: Subgraph, kitchen: Kitchen,
+                affordances: AffordanceLookup | None = None,
+                extra_items: Iterable[str] = ()) -> World:
+    """The world of `subgraph` in `kitchen`. `affordances(name)` gives an ingredient's
+    affordances (None: unknown, unrestricted); `extra_items` are ingredients at hand that
+    the recipe does not name (they start on the table)."""
+    roles = object_roles(subgraph)
+    first, last = _first_and_last_nodes(subgraph)
+    subgoals = derive_subgoals(subgraph)
+    instances = _container_instances(subgraph, roles, kitchen)
+    products = _products(subgraph, roles)
+    kinds = _kinds(subgraph, first, roles, kitchen, products)
+    for item in extra_items:
+        kinds.setdefault(item, ITEM)
+
+    def place(label: str, owner: str) -> str:
+        return instances.get((label, owner), instances.get((label, None), label))
+
+    locations: dict[str, Place] = {}
+    for label, (relation, where) in initial_places(subgraph, roles).items():
+        if label not in products:
+            kinds.setdefault(label, ITEM if roles.is_item(label) else CONTAINER)
+            locations[place(label, label) if kinds[label] != ITEM else label] = (
+                relation, place(where, label))
+    kinds = _split_instances(kinds, instances)
+    for label in _place_labels(subgraph):
+        kinds.setdefault(place(label, label), CONTAINER)
+    for label, obj in ((o.name, o) for o in kitchen.objects):
+        kinds.setdefault(label, obj.kind)
+    kinds.setdefault(TABLE, CONTAINER)
+    heat_sources = frozenset(n for n in kinds if _is_heat_source(n, kitchen))
+    _place_unplaced(locations, kinds, products, subgoals, heat_sources)
+
+    goal_locations, goal_states = _goal(last, products, kinds, place)
+    for _, target in goal_locations.values():
+        kinds.setdefault(target, CONTAINER)
+    appliances = {n for n, k in kinds.items() if k == APPLIANCE}
+    return World(
+        name=subgraph.name,
+        kinds=kinds,
+        products={p: frozenset(c) for p, c in products.items()},
+        locations=locations,
+        states=frozenset((label, s) for label, node in first.items() if label not in products
+                         for s in canonical_states(node)),
+        powered=frozenset(a for a in appliances if not _powered_off(first.get(_label_of(a)))),
+        closed=frozenset(place(label, label) for label, node in first.items()
+                         if kinds.get(place(label, label)) == CONTAINER
+                         and set(node.state_names()) & LID_CLOSED),
+        heat_sources=heat_sources,
+        work_surfaces=frozenset(n for n in kinds if _is_work_surface(n, kitchen))
+        | _cut_places(subgraph, roles, subgoals, place),
+        tools={n: frozenset(_tool_skills(n)) for n in kinds if _tool_skills(n)},
+        affordances=_affordance_table(kinds, products, affordances),
+        goal_locations=goal_locations,
+        goal_states=goal_states,
+        aliases={label: inst for (label, owner), inst in instances.items() if owner is None},
+    )
+
+
+def canonical_states(node: ObjectNode) -> set[str]:
+    return {CANONICAL_STATES[s.name] for s in node.states
+            if s.name in CANONICAL_STATES and not s.relative}
+
+
+def _label_of(instance: str) -> str:
+    return instance.split("#", 1)[0]
+
+
+def _first_and_last_nodes(subgraph: Subgraph) -> tuple[dict[str, ObjectNode], dict[str, ObjectNode]]:
+    first: dict[str, ObjectNode] = {}
+    last: dict[str, ObjectNode] = {}
+    for unit in subgraph.units:
+        for node in (*unit.inputs, *unit.outputs):
+            first.setdefault(node.label, node)
+        for node in unit.outputs:
+            last[node.label] = node
+    return first, last
+
+
+def _cut_places(subgraph: Subgraph, roles: ObjectRoles, subgoals, place) -> set[str]:
+    """Where the recipe itself cuts counts as a work surface: FOON cuts on plates and in
+    bowls too. The project's recipes cut on boards only, so this adds nothing there."""
+    where = dict(initial_places(subgraph, roles))
+    surfaces = set()
+    for subgoal in subgoals:
+        if "cut" in subgoal.actions and subgoal.object in where:
+            surfaces.add(place(where[subgoal.object][1], subgoal.object))
+        if subgoal.relation in ("in", "on"):
+            where[subgoal.object] = (subgoal.relation, subgoal.target)
+    return surfaces
+
+
+def _place_labels(subgraph: Subgraph) -> set[str]:
+    """Every label named as a place, `[x]`, anywhere in the subgraph."""
+    return {state.relative for unit in subgraph.units for node in (*unit.inputs, *unit.outputs)
+            for state in node.states if state.relative and state.name in ("in", "on")}
+
+
+def _place_unplaced(locations: dict[str, Place], kinds: Mapping[str, str],
+                    products: Mapping[str, set[str]], subgoals, heat_sources: frozenset[str]) -> None:
+    """FOON leaves some places unsaid. A vessel the recipe heats in without ever placing
+    it starts on a heat source (the first the recipe names); anything else unplaced starts
+    on the table."""
+    placed = {s.object for s in subgoals if s.relation in ("in", "on")}
+    source = min(heat_sources, default=None)
+    for subgoal in subgoals:
+        vessel = subgoal.target
+        if "heat" in subgoal.actions and vessel not in heat_sources and vessel not in locations \
+                and vessel not in placed and source is not None:
+            locations[vessel] = ("on", source)
+    for name, kind in kinds.items():
+        if name not in locations and name not in products and name != TABLE \
+                and kind in (ITEM, CONTAINER):
+            locations[name] = ("on", TABLE)
+
+
+def _products(subgraph: Subgraph, roles: ObjectRoles) -> dict[str, set[str]]:
+    """Things first seen as an output, with the items their unit consumed to make them."""
+    seen: set[str] = set()
+    products: dict[str, set[str]] = {}
+    for unit in subgraph.units:
+        inputs = {node.label for node in unit.inputs}
+        seen |= inputs
+        for node in unit.outputs:
+            if node.label not in seen and not roles.is_container(node.label):
+                products[node.label] = _components(unit, node, roles) - {node.label}
+        seen |= {node.label for node in unit.outputs}
+    return products
+
+
+def _components(unit, product: ObjectNode, roles: ObjectRoles) -> set[str]:
+    """What a product is made of: the items that lay, before the unit, where the product
+    lies after it; all the unit's items when the annotation places none there."""
+    where = product.location[1] if product.location else None
+    inside = {n.label for n in unit.inputs if roles.is_item(n.label) and n.location
+              and n.location[1] == where}
+    for holder in unit.inputs:
+        if holder.label == where:
+            inside |= {c for c in holder.contents}
+    return inside or {n.label for n in unit.inputs if roles.is_item(n.label)}
+
+
+def _kinds(subgraph: Subgraph, first: Mapping[str, ObjectNode], roles: ObjectRoles,
+           kitchen: Kitchen, products: Mapping[str, set[str]]) -> dict[str, str]:
+    switched = {node.label for unit in subgraph.units for node in (*unit.inputs, *unit.outputs)
+                if _has_power_state(node)}
+    kinds: dict[str, str] = {}
+    for label, node in first.items():
+        if label in kitchen:
+            kinds[label] = kitchen.get(label).kind
+        elif label in switched:
+            kinds[label] = APPLIANCE
+        elif label in products or roles.is_item(label):
+            kinds[label] = ITEM
+        elif roles.is_container(label):
+            kinds[label] = CONTAINER
+        elif is_appliance_label(label):
+            kinds[label] = APPLIANCE
+        elif _tool_skills(label):
+            kinds[label] = TOOL
+        else:
+            kinds[label] = CONTAINER  # a surface FOON names only as a place
+    return kinds
+
+
+def _container_instances(subgraph: Subgraph, roles: ObjectRoles,
+                         kitchen: Kitchen) -> dict[tuple[str, str | None], str]:
+    """Give each physical package its own instance: a package label that first holds items
+    which never share it (salt in one shaker, pepper in another) names several containers.
+    Only pure packages split, labels nothing is ever put into, so a later mention of the
+    label is never ambiguous. Keys are (label, item it first holds) -> "shaker#1", ...;
+    (label, None) names the first instance."""
+    starts = initial_places(subgraph, roles)
+    filled = {s.relative for unit in subgraph.units for node in unit.outputs
+              for s in node.states if s.relative and starts.get(node.label, (None, None))[1] != s.relative}
+    groups: dict[str, list[set[str]]] = {}
+    for item, (_, where) in starts.items():
+        if not roles.is_item(item) or where in kitchen or where in filled:
+            continue
+        together = _first_contents(subgraph, where, item) | {item}
+        parts = groups.setdefault(where, [])
+        for part in [p for p in parts if p & together]:
+            parts.remove(part)
+            together |= part
+        parts.append(together)
+    instances: dict[tuple[str, str | None], str] = {}
+    for label, parts in groups.items():
+        if len(parts) < 2:
+            continue
+        for index, part in enumerate(sorted(parts, key=sorted), start=1):
+            name = f"{label}#{index}"
+            for item in part:
+                instances[(label, item)] = name
+            if index == 1:
+                instances[(label, None)] = name
+    return instances
+
+
+def _first_contents(subgraph: Subgraph, container: str, item: str) -> set[str]:
+    for unit in subgraph.units:
+        for node in unit.inputs:
+            if node.label == container and item in node.contents:
+                return set(node.contents)
+    return set()
+
+
+def _split_instances(kinds: dict[str, str], instances: Mapping[tuple[str, str | None], str]) -> dict[str, str]:
+    split = dict(kinds)
+    for (label, _), name in instances.items():
+        split.pop(label, None)
+        split[name] = CONTAINER
+    return split
+
+
+def _goal(last: Mapping[str, ObjectNode], products: Mapping[str, set[str]],
+          kinds: Mapping[str, str], place: Callable[[str, str], str]
+          ) -> tuple[dict[str, Place], frozenset[tuple[str, str]]]:
+    """The finished dish: every item that did not go into a product, where the recipe
+    leaves it and in the states it leaves it in."""
+    consumed = set().union(*products.values()) if products else set()
+    locations: dict[str, Place] = {}
+    states: set[tuple[str, str]] = set()
+    for label, node in last.items():
+        if kinds.get(label) != ITEM or label in consumed:
+            continue
+        if node.location is not None:
+            locations[label] = (node.location[0], place(node.location[1], label))
+        if label not in products:  # a product's states are what making it gave it
+            states |= {(label, s) for s in canonical_states(node)}
+    return locations, frozenset(states)
+
+
+def _has_power_state(node: ObjectNode) -> bool:
+    return any(s.name in POWER_ON | POWER_OFF and not s.relative for s in node.states)
+
+
+def _powered_off(node: ObjectNode | None) -> bool:
+    return node is not None and any(s.name in POWER_OFF and not s.relative for s in node.states)
+
+
+def _is_heat_source(name: str, kitchen: Kitchen) -> bool:
+    label = _label_of(name)
+    if label in kitchen:
+        return kitchen.get(label).is_heat_source
+    return any(word in label for word in HEAT_SOURCE_WORDS)
+
+
+def _is_work_surface(name: str, kitchen: Kitchen) -> bool:
+    label = _label_of(name)
+    if label in kitchen:
+        return kitchen.get(label).category == "board"
+    return any(word in label for word in WORK_SURFACE_WORDS)
+
+
+def _tool_skills(name: str) -> set[str]:
+    label = _label_of(name)
+    return {skill for word, skills in TOOL_SKILLS.items() if word in label.split() for skill in skills}
+
+
+def _affordance_table(kinds: Mapping[str, str], products: Mapping[str, set[str]],
+                      lookup: AffordanceLookup | None) -> dict[str, frozenset[str]]:
+    if lookup is None:
+        return {}
+    table = {}
+    for name, kind in kinds.items():
+        if kind == ITEM and name not in products:
+            found = lookup(name)
+            if found is not None:
+                table[name] = found
+    return table

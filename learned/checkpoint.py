@@ -8,7 +8,6 @@ git-ignored file beside the dataset cache.
 
 from __future__ import annotations
 
-import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -22,7 +21,6 @@ from learned.model import ModelConfig, Proposal
 
 MODELS_DIR = ROOT / "data" / "models"
 DEFAULT_CHECKPOINT = MODELS_DIR / "ours.pt"
-RESUME_DIR = ROOT / "data" / "cache" / "checkpoints"
 
 
 @dataclass
@@ -35,9 +33,10 @@ class Checkpoint:
 
 
 def resume_path(out: Path) -> Path:
-    """Where the optimizer state for resuming training towards `out` is kept."""
-    key = zlib.crc32(str(Path(out).resolve()).encode())
-    return RESUME_DIR / f"{Path(out).stem}-{key:08x}.resume.pt"
+    """Where the optimizer state for resuming training towards `out` is kept: beside it
+    (data/models/.gitignore keeps it out of the repository)."""
+    out = Path(out)
+    return out.with_name(out.name + ".resume")
 
 
 def save_checkpoint(path: Path, ckpt: Checkpoint) -> Path:

@@ -21,7 +21,8 @@ def test_bad_options_exit_2_with_one_line(capsys, tmp_path):
 @pytest.mark.slow
 def test_train_then_evaluate_json(capsys, tmp_path):
     out = tmp_path / "tiny.pt"
-    assert main(["train", "--samples-per-recipe", "2", "--epochs", "1", "--out", str(out), "--quiet"]) == 0
+    # a seed of its own, so the default dataset cache (seed 0) is left alone
+    assert main(["train", "--seed", "7", "--samples-per-recipe", "2", "--epochs", "1", "--out", str(out), "--quiet"]) == 0
     assert out.is_file()
     capsys.readouterr()
     assert main(["evaluate", "--model", str(out), "--json"]) == 0

@@ -34,6 +34,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--epochs", type=int, default=None, help="epochs for models trained here")
     p.add_argument("--train-size", type=int, default=None,
                    help="training samples for models trained here (a smaller budget, the same for all)")
+    p.add_argument("--save", action="store_true", help="also write data/results/evaluate.json")
     p.add_argument("--threads", type=int, default=1, help="torch threads (default 1)")
     p.set_defaults(run=run)
 
@@ -69,6 +70,8 @@ def run(args: argparse.Namespace) -> int:
         run_ablation = size_ablation if kind == "size" else encoder_ablation
         result[f"ablation_{kind}"] = run_ablation(options, dataset, score)
         save_results(f"ablation_{kind}", result[f"ablation_{kind}"], command)
+    if args.save:
+        save_results("evaluate", result, command)
     if args.json:
         print(json.dumps(result, indent=1))
     else:
@@ -85,7 +88,7 @@ def _command(args: argparse.Namespace) -> str:
                         ("--train-size", args.train_size)):
         if value is not None:
             words += [flag, str(value)]
-    words += ["--all-models"] * args.all_models + [w for kind in args.ablation for w in ("--ablation", kind)]
+    words += ["--all-models"] * args.all_models + ["--save"] * args.save + [w for kind in args.ablation for w in ("--ablation", kind)]
     return shlex.join(words)
 
 

@@ -92,12 +92,12 @@ def pddl_name(name: str) -> str:
 
 
 def compile_recipe(recipe: Recipe, kitchen: Kitchen, affordances=None,
-                   extra_items: Iterable[str] = ()) -> CompiledProblem:
+                   extra_items: Iterable[str] = (), extra_places: Iterable[str] = ()) -> CompiledProblem:
     """The planning problem of `recipe` in `kitchen`. Raises UnsupportedMotionError for a
     motion no skill covers, CompileError when the recipe leaves nothing to achieve."""
     for index, unit in enumerate(recipe.subgraph.units):
         skills_for(unit.motion, f"{recipe.name}, unit {index + 1}")
-    world = build_world(recipe.subgraph, kitchen, affordances, extra_items)
+    world = build_world(recipe.subgraph, kitchen, affordances, extra_items, extra_places)
     return compile_world(world)
 
 

@@ -47,7 +47,10 @@ class Vocabulary:
     """The types, fluents and constant objects every compiled problem shares."""
 
     thing: UserType
-    relation: UserType
+    relation: UserType          # every relation a subgoal names
+    spatial: UserType           # in, on: where a thing lies
+    power: UserType             # power_on, power_off: switch settings
+    lid: UserType               # open, closed: lid settings
     state: UserType
     at: Fluent                 # at(x, p, r): x lies r (in/on) p
     exists: Fluent             # a product has been made; raw things always exist
@@ -70,15 +73,20 @@ class Vocabulary:
 def make_vocabulary() -> Vocabulary:
     thing = UserType("thing")
     relation = UserType("relation")
+    spatial = UserType("spatial", relation)
+    power = UserType("power", relation)
+    lid = UserType("lid", relation)
     state = UserType("state")
+    relation_types = {"in": spatial, "on": spatial, "power_on": power, "power_off": power,
+                      "open": lid, "closed": lid}
     boolean = BoolType()
 
     def unary(name: str) -> Fluent:
         return Fluent(name, boolean, x=thing)
 
     return Vocabulary(
-        thing=thing, relation=relation, state=state,
-        at=Fluent("at", boolean, x=thing, p=thing, r=relation),
+        thing=thing, relation=relation, spatial=spatial, power=power, lid=lid, state=state,
+        at=Fluent("at", boolean, x=thing, p=thing, r=spatial),
         exists=unary("exists"),
         has=Fluent("has", boolean, x=thing, s=state),
         powered=unary("powered"), closed=unary("closed"), item=unary("item"),
@@ -87,8 +95,7 @@ def make_vocabulary() -> Vocabulary:
         heat_source=unary("heat_source"), work_surface=unary("work_surface"),
         can={skill: unary(f"can_{skill}") for skill in TOOL_SKILLS},
         affords={a: unary(a) for a in AFFORDANCES},
-        relations={name: Object(f"rel_{name}", relation)
-                   for name in ("in", "on", "power_on", "power_off", "open", "closed")},
+        relations={name: Object(f"rel_{name}", kind) for name, kind in relation_types.items()},
         states={name: Object(f"state_{name}", state) for name in STATES},
     )
 
@@ -103,9 +110,10 @@ def action_name(skills: tuple[str, ...]) -> str:
 
 def make_action(skills: tuple[str, ...], v: Vocabulary) -> InstantaneousAction:
     """The schema for one skill or a compound of skills."""
-    action = InstantaneousAction(action_name(skills), x=v.thing, t=v.thing, r=v.relation)
-    x, t, r = action.parameters
     primary = primary_skill(skills)
+    relation = {"switch": v.power, "open": v.lid}.get(primary, v.spatial)
+    action = InstantaneousAction(action_name(skills), x=v.thing, t=v.thing, r=relation)
+    x, t, r = action.parameters
     action.add_precondition(_precondition(primary, x, t, r, v))
     for skill in skills:
         if skill in v.can:
@@ -119,47 +127,45 @@ def make_action(skills: tuple[str, ...], v: Vocabulary) -> InstantaneousAction:
 
 
 def _precondition(skill: str, x, t, r, v: Vocabulary):
-    spatial = Or(Equals(r, v.relations["in"]), Equals(r, v.relations["on"]))
     target_ready = And(Not(Equals(x, t)), Implies(v.item(t), v.exists(t)))
     if skill == "switch":
         return And(v.appliance(x), Equals(x, t),
                    Or(And(Equals(r, v.relations["power_on"]), Not(v.powered(x))),
                       And(Equals(r, v.relations["power_off"]), v.powered(x))))
     if skill == "open":
-        return And(Not(v.item(x)), Not(v.appliance(x)), Equals(x, t),
-                   Or(Equals(r, v.relations["open"]), Equals(r, v.relations["closed"])))
+        return And(Not(v.item(x)), Not(v.appliance(x)), Equals(x, t))
     if skill == "pick-and-place":
-        return And(spatial, target_ready,
+        return And(target_ready,
                    Or(And(v.exists(x), _lies_somewhere(x, v)), _creatable(x, v)))
     if skill in ("pour", "scoop", "sprinkle"):
-        return And(spatial, target_ready, v.item(x),
+        return And(target_ready, v.item(x),
                    Or(And(v.exists(x), _out_of_open_container(x, t, v)), _creatable(x, v)))
     if skill == "spread":
-        return And(spatial, target_ready, v.item(x),
+        return And(target_ready, v.item(x),
                    Or(And(v.exists(x), _lies_somewhere(x, v)), _creatable(x, v)))
     if skill == "cut":
-        return And(spatial, v.item(x),
+        return And(v.item(x),
                    Or(And(v.exists(x), _lies_on_work_surface(x, v)), _creatable_at(x, t, v)))
     in_place = Or(And(v.exists(x), _lies_somewhere(x, v)), _creatable_at(x, t, v))
     if skill == "mix":
-        return And(spatial, v.item(x), in_place)
+        return And(v.item(x), in_place)
     if skill == "heat":
-        return And(spatial, v.item(x), in_place, _hot(t, v))
+        return And(v.item(x), in_place, _hot(t, v))
     raise ValueError(f"no schema for skill {skill!r}")
 
 
 def _lies_somewhere(x, v: Vocabulary):
-    p, q = Variable("p", v.thing), Variable("q", v.relation)
+    p, q = Variable("p", v.thing), Variable("q", v.spatial)
     return Exists(v.at(x, p, q), p, q)
 
 
 def _lies_on_work_surface(x, v: Vocabulary):
-    p, q = Variable("p", v.thing), Variable("q", v.relation)
+    p, q = Variable("p", v.thing), Variable("q", v.spatial)
     return Exists(And(v.at(x, p, q), v.work_surface(p)), p, q)
 
 
 def _out_of_open_container(x, t, v: Vocabulary):
-    p, q = Variable("p", v.thing), Variable("q", v.relation)
+    p, q = Variable("p", v.thing), Variable("q", v.spatial)
     return Exists(And(v.at(x, p, q), Not(v.closed(p))), p, q)
 
 
@@ -170,13 +176,13 @@ def _creatable(x, v: Vocabulary):
 
 
 def _creatable_at(x, t, v: Vocabulary):
-    c, q = Variable("c", v.thing), Variable("q", v.relation)
+    c, q = Variable("c", v.thing), Variable("q", v.spatial)
     return And(_creatable(x, v),
                Forall(Implies(v.component(c, x), Exists(v.at(c, t, q), q)), c))
 
 
 def _hot(t, v: Vocabulary):
-    a, q = Variable("a", v.thing), Variable("q", v.relation)
+    a, q = Variable("a", v.thing), Variable("q", v.spatial)
     in_source = And(v.heat_source(t), v.powered(t))
     on_source = Exists(And(v.at(t, a, q), v.heat_source(a), v.powered(a)), a, q)
     return Or(in_source, on_source)
@@ -192,7 +198,7 @@ def _add_effects(action: InstantaneousAction, skills: tuple[str, ...], primary: 
         action.add_effect(v.closed(x), True, condition=Equals(r, v.relations["closed"]))
         action.add_effect(v.closed(x), False, condition=Equals(r, v.relations["open"]))
         return
-    p, q = Variable("p", v.thing), Variable("q", v.relation)
+    p, q = Variable("p", v.thing), Variable("q", v.spatial)
     elsewhere = And(v.at(x, p, q), Not(And(Equals(p, t), Equals(q, r))))
     action.add_effect(v.at(x, p, q), False, condition=elsewhere, forall=[p, q])
     action.add_effect(v.at(x, t, r), True)
@@ -204,6 +210,6 @@ def _add_effects(action: InstantaneousAction, skills: tuple[str, ...], primary: 
         action.add_effect(v.has(x, v.states[state]), True)
         if skill in ("heat", "mix"):
             # Heating or stirring a vessel acts on everything in it.
-            y, s = Variable("y", v.thing), Variable("s", v.relation)
+            y, s = Variable("y", v.thing), Variable("s", v.spatial)
             action.add_effect(v.has(y, v.states[state]), True,
                               condition=Exists(v.at(y, t, s), s), forall=[y])

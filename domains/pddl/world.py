@@ -79,10 +79,12 @@ AffordanceLookup = Callable[[str], frozenset[str] | None]
 
 def build_world(subgraph: Subgraph, kitchen: Kitchen,
                 affordances: AffordanceLookup | None = None,
-                extra_items: Iterable[str] = ()) -> World:
+                extra_items: Iterable[str] = (), extra_places: Iterable[str] = ()) -> World:
     """The world of `subgraph` in `kitchen`. `affordances(name)` gives an ingredient's
     affordances (None: unknown, unrestricted); `extra_items` are ingredients at hand that
-    the recipe does not name (they start on the table)."""
+    the recipe does not name (they start on the table); `extra_places` are kitchen objects
+    to include though the recipe does not use them (a proposal may)."""
+    extra_places = set(extra_places)
     roles = object_roles(subgraph)
     first, last = _first_and_last_nodes(subgraph)
     subgoals = derive_subgoals(subgraph)
@@ -104,8 +106,11 @@ def build_world(subgraph: Subgraph, kitchen: Kitchen,
     kinds = _split_instances(kinds, instances)
     for label in _place_labels(subgraph):
         kinds.setdefault(place(label, label), CONTAINER)
-    for label, obj in ((o.name, o) for o in kitchen.objects):
-        kinds.setdefault(label, obj.kind)
+    # The kitchen's tools (a cut needs a knife even where FOON names none) and whatever
+    # else the caller may name; other kitchen objects stay out to keep the problem small.
+    for obj in kitchen.objects:
+        if obj.kind == TOOL or obj.name in extra_places:
+            kinds.setdefault(obj.name, obj.kind)
     kinds.setdefault(TABLE, CONTAINER)
     heat_sources = frozenset(n for n in kinds if _is_heat_source(n, kitchen))
     _place_unplaced(locations, kinds, products, subgoals, heat_sources)

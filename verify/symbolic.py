@@ -1,0 +1,85 @@
+"""Symbolic validation of a subgoal plan against a compiled recipe problem.
+
+unified-planning's sequential plan validator gives the verdict; for a rejected plan the
+sequential simulator walks the plan to name the first inapplicable step and its unmet
+conditions, and the goals left unmet, as structured data rather than log text.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from unified_planning.engines import ValidationResultStatus
+from unified_planning.exceptions import UPInvalidActionError
+from unified_planning.plans import SequentialPlan
+from unified_planning.shortcuts import PlanValidator, SequentialSimulator
+
+from domains.core import Subgoal, Verdict
+from domains.pddl.compile import CompiledProblem
+from domains.pddl.environment import quiet_environment
+
+
+def validate(compiled: CompiledProblem, subgoals: Sequence[Subgoal]) -> Verdict:
+    """Whether `subgoals`, executed in order from the initial state, are applicable and
+    reach the recipe's goal. A subgoal that cannot even be grounded (an object the problem
+    lacks) is the failing step."""
+    quiet_environment()
+    instances = []
+    for index, subgoal in enumerate(subgoals):
+        grounding = compiled.ground(subgoal)
+        if grounding.action is None:
+            return _walk(compiled, instances, failing=(index, str(subgoal), grounding.error))
+        instances.append(grounding.action)
+    with PlanValidator(problem_kind=compiled.problem.kind, name="sequential_plan_validator") as validator:
+        result = validator.validate(compiled.problem, SequentialPlan(instances))
+    if result.status == ValidationResultStatus.VALID:
+        return Verdict(True, steps=tuple(str(a) for a in instances))
+    return _walk(compiled, instances)
+
+
+def _walk(compiled: CompiledProblem, instances, failing: tuple[int, str, str] | None = None) -> Verdict:
+    """Replay the plan in the simulator to find where and why it fails."""
+    steps = tuple(str(a) for a in instances)
+    with SequentialSimulator(compiled.problem) as simulator:
+        state = simulator.get_initial_state()
+        for index, instance in enumerate(instances):
+            unmet = _unsatisfied(simulator, compiled, state, instance)
+            if unmet:
+                return Verdict(False, index, str(instance), unmet, steps=steps)
+            state = simulator.apply(state, instance)
+        if failing is not None:
+            index, action, reason = failing
+            return Verdict(False, index, action, (reason,), steps=steps)
+        goals = tuple(str(goal) for goal in simulator.get_unsatisfied_goals(state))
+    return Verdict(not goals, unsatisfied_goals=goals, steps=steps)
+
+
+def _unsatisfied(simulator, compiled: CompiledProblem, state, instance) -> tuple[str, ...]:
+    try:
+        conditions, _ = simulator.get_unsatisfied_conditions(state, instance)
+    except UPInvalidActionError:
+        # The grounded action's static preconditions are false: name them from the schema.
+        return _static_failures(compiled, instance)
+    return tuple(str(c) for c in conditions)
+
+
+def _static_failures(compiled: CompiledProblem, instance) -> tuple[str, ...]:
+    from unified_planning.model.walkers import StateEvaluator
+
+    problem = compiled.problem
+    substitute = problem.environment.substituter.substitute
+    evaluator = StateEvaluator(problem)
+    state = _initial_state(problem)
+    bindings = dict(zip(instance.action.parameters, instance.actual_parameters))
+    failed = []
+    for condition in instance.action.preconditions:
+        grounded = substitute(condition, {p: v for p, v in bindings.items()})
+        if not evaluator.evaluate(grounded, state).bool_constant_value():
+            failed.append(str(grounded))
+    return tuple(failed) or (f"{instance} is never applicable",)
+
+
+def _initial_state(problem):
+    from unified_planning.model import UPState
+
+    return UPState(problem.initial_values)

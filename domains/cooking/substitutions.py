@@ -332,7 +332,12 @@ def substitute(recipe: Recipe, mapping: Mapping[str, str]) -> Recipe:
     if len(set(targets)) != len(targets):
         raise InvalidInputError(f"two ingredients replaced by the same one: {dict(mapping)}")
     rename = dict(mapping)
-    units = tuple(_rename_unit(unit, rename) for unit in recipe.subgraph.units)
+    return rename_ingredients(recipe, rename)
+
+
+def rename_ingredients(recipe: Recipe, rename: Mapping[str, str]) -> Recipe:
+    """The recipe with labels renamed everywhere, unchecked: `substitute` checks."""
+    units = tuple(_rename_unit(unit, dict(rename)) for unit in recipe.subgraph.units)
     return replace(recipe, subgraph=replace(recipe.subgraph, units=units))
 
 

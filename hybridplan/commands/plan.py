@@ -1,0 +1,53 @@
+"""`hybridplan plan RECIPE --ingredient NAME ...`: propose, validate, repair and report one plan."""
+
+from __future__ import annotations
+
+import argparse
+
+import torch
+
+from hybridplan.pipeline import plan_and_verify
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser("plan", help="plan and verify one recipe", description=__doc__)
+    p.add_argument("recipe", help='a recipe name, e.g. "chocolate brownie"; unknown names use the nearest known recipe')
+    p.add_argument("--ingredient", "-i", action="append", default=[], metavar="NAME",
+                   help="an ingredient at hand (repeat)")
+    p.add_argument("--format", choices=("text", "md", "json"), default="text")
+    p.add_argument("--motion", action=argparse.BooleanOptionalAction, default=False,
+                   help="also check every step's motion on the simulated UR5e (slower)")
+    p.add_argument("--beams", type=int, default=3, help="candidate plans to propose (default 3)")
+    p.add_argument("--no-repair", action="store_true", help="report the proposal's verdict without repairing")
+    p.add_argument("--time-limit", type=float, default=30.0, help="seconds for the whole call (default 30)")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    torch.set_num_threads(1)
+    report = plan_and_verify(args.recipe, args.ingredient, beams=args.beams, repair=not args.no_repair,
+                             motion=args.motion, time_limit=args.time_limit)
+    if args.format == "json":
+        print(report.to_json())
+    elif args.format == "md":
+        print(report.to_markdown())
+    else:
+        print(_text(report))
+    return 0 if report.ok else 1
+
+
+def _text(report) -> str:
+    lines = [f"{report.recipe}: {report.status}" + (f" ({report.reason})" if report.reason else "")]
+    for kind, match in report.resolved.items():
+        lines.append(f"  {kind}: {match}")
+    for index, step in enumerate(report.steps):
+        s = step.subgoal
+        mark = "ok " if step.valid else "BAD"
+        motion = "" if step.motion is None else ("  motion ok" if step.motion["feasible"]
+                                                 else f"  motion: {step.motion['reason']}")
+        lines.append(f"  {index:2d} {mark} ({'+'.join(s['actions'])}, {s['object']}, {s['relation']}, "
+                     f"{s['target']}){motion}")
+    for edit in report.repairs:
+        lines.append(f"  repair: {edit['kind']} at {edit['step']}: {edit['subgoal']} ({edit['reason']})")
+    lines.append("  timings: " + ", ".join(f"{k} {v:.2f}s" for k, v in report.timings.items()))
+    return "\n".join(lines)

@@ -1,0 +1,48 @@
+"""`hybridplan report SUITE`: plan and verify a suite of cases and write CI reports.
+
+Exits 1 when the verified-or-repaired rate of the makeable cases is below --min-verified,
+or a case that cannot be made is reported as made."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import torch
+from tqdm import tqdm
+
+from hybridplan.pipeline import plan_and_verify
+from hybridplan.suite import DEFAULT_SUITE, load_suite, run_suite, write_atomic
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser("report", help="verify a suite of cases, write Markdown/JUnit/JSON reports",
+                              description=__doc__)
+    p.add_argument("suite", nargs="?", default=DEFAULT_SUITE,
+                   help=f'a JSON file of cases, or "{DEFAULT_SUITE}" (the built-in suite)')
+    p.add_argument("--md", type=Path, help="write the Markdown report here")
+    p.add_argument("--junit", type=Path, help="write the JUnit XML report here")
+    p.add_argument("--json", type=Path, help="write the JSON summary here")
+    p.add_argument("--min-verified", type=float, default=0.98,
+                   help="lowest acceptable verified-or-repaired rate (default 0.98)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    torch.set_num_threads(1)
+    cases = load_suite(args.suite)
+    summary = run_suite(cases, plan_and_verify,
+                        progress=lambda c: tqdm(c, desc="cases", unit="case", disable=args.quiet))
+    data = summary.to_dict()
+    for path, text in ((args.md, summary.to_markdown()), (args.junit, summary.to_junit_xml()),
+                       (args.json, json.dumps(data, indent=2))):
+        if path is not None:
+            write_atomic(path, text)
+    rate = data["verified_or_repaired_rate"] or 0.0
+    print(f"{data['cases']} cases: verified or repaired {rate:.1%} of {data['makeable']} makeable "
+          f"({data['verified']} verified, {data['repaired']} repaired); "
+          f"cannot-be-made rejected {data['unmakeable_rejected']}/{data['unmakeable']}")
+    unmakeable_ok = data["unmakeable_rejected"] == data["unmakeable"]
+    return 0 if rate >= args.min_verified and unmakeable_ok else 1

@@ -1,0 +1,59 @@
+"""Wire the motion checker to a symbolic plan: each grounded step becomes a MotionStep,
+with its source found by following the plan's own effects from the initial state."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import replace
+from pathlib import Path
+
+from domains.cooking.kitchen import TOOL, Kitchen
+from domains.core import Subgoal
+from domains.pddl.compile import CompiledProblem
+from hybridplan.report import StepReport
+from verify.motion.check import MotionChecker
+from verify.motion.step import MotionStep
+
+# Which kitchen tool category each skill picks up.
+SKILL_TOOLS = {"cut": "knife", "spread": "knife", "mix": "spoon", "scoop": "spoon"}
+
+
+def motion_steps(compiled: CompiledProblem, plan: Sequence[Subgoal], kitchen: Kitchen) -> list[MotionStep]:
+    where = {name: place for name, (_, place) in compiled.world.locations.items()}
+    steps = []
+    for subgoal in plan:
+        target = compiled.world.resolve(subgoal.target) or subgoal.target
+        obj = compiled.world.resolve(subgoal.object) or subgoal.object
+        moves = subgoal.relation in ("in", "on")
+        source = where.get(obj) if moves else None
+        steps.append(MotionStep(subgoal.actions, obj, source, target, subgoal.relation,
+                                _tool(subgoal.actions, kitchen)))
+        if moves:
+            where[obj] = target
+    return steps
+
+
+def _tool(skills: tuple[str, ...], kitchen: Kitchen) -> str | None:
+    for skill in skills:
+        category = SKILL_TOOLS.get(skill)
+        if category:
+            return next((o.name for o in kitchen.objects if o.kind == TOOL and o.category == category), None)
+    return None
+
+
+def check_motion(compiled: CompiledProblem, plan: Sequence[Subgoal], steps: tuple[StepReport, ...],
+                 kitchen: Kitchen, snapshots: Path | None = None) -> tuple[tuple[StepReport, ...], str | None]:
+    """Every step's motion verdict; the first infeasible step's reason, if any. Steps after
+    an infeasible one are not checked (the scene would not be where the plan says)."""
+    checked = list(steps)
+    with MotionChecker(kitchen) as checker:
+        checker.reset({name: place for name, (_, place) in compiled.world.locations.items()})
+        for index, step in enumerate(motion_steps(compiled, plan, kitchen)):
+            verdict = checker.check(step)
+            checked[index] = replace(checked[index], motion={
+                "feasible": verdict.feasible, "reason": verdict.reason, "seconds": round(verdict.seconds, 4)})
+            if snapshots is not None:
+                checker.snapshot(snapshots / f"step_{index:02d}.png")
+            if not verdict.feasible:
+                return tuple(checked), f"step {index} {plan[index]}: {verdict.reason}"
+    return tuple(checked), None

@@ -1,0 +1,201 @@
+"""plan_and_verify: propose, compile, validate, repair, (check motion) and report.
+
+The stages are usable on their own; this module only wires them:
+resolve names -> fit the recipe to the ingredients -> compile -> propose -> validate each
+candidate -> repair the best when none is valid -> motion check -> PlanReport.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from functools import lru_cache
+
+from domains.cooking.adapt import omit_ingredients
+from domains.cooking.catalogue import CATALOGUE
+from domains.cooking.kitchen import DEFAULT_KITCHEN, Kitchen
+from domains.cooking.recipes import load_recipes
+from domains.cooking.substitutions import ROLES, rename_ingredients
+from domains.core import Subgoal, Verdict
+from domains.errors import UnknownNameError
+from domains.pddl.compile import CompiledProblem, compile_world
+from domains.pddl.world import build_world
+from domains.recipe import Recipe
+from hybridplan.report import FAILED, REPAIRED, VERIFIED, PlanReport, StepReport
+from hybridplan.resolve import MIN_RECIPE_SIMILARITY, NameResolver
+from learned.decode import Proposer, check_request, load_proposer
+from verify.repair import RepairOptions, repair_plan
+from verify.symbolic import validate
+
+# An ingredient nothing in the recipe stands for, below this similarity to every missing
+# one, is an extra: it must end up in the finished dish.
+MIN_STAND_IN_SIMILARITY = 0.4
+
+
+@lru_cache(maxsize=1)
+def default_proposer() -> Proposer:
+    return load_proposer()
+
+
+@lru_cache(maxsize=1)
+def default_resolver() -> NameResolver:
+    return NameResolver()
+
+
+@dataclass(frozen=True)
+class FittedRecipe:
+    """A known recipe fitted to the ingredients at hand."""
+
+    recipe: Recipe
+    template: str
+    renamed: dict[str, str]      # recipe ingredient -> the given one standing in for it
+    omitted: tuple[str, ...]     # recipe ingredients not at hand, left out
+    extras: tuple[str, ...]      # given ingredients the recipe has no place for
+    resolved: dict
+
+
+def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen | None = None,
+                    beams: int = 3, repair: bool = True, motion: bool = False,
+                    time_limit: float = 30.0, proposer: Proposer | None = None,
+                    resolver: NameResolver | None = None) -> PlanReport:
+    """Plan `recipe` with `ingredients` and check the plan; see PlanReport.status."""
+    check_request(recipe, ingredients, beams)
+    kitchen = kitchen or DEFAULT_KITCHEN
+    resolver = resolver or default_resolver()
+    timings: dict[str, float] = {}
+    clock = time.perf_counter()
+
+    def lap(stage: str) -> None:
+        nonlocal clock
+        now = time.perf_counter()
+        timings[stage] = timings.get(stage, 0.0) + now - clock
+        clock = now
+
+    fitted = fit_recipe(recipe, list(ingredients), resolver)
+    lap("resolve")
+    candidates = (proposer or default_proposer()).propose(recipe, list(ingredients), beams=beams)
+    lap("propose")
+    named = {n for c in candidates for s in c.subgoals for n in (s.object, s.target)}
+    compiled = compile_fitted(fitted, kitchen, named & set(kitchen.names()), resolver)
+    lap("compile")
+    report = dict(recipe=recipe, ingredients=tuple(ingredients), resolved=fitted.resolved,
+                  timings=timings, candidates=len(candidates))
+    missing = _missing_equipment(fitted.recipe, kitchen)
+    if missing:
+        return PlanReport(status=FAILED, steps=(), reason=f"the kitchen has no {missing}, "
+                          f"which {fitted.template!r} needs", **report)
+    for candidate in candidates:
+        verdict = validate(compiled, candidate.subgoals)
+        if verdict.valid:
+            lap("validate")
+            return _finish(VERIFIED, compiled, candidate.subgoals, verdict, (), motion, kitchen, report, lap)
+    lap("validate")
+    best = candidates[0].subgoals if candidates else ()
+    if not repair:
+        verdict = validate(compiled, best)
+        return _finish(FAILED, compiled, best, verdict, (), False, kitchen, report, lap)
+    result = repair_plan(compiled, best, fitted.recipe.subgoals,
+                         RepairOptions(time_limit=max(1.0, time_limit - sum(timings.values()))))
+    verdict = validate(compiled, result.subgoals)
+    lap("repair")
+    edits = tuple(edit.to_dict() for edit in result.edits)
+    status = REPAIRED if verdict.valid else FAILED
+    return _finish(status, compiled, result.subgoals, verdict, edits, motion, kitchen, report, lap,
+                   reason=None if verdict.valid else (result.exhausted or verdict.reason))
+
+
+def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver) -> FittedRecipe:
+    """The known recipe `name` names (or the nearest by title), with the given ingredients
+    standing in for its own: first by the substitution table, then by similarity."""
+    recipes = {r.name: r for r in load_recipes()}
+    resolved: dict = {}
+    template = recipes.get(name.strip().lower())
+    if template is None:
+        match = resolver.nearest(name, list(recipes))
+        if match.similarity < MIN_RECIPE_SIMILARITY:
+            raise UnknownNameError(f"no known recipe resembles {name!r} (nearest: {match.name!r}, "
+                                   f"similarity {match.similarity:.2f})")
+        template = recipes[match.name]
+        resolved["recipe"] = match.to_dict()
+    own = list(template.ingredients)
+    missing = [i for i in own if i not in ingredients]
+    extras = [i for i in ingredients if i not in own]
+    renamed: dict[str, str] = {}
+    roles = ROLES.get(template.name, {})
+    for extra in list(extras):
+        role = next((m for m in missing if extra in roles.get(m, ()) and m not in renamed), None)
+        if role is not None:
+            renamed[role] = extra
+            extras.remove(extra)
+    for extra, match in resolver.pair(extras, [m for m in missing if m not in renamed]).items():
+        if match.similarity >= MIN_STAND_IN_SIMILARITY or "recipe" in resolved:
+            renamed[match.name] = extra
+            extras.remove(extra)
+    omitted = tuple(m for m in missing if m not in renamed)
+    fitted = omit_ingredients(rename_ingredients(template, renamed), omitted)
+    if renamed:
+        resolved["stand_ins"] = {new: old for old, new in renamed.items()}
+    if omitted:
+        resolved["omitted"] = list(omitted)
+    unknown = [i for i in ingredients if i not in CATALOGUE]
+    if unknown:
+        resolved["typed_by"] = {i: resolver.nearest(i, list(CATALOGUE)).to_dict() for i in unknown}
+    return FittedRecipe(fitted, template.name, renamed, omitted, tuple(extras), resolved)
+
+
+def compile_fitted(fitted: FittedRecipe, kitchen: Kitchen, extra_places: set[str],
+                   resolver: NameResolver) -> CompiledProblem:
+    """The fitted recipe's problem; extras must end in the finished dish."""
+    typed_by = {name: match["name"] for name, match in fitted.resolved.get("typed_by", {}).items()}
+
+    def affordances(name: str) -> frozenset[str] | None:
+        known = CATALOGUE.get(typed_by.get(name, name))
+        return known.affordances if known else None
+
+    world = build_world(fitted.recipe.subgraph, kitchen, affordances, fitted.extras, extra_places)
+    if fitted.extras and fitted.recipe.subgoals:
+        dish = fitted.recipe.subgoals[-1]
+        where = world.goal_locations.get(dish.object, (dish.relation, dish.target))
+        world = replace(world, goal_locations={**world.goal_locations,
+                                               **{extra: where for extra in fitted.extras}})
+    return compile_world(world)
+
+
+def _missing_equipment(recipe: Recipe, kitchen: Kitchen) -> str | None:
+    """A container, tool or appliance of the default kitchen that the recipe uses and the
+    given kitchen lacks."""
+    used = {node.label for unit in recipe.subgraph.units for node in (*unit.inputs, *unit.outputs)}
+    absent = sorted(n for n in used if n in DEFAULT_KITCHEN and n not in kitchen)
+    return ", ".join(absent) or None
+
+
+def _finish(status: str, compiled: CompiledProblem, plan: Sequence[Subgoal], verdict: Verdict,
+            edits: tuple[dict, ...], motion: bool, kitchen: Kitchen, report: dict, lap,
+            reason: str | None = None) -> PlanReport:
+    steps = _step_reports(compiled, plan, verdict, edits)
+    if status == FAILED and reason is None:
+        reason = verdict.reason or "no valid plan"
+    if motion and status != FAILED:
+        from hybridplan.motion import check_motion
+
+        steps, motion_failure = check_motion(compiled, plan, steps, kitchen)
+        lap("motion")
+        if motion_failure:
+            status, reason = FAILED, motion_failure
+    return PlanReport(status=status, steps=steps, reason=reason, repairs=edits, **report)
+
+
+def _step_reports(compiled: CompiledProblem, plan: Sequence[Subgoal], verdict: Verdict,
+                  edits: tuple[dict, ...]) -> tuple[StepReport, ...]:
+    reports = []
+    for index, subgoal in enumerate(plan):
+        grounding = compiled.ground(subgoal)
+        failing = verdict.failing_step
+        valid = failing is None or index < failing
+        unsatisfied = verdict.unsatisfied if index == failing else (
+            () if valid else ("not reached: an earlier step failed",))
+        touched = tuple(i for i, edit in enumerate(edits) if edit["step"] == index)
+        reports.append(StepReport(subgoal.to_dict(), str(grounding.action) if grounding.action else None,
+                                  valid, unsatisfied, repairs=touched))
+    return tuple(reports)

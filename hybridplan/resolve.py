@@ -1,0 +1,62 @@
+"""Match free-text names to the knowledge base in the text encoder's space."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cached_property
+
+import torch
+
+from learned.encoders import TextEncoder, get_encoder
+
+# Below this cosine similarity a recipe title resembles nothing we know.
+MIN_RECIPE_SIMILARITY = 0.45
+
+
+@dataclass(frozen=True)
+class Match:
+    name: str
+    similarity: float
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "similarity": round(self.similarity, 3)}
+
+
+class NameResolver:
+    """Nearest names by cosine similarity of mean-pooled MiniLM embeddings (mean pooling
+    is what the model was trained for, so it ranks names better than the CLS token)."""
+
+    def __init__(self, encoder: TextEncoder | None = None) -> None:
+        self._encoder = encoder
+
+    @cached_property
+    def encoder(self) -> TextEncoder:
+        return self._encoder or get_encoder("minilm-mean")
+
+    def similarities(self, phrases: Sequence[str], choices: Sequence[str]) -> torch.Tensor:
+        vectors = torch.nn.functional.normalize(self.encoder.encode([*phrases, *choices]), dim=-1)
+        return vectors[: len(phrases)] @ vectors[len(phrases):].T
+
+    def nearest(self, phrase: str, choices: Sequence[str]) -> Match:
+        scores = self.similarities([phrase], choices)[0]
+        best = int(scores.argmax())
+        return Match(choices[best], float(scores[best]))
+
+    def pair(self, given: Sequence[str], slots: Sequence[str]) -> dict[str, Match]:
+        """Greedily pair each given name with a distinct slot, most similar pairs first."""
+        if not given or not slots:
+            return {}
+        scores = self.similarities(given, slots)
+        pairs = sorted(((float(scores[i, j]), i, j) for i in range(len(given)) for j in range(len(slots))),
+                       reverse=True)
+        used_given: set[int] = set()
+        used_slots: set[int] = set()
+        result = {}
+        for score, i, j in pairs:
+            if i in used_given or j in used_slots:
+                continue
+            used_given.add(i)
+            used_slots.add(j)
+            result[given[i]] = Match(slots[j], score)
+        return result

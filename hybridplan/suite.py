@@ -1,0 +1,184 @@
+"""Verification suites: many plan_and_verify cases, a summary, and reports for CI.
+
+A suite is a JSON list of cases: {"name", "recipe", "ingredients", "makeable" (default
+true), "kitchen_without" (kitchen objects taken away, default none)}. A makeable case
+passes when its plan is verified or repaired; an unmakeable one when it fails.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from domains.cooking.kitchen import DEFAULT_KITCHEN, Kitchen
+from domains.cooking.recipes import load_recipes
+from domains.cooking.substitutions import HELD_OUT, ROLES, training_alternatives
+from domains.errors import HybridPlanError, InvalidInputError
+from domains.recipe import UNSEEN
+from hybridplan.report import PlanReport, suite_to_junit_xml
+
+DEFAULT_SUITE = "default"
+MAX_CASES = 5000
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    recipe: str
+    ingredients: tuple[str, ...]
+    makeable: bool = True
+    kitchen_without: tuple[str, ...] = ()
+
+    def kitchen(self) -> Kitchen:
+        if not self.kitchen_without:
+            return DEFAULT_KITCHEN
+        return Kitchen(tuple(o for o in DEFAULT_KITCHEN.objects if o.name not in self.kitchen_without),
+                       DEFAULT_KITCHEN.pantry_slots)
+
+
+@dataclass
+class CaseResult:
+    case: Case
+    report: PlanReport | None
+    error: str | None = None
+
+    @property
+    def passed(self) -> bool:
+        if self.report is None:
+            return False
+        return self.report.ok if self.case.makeable else not self.report.ok
+
+    @property
+    def failure(self) -> str | None:
+        if self.passed:
+            return None
+        if self.report is None:
+            return f"error: {self.error}"
+        if self.case.makeable:
+            return f"{self.report.status}: {self.report.reason}"
+        return f"cannot be made, yet {self.report.status}"
+
+
+@dataclass
+class SuiteSummary:
+    results: list[CaseResult] = field(default_factory=list)
+
+    def to_dict(self) -> dict:
+        makeable = [r for r in self.results if r.case.makeable]
+        ok = [r for r in makeable if r.report is not None and r.report.ok]
+        repaired = [r for r in ok if r.report.status == "repaired"]
+        return {
+            "cases": len(self.results), "makeable": len(makeable), "passed": sum(r.passed for r in self.results),
+            "verified_or_repaired_rate": len(ok) / len(makeable) if makeable else None,
+            "verified": sum(r.report.status == "verified" for r in ok),
+            "repaired": len(repaired),
+            "repaired_share": len(repaired) / len(ok) if ok else None,
+            "mean_edits_when_repaired": (sum(len(r.report.repairs) for r in repaired) / len(repaired)
+                                         if repaired else None),
+            "unmakeable_rejected": sum(r.passed for r in self.results if not r.case.makeable),
+            "unmakeable": sum(not r.case.makeable for r in self.results),
+            "failures": [{"case": r.case.name, "reason": r.failure} for r in self.results if not r.passed],
+        }
+
+    def to_markdown(self) -> str:
+        s = self.to_dict()
+        rate = s["verified_or_repaired_rate"]
+        lines = ["# hybridplan verification report", "",
+                 f"- cases: {s['cases']} ({s['makeable']} makeable, {s['unmakeable']} that cannot be made)",
+                 f"- verified or repaired: {rate:.1%} of makeable cases" if rate is not None else "- no makeable cases",
+                 f"- verified {s['verified']}, repaired {s['repaired']}, mean edits per repair "
+                 f"{s['mean_edits_when_repaired'] or 0:.1f}",
+                 f"- cannot-be-made cases rejected: {s['unmakeable_rejected']} of {s['unmakeable']}", "",
+                 "| case | recipe | status | passed |", "|---|---|---|---|"]
+        for r in self.results:
+            status = r.report.status if r.report else "error"
+            lines.append(f"| {r.case.name} | {r.case.recipe} | {status} | {'yes' if r.passed else 'NO'} |")
+        lines += ["", "## Failures", ""] + [f"- {f['case']}: {f['reason']}" for f in s["failures"]]
+        return "\n".join(lines) + "\n"
+
+    def to_junit_xml(self) -> str:
+        return suite_to_junit_xml("hybridplan.suite", [(r.case.name, r.report, r.failure) for r in self.results])
+
+
+def default_suite() -> list[Case]:
+    """Cases over the knowledge base: each training recipe as written, with a training
+    substitute and with a held-out one; each unseen recipe; the paper's brownie with lemon;
+    and recipes in kitchens that lack what they need."""
+    cases: list[Case] = []
+    for recipe in load_recipes():
+        own = list(recipe.ingredients)
+        cases.append(Case(f"{recipe.name}: as written", recipe.name, tuple(own)))
+        if recipe.split == UNSEEN:
+            continue
+        training = training_alternatives(recipe.name)
+        role = next((r for r in own if training.get(r)), None)
+        if role:
+            cases.append(Case(f"{recipe.name}: {role} -> {training[role][0]}", recipe.name,
+                              tuple(training[role][0] if i == role else i for i in own)))
+        held = next(((r, a) for r in own for a in ROLES.get(recipe.name, {}).get(r, ()) if a in HELD_OUT), None)
+        if held:
+            cases.append(Case(f"{recipe.name}: held-out {held[0]} -> {held[1]}", recipe.name,
+                              tuple(held[1] if i == held[0] else i for i in own)))
+    cases.append(Case("chocolate brownie with lemon (the paper's example)", "chocolate brownie",
+                      ("butter", "water", "brownie mix", "egg yolk", "sugar", "lemon")))
+    for recipe, tool in (("club sandwich", "knife"), ("scrambled eggs", "stove"),
+                         ("chocolate brownie", "oven"), ("greek salad", "cutting board")):
+        cases.append(Case(f"{recipe} without a {tool}", recipe,
+                          tuple(next(r for r in load_recipes() if r.name == recipe).ingredients),
+                          makeable=False, kitchen_without=(tool,)))
+    return cases
+
+
+def load_suite(source: str) -> list[Case]:
+    """The built-in suite ("default") or a JSON file of cases."""
+    if source == DEFAULT_SUITE:
+        return default_suite()
+    path = Path(source)
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise InvalidInputError(f"suite {source!r}: no such file (or use {DEFAULT_SUITE!r})") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as error:
+        raise InvalidInputError(f"suite {source!r}: not JSON ({error})") from None
+    if not isinstance(data, list) or not data:
+        raise InvalidInputError(f"suite {source!r}: expected a non-empty JSON list of cases")
+    if len(data) > MAX_CASES:
+        raise InvalidInputError(f"suite {source!r}: {len(data)} cases, at most {MAX_CASES}")
+    return [_case(source, index, item) for index, item in enumerate(data)]
+
+
+def _case(source: str, index: int, item: object) -> Case:
+    if not isinstance(item, dict) or not isinstance(item.get("recipe"), str) \
+            or not isinstance(item.get("ingredients"), list):
+        raise InvalidInputError(f"suite {source!r}, case {index}: needs \"recipe\" (text) and \"ingredients\" (a list)")
+    return Case(str(item.get("name", f"case {index}")), item["recipe"], tuple(item["ingredients"]),
+                bool(item.get("makeable", True)), tuple(item.get("kitchen_without", ())))
+
+
+def run_suite(cases: Sequence[Case], plan: Callable[..., PlanReport],
+              progress: Callable[[Sequence[Case]], Sequence[Case]] = lambda c: c) -> SuiteSummary:
+    summary = SuiteSummary()
+    for case in progress(cases):
+        try:
+            report = plan(case.recipe, list(case.ingredients), kitchen=case.kitchen())
+            summary.results.append(CaseResult(case, report))
+        except HybridPlanError as error:
+            summary.results.append(CaseResult(case, None, str(error)))
+    return summary
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """Write `text` to `path` through a temporary file, so no half-written report is left."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    try:
+        with os.fdopen(fd, "w") as handle:
+            handle.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise

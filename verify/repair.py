@@ -1,0 +1,135 @@
+"""Plan repair: turn a rejected subgoal plan into one the validator accepts, edit by edit.
+
+Walk the plan in the simulator. At the first step that cannot apply, try to make it
+applicable by inserting one step from `suggestions` (the recipe's own subgoals: the
+knowledge of how this dish is made); if no single insertion does, drop the step. After the
+last step, complete towards the goal by appending the suggested steps that apply, in their
+order. Every edit is recorded with its reason; the number of edits and the time are bounded.
+The result is only a repair if `verify.symbolic.validate` accepts it: the caller checks.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from unified_planning.exceptions import UPInvalidActionError
+from unified_planning.shortcuts import SequentialSimulator
+
+from domains.core import Subgoal
+from domains.pddl.compile import CompiledProblem
+from domains.pddl.environment import quiet_environment
+
+
+@dataclass(frozen=True)
+class RepairOptions:
+    max_edits: int = 40
+    time_limit: float = 20.0
+
+
+@dataclass(frozen=True)
+class Edit:
+    """One change to the plan: `kind` is insert, drop or complete; `step` its index in the
+    repaired plan (for a drop, the index the dropped step had there)."""
+
+    kind: str
+    step: int
+    subgoal: Subgoal
+    reason: str
+
+    def to_dict(self) -> dict:
+        return {"kind": self.kind, "step": self.step, "subgoal": str(self.subgoal), "reason": self.reason}
+
+
+@dataclass(frozen=True)
+class RepairResult:
+    subgoals: tuple[Subgoal, ...]
+    edits: tuple[Edit, ...]
+    exhausted: str | None  # why repair stopped early: edit or time budget; None if it ran out of work
+
+
+class _Walker:
+    """The simulator at the end of the plan built so far."""
+
+    def __init__(self, compiled: CompiledProblem, simulator) -> None:
+        self.compiled = compiled
+        self.simulator = simulator
+        self.state = simulator.get_initial_state()
+
+    def applicable(self, subgoal: Subgoal, state=None) -> bool:
+        grounding = self.compiled.ground(subgoal)
+        if grounding.action is None:
+            return False
+        try:
+            return self.simulator.is_applicable(state or self.state, grounding.action)
+        except UPInvalidActionError:
+            return False
+
+    def after(self, subgoal: Subgoal, state=None):
+        return self.simulator.apply(state or self.state, self.compiled.ground(subgoal).action)
+
+    def goals_met(self) -> bool:
+        return not self.simulator.get_unsatisfied_goals(self.state)
+
+
+def repair_plan(compiled: CompiledProblem, plan: Sequence[Subgoal], suggestions: Sequence[Subgoal],
+                options: RepairOptions = RepairOptions()) -> RepairResult:
+    quiet_environment()
+    deadline = time.monotonic() + options.time_limit
+    repaired: list[Subgoal] = []
+    edits: list[Edit] = []
+
+    def budget_left() -> str | None:
+        if len(edits) >= options.max_edits:
+            return f"edit budget of {options.max_edits} spent"
+        if time.monotonic() > deadline:
+            return f"time budget of {options.time_limit:.0f} s spent"
+        return None
+
+    with SequentialSimulator(compiled.problem) as simulator:
+        walker = _Walker(compiled, simulator)
+        for subgoal in plan:
+            stop = budget_left()
+            if stop:
+                return RepairResult(tuple(repaired), tuple(edits), stop)
+            if not walker.applicable(subgoal):
+                inserted = _enabling_step(walker, subgoal, suggestions, repaired)
+                if inserted is None:
+                    edits.append(Edit("drop", len(repaired), subgoal,
+                                      "not applicable, and no single suggested step makes it so"))
+                    continue
+                edits.append(Edit("insert", len(repaired), inserted, f"makes {subgoal} applicable"))
+                walker.state = walker.after(inserted)
+                repaired.append(inserted)
+            walker.state = walker.after(subgoal)
+            repaired.append(subgoal)
+        stop = _complete(walker, suggestions, repaired, edits, budget_left)
+    return RepairResult(tuple(repaired), tuple(edits), stop)
+
+
+def _enabling_step(walker: _Walker, blocked: Subgoal, suggestions: Sequence[Subgoal],
+                   done: Sequence[Subgoal]) -> Subgoal | None:
+    for candidate in suggestions:
+        if candidate == blocked or candidate in done or not walker.applicable(candidate):
+            continue
+        if walker.applicable(blocked, walker.after(candidate)):
+            return candidate
+    return None
+
+
+def _complete(walker: _Walker, suggestions: Sequence[Subgoal], repaired: list[Subgoal],
+              edits: list[Edit], budget_left) -> str | None:
+    """Append suggested steps not yet taken, in order, while the goal is unmet."""
+    for candidate in suggestions:
+        if walker.goals_met():
+            return None
+        stop = budget_left()
+        if stop:
+            return stop
+        if candidate in repaired or not walker.applicable(candidate):
+            continue
+        edits.append(Edit("complete", len(repaired), candidate, "towards the unmet goal"))
+        walker.state = walker.after(candidate)
+        repaired.append(candidate)
+    return None

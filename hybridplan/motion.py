@@ -47,7 +47,9 @@ def check_motion(compiled: CompiledProblem, plan: Sequence[Subgoal], steps: tupl
     an infeasible one are not checked (the scene would not be where the plan says)."""
     checked = list(steps)
     with MotionChecker(kitchen) as checker:
-        checker.reset({name: place for name, (_, place) in compiled.world.locations.items()})
+        # Kitchen objects stand at their fixed poses; the scene places the rest.
+        checker.reset({name: place for name, (_, place) in compiled.world.locations.items()
+                       if name not in kitchen})
         for index, step in enumerate(motion_steps(compiled, plan, kitchen)):
             verdict = checker.check(step)
             checked[index] = replace(checked[index], motion={

@@ -11,6 +11,7 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from functools import lru_cache
+from pathlib import Path
 
 from domains.cooking.adapt import omit_ingredients
 from domains.cooking.catalogue import CATALOGUE
@@ -58,8 +59,10 @@ class FittedRecipe:
 def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen | None = None,
                     beams: int = 3, repair: bool = True, motion: bool = False,
                     time_limit: float = 30.0, proposer: Proposer | None = None,
-                    resolver: NameResolver | None = None) -> PlanReport:
-    """Plan `recipe` with `ingredients` and check the plan; see PlanReport.status."""
+                    resolver: NameResolver | None = None, snapshots: Path | None = None) -> PlanReport:
+    """Plan `recipe` with `ingredients` and check the plan; see PlanReport.status.
+    With `motion`, every step is also run on the simulated arm, and with `snapshots` a
+    picture of the scene after each step is saved in that folder."""
     check_request(recipe, ingredients, beams)
     kitchen = kitchen or DEFAULT_KITCHEN
     resolver = resolver or default_resolver()
@@ -81,6 +84,7 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
     lap("compile")
     report = dict(recipe=recipe, ingredients=tuple(ingredients), resolved=fitted.resolved,
                   timings=timings, candidates=len(candidates))
+    motion = snapshots if motion and snapshots is not None else motion
     missing = _missing_equipment(fitted.recipe, kitchen)
     if missing:
         return PlanReport(status=FAILED, steps=(), reason=f"the kitchen has no {missing}, "
@@ -171,7 +175,7 @@ def _missing_equipment(recipe: Recipe, kitchen: Kitchen) -> str | None:
 
 
 def _finish(status: str, compiled: CompiledProblem, plan: Sequence[Subgoal], verdict: Verdict,
-            edits: tuple[dict, ...], motion: bool, kitchen: Kitchen, report: dict, lap,
+            edits: tuple[dict, ...], motion: bool | Path, kitchen: Kitchen, report: dict, lap,
             reason: str | None = None) -> PlanReport:
     steps = _step_reports(compiled, plan, verdict, edits)
     if status == FAILED and reason is None:
@@ -179,7 +183,8 @@ def _finish(status: str, compiled: CompiledProblem, plan: Sequence[Subgoal], ver
     if motion and status != FAILED:
         from hybridplan.motion import check_motion
 
-        steps, motion_failure = check_motion(compiled, plan, steps, kitchen)
+        folder = motion if isinstance(motion, Path) else None
+        steps, motion_failure = check_motion(compiled, plan, steps, kitchen, snapshots=folder)
         lap("motion")
         if motion_failure:
             status, reason = FAILED, motion_failure

@@ -1,0 +1,76 @@
+"""The symbolic validator: gold plans pass; empty plans, unknown objects and broken steps
+fail with the step and the reasons the simulator itself gives."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+from unified_planning.shortcuts import SequentialSimulator
+
+from domains.cooking.kitchen import DEFAULT_KITCHEN
+from domains.cooking.recipes import get_recipe, load_recipes
+from domains.pddl.compile import compile_recipe
+from domains.pddl.environment import quiet_environment
+from verify.symbolic import validate
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _quiet() -> None:
+    quiet_environment()
+
+
+def test_every_gold_plan_is_valid():
+    invalid = {}
+    for recipe in load_recipes():
+        verdict = validate(compile_recipe(recipe, DEFAULT_KITCHEN), recipe.subgoals)
+        if not verdict.valid:
+            invalid[recipe.name] = verdict.reason
+        assert verdict.reason is None or not verdict.valid
+    assert not invalid
+
+
+def test_empty_plan_leaves_the_goals_unmet():
+    compiled = compile_recipe(get_recipe("banana bread"), DEFAULT_KITCHEN)
+    verdict = validate(compiled, [])
+    assert not verdict.valid and verdict.failing_step is None
+    assert "at(banana_bread_batter, serving_plate, rel_on)" in verdict.unsatisfied_goals
+    assert verdict.reason.startswith("goals not reached")
+
+
+def test_unknown_object_fails_at_its_step():
+    recipe = get_recipe("caprese salad")
+    plan = list(recipe.subgoals)
+    plan[3] = replace(plan[3], object="unobtainium")
+    verdict = validate(compile_recipe(recipe, DEFAULT_KITCHEN), plan)
+    assert not verdict.valid
+    assert verdict.failing_step == 3
+    assert "unobtainium" in verdict.reason
+    assert len(verdict.steps) == 3  # the valid prefix, grounded
+
+
+def test_unsatisfied_conditions_are_the_simulators():
+    recipe = get_recipe("banana bread")
+    compiled = compile_recipe(recipe, DEFAULT_KITCHEN)
+    plan = [s for i, s in enumerate(recipe.subgoals) if i != 1]  # the banana never reaches the board
+    assert plan[1].actions == ("cut",) and plan[1].object == "banana"
+    verdict = validate(compiled, plan)
+    assert (verdict.valid, verdict.failing_step) == (False, 1)
+    instances = compiled.plan(plan).actions
+    with SequentialSimulator(compiled.problem) as simulator:
+        state = simulator.apply(simulator.get_initial_state(), instances[0])
+        conditions, _ = simulator.get_unsatisfied_conditions(state, instances[1])
+    assert verdict.unsatisfied == tuple(str(c) for c in conditions)
+    assert any("work_surface" in c and "banana" in c for c in verdict.unsatisfied)
+    assert verdict.action == str(instances[1])
+
+
+def test_a_step_after_the_goal_still_counts():
+    """A plan that reaches the goal and then breaks it is not valid."""
+    recipe = get_recipe("caprese salad")
+    compiled = compile_recipe(recipe, DEFAULT_KITCHEN)
+    last = recipe.subgoals[-1]
+    undo = replace(last, target="cutting board")
+    verdict = validate(compiled, [*recipe.subgoals, undo])
+    assert not verdict.valid and verdict.failing_step is None
+    assert verdict.unsatisfied_goals

@@ -11,6 +11,7 @@ from collections.abc import Sequence
 
 from unified_planning.engines import ValidationResultStatus
 from unified_planning.exceptions import UPInvalidActionError
+from unified_planning.model.walkers import StateEvaluator
 from unified_planning.plans import SequentialPlan
 from unified_planning.shortcuts import PlanValidator, SequentialSimulator
 
@@ -59,17 +60,14 @@ def _unsatisfied(simulator, compiled: CompiledProblem, state, instance) -> tuple
         conditions, _ = simulator.get_unsatisfied_conditions(state, instance)
     except UPInvalidActionError:
         # The grounded action's static preconditions are false: name them from the schema.
-        return _static_failures(compiled, instance)
+        return _static_failures(compiled, instance, state)
     return tuple(str(c) for c in conditions)
 
 
-def _static_failures(compiled: CompiledProblem, instance) -> tuple[str, ...]:
-    from unified_planning.model.walkers import StateEvaluator
-
+def _static_failures(compiled: CompiledProblem, instance, state) -> tuple[str, ...]:
     problem = compiled.problem
     substitute = problem.environment.substituter.substitute
     evaluator = StateEvaluator(problem)
-    state = _initial_state(problem)
     bindings = dict(zip(instance.action.parameters, instance.actual_parameters))
     failed = []
     for condition in instance.action.preconditions:
@@ -77,9 +75,3 @@ def _static_failures(compiled: CompiledProblem, instance) -> tuple[str, ...]:
         if not evaluator.evaluate(grounded, state).bool_constant_value():
             failed.append(str(grounded))
     return tuple(failed) or (f"{instance} is never applicable",)
-
-
-def _initial_state(problem):
-    from unified_planning.model import UPState
-
-    return UPState(problem.initial_values)

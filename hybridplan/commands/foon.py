@@ -1,0 +1,178 @@
+"""`hybridplan foon check DIR`: how much of a FOON data set the planner can use.
+
+For every subgraph in DIR/subgraphs/*.txt: does it parse, does it compile to a planning
+problem, does its gold subgoal sequence validate, and does Fast Downward find a plan the
+validator accepts. Where DIR/progress_lines/<name>.json holds gold progress lines, the
+derived lines are compared with them. One bad file is a failure in the report, never a
+crash of the whole check.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from tqdm import tqdm
+
+from domains.cooking.kitchen import DEFAULT_KITCHEN
+from domains.errors import HybridPlanError, InvalidInputError
+from domains.foon.format import read_subgraph
+from domains.foon.model import Subgraph
+from domains.foon.progress import (Agreement, compare_progress_lines, progress_lines,
+                                   read_gold_progress_lines)
+from domains.pddl.compile import CompiledProblem, compile_recipe
+from domains.pddl.environment import quiet_environment
+from domains.recipe import Recipe
+from verify.symbolic import validate
+
+DEFAULT_TIME_LIMIT = 10.0
+PARSE, PROGRESS, COMPILE, GOLD, PLAN = "parse", "progress", "compile", "gold", "plan"
+
+
+@dataclass(frozen=True)
+class Failure:
+    recipe: str
+    stage: str
+    reason: str
+
+
+@dataclass
+class RecipeCheck:
+    """One subgraph's way through the stages; `planned` is None where planning was skipped
+    or never reached."""
+
+    name: str
+    parsed: bool = False
+    compiled: bool = False
+    gold_valid: bool = False
+    planned: bool | None = None
+    agreement: Agreement | None = None
+    failures: list[Failure] = field(default_factory=list)
+
+    def fail(self, stage: str, reason: str) -> None:
+        self.failures.append(Failure(self.name, stage, reason))
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser("foon", help="check FOON data against the planner", description=__doc__)
+    actions = p.add_subparsers(dest="foon_command", required=True, metavar="ACTION")
+    check = actions.add_parser("check", help="parse, compile, validate and plan every subgraph in DIR",
+                               description=__doc__)
+    check.add_argument("dir", type=Path, metavar="DIR", help="a folder holding subgraphs/*.txt")
+    check.add_argument("--json", action="store_true", help="print one JSON object")
+    check.add_argument("--time-limit", type=float, default=DEFAULT_TIME_LIMIT, metavar="S",
+                       help=f"Fast Downward seconds per recipe (default {DEFAULT_TIME_LIMIT:g})")
+    check.add_argument("--no-plan", action="store_true", help="skip planning")
+    check.set_defaults(run=run_check)
+
+
+def run_check(args: argparse.Namespace) -> int:
+    if args.time_limit <= 0:
+        raise InvalidInputError(f"--time-limit must be positive, not {args.time_limit}")
+    paths = subgraph_paths(args.dir)
+    quiet_environment()
+    checks = [check_file(path, args.dir / "progress_lines", None if args.no_plan else args.time_limit)
+              for path in tqdm(paths, desc="foon check", unit="recipe", file=sys.stderr)]
+    summary = summarise(checks, planning=not args.no_plan)
+    print(json.dumps(summary, indent=2) if args.json else render(checks, summary))
+    return 0
+
+
+def subgraph_paths(folder: Path) -> list[Path]:
+    """DIR/subgraphs/*.txt, sorted; InvalidInputError naming DIR when there are none."""
+    if not folder.is_dir():
+        raise InvalidInputError(f"FOON folder not found: {str(folder)!r}")
+    paths = sorted((folder / "subgraphs").glob("*.txt"))
+    if not paths:
+        raise InvalidInputError(f"FOON folder {str(folder)!r} has no subgraphs/*.txt")
+    return paths
+
+
+def check_file(path: Path, progress_dir: Path, time_limit: float | None) -> RecipeCheck:
+    """Every stage for one file; each stage's failure is recorded and ends the file's run."""
+    check = RecipeCheck(path.stem)
+    try:
+        subgraph = read_subgraph(path)
+    except HybridPlanError as error:
+        check.fail(PARSE, str(error))
+        return check
+    check.parsed = True
+    gold_lines = progress_dir / f"{path.stem}.json"
+    if gold_lines.is_file():
+        check.agreement = _agreement(check, subgraph, gold_lines)
+    recipe = Recipe(subgraph.name, subgraph)
+    try:
+        compiled = compile_recipe(recipe, DEFAULT_KITCHEN)
+    except HybridPlanError as error:
+        check.fail(COMPILE, str(error))
+        return check
+    check.compiled = True
+    verdict = validate(compiled, recipe.subgoals)
+    check.gold_valid = verdict.valid
+    if not verdict.valid:
+        check.fail(GOLD, verdict.reason)
+    if time_limit is not None:
+        check.planned, reason = plan_check(compiled, time_limit)
+        if reason:
+            check.fail(PLAN, reason)
+    return check
+
+
+def _agreement(check: RecipeCheck, subgraph: Subgraph, path: Path) -> Agreement | None:
+    try:
+        gold = read_gold_progress_lines(path)
+    except HybridPlanError as error:
+        check.fail(PROGRESS, str(error))
+        return None
+    labels = frozenset(n.label for u in subgraph.units for n in (*u.inputs, *u.outputs))
+    return compare_progress_lines(progress_lines(subgraph), gold, labels)
+
+
+def plan_check(compiled: CompiledProblem, time_limit: float) -> tuple[bool, str | None]:
+    """Whether Fast Downward finds a plan the validator accepts, and why not if not. The
+    planner's own word is not enough: its plan is validated like any other."""
+    from verify.planner import SymbolicOptions, plan_symbolic
+
+    result = plan_symbolic(compiled, SymbolicOptions(planner="fast-downward", time_limit=time_limit))
+    if result.subgoals is None:
+        return False, f"{result.status}: {result.reason}" if result.reason else str(result.status)
+    verdict = validate(compiled, result.subgoals)
+    return verdict.valid, None if verdict.valid else f"planner's plan rejected: {verdict.reason}"
+
+
+def summarise(checks: list[RecipeCheck], planning: bool) -> dict:
+    agreements = [c.agreement for c in checks if c.agreement is not None]
+    total = sum(agreements[1:], agreements[0]) if agreements else None
+    return {
+        "recipes": len(checks),
+        "parsed": sum(c.parsed for c in checks),
+        "compiled": sum(c.compiled for c in checks),
+        "gold_valid": sum(c.gold_valid for c in checks),
+        "planned": sum(bool(c.planned) for c in checks) if planning else None,
+        "progress_line_agreement": None if total is None else round(total.rate, 4),
+        "failures": [vars(f) for c in checks for f in c.failures],
+    }
+
+
+def render(checks: list[RecipeCheck], summary: dict) -> str:
+    width = max(len(c.name) for c in checks)
+    lines = [f"{'recipe':{width}s}  parsed compiled gold  planned"]
+    for c in checks:
+        lines.append(f"{c.name:{width}s}  {mark(c.parsed):6s} {mark(c.compiled):8s} "
+                     f"{mark(c.gold_valid):5s} {mark(c.planned)}")
+    planned = "skipped" if summary["planned"] is None else f"{summary['planned']}"
+    agreement = summary["progress_line_agreement"]
+    lines.append(f"total: {summary['recipes']} recipes, {summary['parsed']} parsed, "
+                 f"{summary['compiled']} compiled, {summary['gold_valid']} gold valid, "
+                 f"{planned} planned; progress-line agreement "
+                 f"{'n/a' if agreement is None else f'{agreement:.1%}'}")
+    lines += [f"  {f['recipe']} [{f['stage']}] {f['reason']}" for f in summary["failures"]]
+    return "\n".join(lines)
+
+
+def mark(value: bool | None) -> str:
+    """A yes/no/- cell for the text tables."""
+    return "-" if value is None else ("yes" if value else "no")

@@ -120,16 +120,21 @@ def _enabling_step(walker: _Walker, blocked: Subgoal, suggestions: Sequence[Subg
 
 def _complete(walker: _Walker, suggestions: Sequence[Subgoal], repaired: list[Subgoal],
               edits: list[Edit], budget_left) -> str | None:
-    """Append suggested steps not yet taken, in order, while the goal is unmet."""
-    for candidate in suggestions:
-        if walker.goals_met():
-            return None
-        stop = budget_left()
-        if stop:
-            return stop
-        if candidate in repaired or not walker.applicable(candidate):
-            continue
-        edits.append(Edit("complete", len(repaired), candidate, "towards the unmet goal"))
-        walker.state = walker.after(candidate)
-        repaired.append(candidate)
+    """While the goal is unmet, append the suggested steps that apply, in their order: first
+    those not yet taken, then, in a second pass, any (toasting bread again needs the
+    toaster switched on again)."""
+    for second_pass in (False, True):
+        for candidate in suggestions:
+            if walker.goals_met():
+                return None
+            stop = budget_left()
+            if stop:
+                return stop
+            taken = candidate in repaired
+            if (taken and not second_pass) or (repaired and repaired[-1] == candidate) \
+                    or not walker.applicable(candidate):
+                continue
+            edits.append(Edit("complete", len(repaired), candidate, "towards the unmet goal"))
+            walker.state = walker.after(candidate)
+            repaired.append(candidate)
     return None

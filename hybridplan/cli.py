@@ -9,20 +9,14 @@ import sys
 
 from domains.errors import HybridPlanError
 
-COMMANDS = ("foon", "recipes", "plan", "report", "train", "evaluate", "study", "simulate", "bench")
+COMMANDS = ("plan", "report", "study", "simulate", "recipes", "foon", "train", "evaluate")
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="hybridplan", description=__doc__.splitlines()[0])
     subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name in COMMANDS:
-        try:
-            module = importlib.import_module(f"hybridplan.commands.{name}")
-        except ModuleNotFoundError as error:
-            if error.name != f"hybridplan.commands.{name}":
-                raise
-            continue  # a command whose module has not been written yet
-        module.register(subparsers)
+        importlib.import_module(f"hybridplan.commands.{name}").register(subparsers)
     return parser
 
 

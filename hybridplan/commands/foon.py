@@ -137,8 +137,8 @@ def plan_check(compiled: CompiledProblem, time_limit: float) -> tuple[bool, str 
     from verify.planner import SymbolicOptions, plan_symbolic
 
     result = plan_symbolic(compiled, SymbolicOptions(planner="fast-downward", time_limit=time_limit))
-    if result.subgoals is None:
-        return False, f"{result.status}: {result.reason}" if result.reason else str(result.status)
+    if not result.solved:
+        return False, f"{result.status}: {result.reason}" if result.reason else result.status
     verdict = validate(compiled, result.subgoals)
     return verdict.valid, None if verdict.valid else f"planner's plan rejected: {verdict.reason}"
 

@@ -87,17 +87,25 @@ def test_unsupported_motion_is_named():
     assert "floating salt" in str(caught.value)
 
 
+def initially(compiled: CompiledProblem, expression) -> bool:
+    """An initial value without expanding every grounding (`initial_values` is slow)."""
+    problem = compiled.problem
+    value = problem.explicit_initial_values.get(expression)
+    if value is None:
+        value = problem.fluents_defaults[expression.fluent()]
+    return value.bool_constant_value()
+
+
 def test_initial_state_is_the_worlds(all_compiled):
     for compiled in all_compiled:
         v, obj, world = compiled.vocabulary, compiled.objects, compiled.world
-        initial = compiled.problem.initial_values
         for thing, (relation, place) in world.locations.items():
-            assert initial[v.at(obj[thing], obj[place], v.relations[relation])].is_true(), thing
+            assert initially(compiled, v.at(obj[thing], obj[place], v.relations[relation])), thing
         for appliance in (n for n, kind in world.kinds.items() if kind == "appliance"):
-            assert initial[v.powered(obj[appliance])].bool_constant_value() == (appliance in world.powered)
+            assert initially(compiled, v.powered(obj[appliance])) == (appliance in world.powered)
         for thing in world.kinds:
-            assert initial[v.closed(obj[thing])].bool_constant_value() == (thing in world.closed)
-            assert initial[v.exists(obj[thing])].bool_constant_value() == (thing not in world.products)
+            assert initially(compiled, v.closed(obj[thing])) == (thing in world.closed)
+            assert initially(compiled, v.exists(obj[thing])) == (thing not in world.products)
 
 
 def test_initial_state_spot_checks():

@@ -14,14 +14,17 @@ from dataclasses import dataclass, field
 from unified_planning.model import InstantaneousAction, Object, Problem
 from unified_planning.plans import ActionInstance, SequentialPlan
 
-from domains.cooking.kitchen import APPLIANCE, CONTAINER, Kitchen
+from domains.cooking.kitchen import APPLIANCE, CONTAINER, TOOL, Kitchen
 from domains.core import Subgoal
 from domains.errors import CompileError
-from domains.pddl.schemas import Vocabulary, make_action, make_vocabulary
+from domains.pddl.schemas import Facts, Vocabulary, action_name, make_action, make_vocabulary
 from domains.pddl.world import ITEM, World, build_world
 from domains.recipe import Recipe
 from domains.skills import MOTION_SKILLS, SKILLS, skills_for
 
+# Every type name, so that no object takes one (the problem names only the types it uses).
+TYPE_NAMES = frozenset({"thing", "body", "food", "vessel", "machine", "utensil", "relation",
+                        "spatial", "power", "lid", "state"})
 # Every skill alone, and every compound a FOON motion names.
 SKILL_SETS: tuple[tuple[str, ...], ...] = tuple(sorted(
     {(skill,) for skill in SKILLS} | {tuple(sorted(s)) for s in MOTION_SKILLS.values()}))
@@ -59,6 +62,10 @@ class CompiledProblem:
                                    f"{'+'.join(subgoal.actions)}")
         x = self.objects[self.world.resolve(subgoal.object)]
         t = self.objects[self.world.resolve(subgoal.target)]
+        for name, obj, parameter in zip((subgoal.object, subgoal.target), (x, t), action.parameters):
+            if not _is_a(obj.type, parameter.type):
+                return Grounding(None, f"{'+'.join(subgoal.actions)} cannot take {name!r}, "
+                                       f"a {self.world.kinds[self.world.resolve(name)]}")
         return Grounding(ActionInstance(action, (x, t, relation)))
 
     def plan(self, subgoals: Sequence[Subgoal]) -> SequentialPlan:
@@ -77,6 +84,12 @@ class CompiledProblem:
         x, t, r = (p.object() for p in instance.actual_parameters)
         relation = r.name.removeprefix("rel_").removeprefix("power_")
         return Subgoal(skills, self.names[x.name], relation, self.names[t.name])
+
+
+def _is_a(kind, wanted) -> bool:
+    while kind is not None and kind != wanted:
+        kind = kind.father
+    return kind is not None
 
 
 def _relation_key(subgoal: Subgoal) -> str:
@@ -104,19 +117,25 @@ def compile_recipe(recipe: Recipe, kitchen: Kitchen, affordances=None,
 def compile_world(world: World) -> CompiledProblem:
     v = make_vocabulary()
     problem = Problem(pddl_name(world.name) or "recipe")
-    for fluent in (v.at, v.exists, v.has, v.powered, v.closed, v.item, v.container, v.appliance,
-                   v.product, v.component, v.heat_source, v.work_surface,
-                   *v.can.values(), *v.affords.values()):
+    for fluent in (v.at, v.within, v.placed, v.sealed, v.on_work_surface, v.heated, v.exists, v.has,
+                   v.powered, v.closed, v.item, v.product, v.heat_source, v.work_surface,
+                   *v.equipped.values(), *v.affords.values()):
         problem.add_fluent(fluent, default_initial_value=False)
     problem.add_objects([*v.relations.values(), *v.states.values()])
-    actions = {skills: make_action(skills, v) for skills in SKILL_SETS}
-    reserved = {f.name for f in problem.fluents} | {a.name for a in actions.values()}
-    objects, names = _objects(world, v, reserved | {"thing", "relation", "state"})
+    reserved = {f.name for f in problem.fluents} | {action_name(s) for s in SKILL_SETS}
+    objects, names = _objects(world, v, reserved | {t.name for t in problem.user_types} | TYPE_NAMES)
     problem.add_objects(objects.values())
+    actions = {skills: make_action(skills, v, _facts(world, objects)) for skills in SKILL_SETS}
     problem.add_actions(actions.values())
     _initial_state(problem, world, v, objects)
     _goals(problem, world, v, objects)
     return CompiledProblem(world, problem, v, objects, actions, names)
+
+
+def _facts(world: World, objects: dict[str, Object]) -> Facts:
+    products = {objects[p]: tuple(objects[c] for c in sorted(cs) if c in objects)
+                for p, cs in sorted(world.products.items())}
+    return Facts(products)
 
 
 def _objects(world: World, v: Vocabulary, reserved: set[str]) -> tuple[dict[str, Object], dict[str, str]]:
@@ -129,9 +148,17 @@ def _objects(world: World, v: Vocabulary, reserved: set[str]) -> tuple[dict[str,
         suffix = 2
         while unique in names or unique in reserved or unique.startswith(("rel_", "state_")):
             unique, suffix = f"{base}_{suffix}", suffix + 1
-        objects[name] = Object(unique, v.thing)
+        objects[name] = Object(unique, _type_of(world.kinds[name], v))
         names[unique] = name
     return objects, names
+
+
+def _lit(world: World, place: str) -> bool:
+    return place in world.heat_sources and place in world.powered
+
+
+def _type_of(kind: str, v: Vocabulary):
+    return {ITEM: v.food, CONTAINER: v.vessel, APPLIANCE: v.machine, TOOL: v.utensil}[kind]
 
 
 def _initial_state(problem: Problem, world: World, v: Vocabulary, objects: dict[str, Object]) -> None:
@@ -139,32 +166,35 @@ def _initial_state(problem: Problem, world: World, v: Vocabulary, objects: dict[
         obj = objects[name]
         if name not in world.products:
             problem.set_initial_value(v.exists(obj), True)
-        flag = {ITEM: v.item, CONTAINER: v.container, APPLIANCE: v.appliance}.get(kind)
-        if flag is not None:
-            problem.set_initial_value(flag(obj), True)
         if kind == ITEM:
+            problem.set_initial_value(v.item(obj), True)
             allowed = world.affordances.get(name)
             for affordance, fluent in v.affords.items():
                 if allowed is None or affordance in allowed:
                     problem.set_initial_value(fluent(obj), True)
     for name, (relation, place) in world.locations.items():
-        problem.set_initial_value(v.at(objects[name], objects[place], v.relations[relation]), True)
+        obj, where = objects[name], objects[place]
+        problem.set_initial_value(v.at(obj, where, v.relations[relation]), True)
+        problem.set_initial_value(v.within(obj, where), True)
+        problem.set_initial_value(v.placed(obj), True)
+        problem.set_initial_value(v.sealed(obj), place in world.closed)
+        problem.set_initial_value(v.on_work_surface(obj), place in world.work_surfaces)
+        problem.set_initial_value(v.heated(obj), _lit(world, place))
     for name, state in world.states:
         if name in objects:
             problem.set_initial_value(v.has(objects[name], v.states[state]), True)
-    for product, components in world.products.items():
+    for product in world.products:
         problem.set_initial_value(v.product(objects[product]), True)
-        for component in components:
-            if component in objects:
-                problem.set_initial_value(v.component(objects[component], objects[product]), True)
     for flag, names in ((v.powered, world.powered), (v.closed, world.closed),
                         (v.heat_source, world.heat_sources), (v.work_surface, world.work_surfaces)):
         for name in names:
             problem.set_initial_value(flag(objects[name]), True)
-    for tool, skills in world.tools.items():
+    for source in world.heat_sources:
+        problem.set_initial_value(v.heated(objects[source]), _lit(world, source))
+    for skills in world.tools.values():
         for skill in skills:
-            if skill in v.can:
-                problem.set_initial_value(v.can[skill](objects[tool]), True)
+            if skill in v.equipped:
+                problem.set_initial_value(v.equipped[skill](), True)
 
 
 def _goals(problem: Problem, world: World, v: Vocabulary, objects: dict[str, Object]) -> None:

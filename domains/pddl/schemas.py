@@ -9,8 +9,9 @@ The physics the schemas enforce:
   not in (so not out of an empty one);
 - nothing is cut unless it lies on a work surface (a cutting board) and a cutting tool is
   in the kitchen; nothing is mixed, scooped or spread without a tool that does it;
-- what is mixed or heated may be stirred into its vessel on the way (FOON's "stir the
-  onion into the pan"), but a product is mixed only where all its components lie;
+- what is mixed may be stirred into its vessel on the way (FOON's "stir the onion into the
+  pan"), but a product is mixed only where all its components lie; what is heated alone
+  must already lie in its vessel;
 - nothing is heated unless it lies in or on a vessel that is on or in a switched-on heat
   source (or in the switched-on source itself, as bread in a toaster);
 - a product (batter) comes into being only once all its components exist, and, for the
@@ -28,11 +29,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from unified_planning.model import Fluent, InstantaneousAction, Object, Variable
-from unified_planning.shortcuts import (And, BoolType, Equals, Exists, Forall, Implies, Not, Or,
+from unified_planning.shortcuts import (FALSE, And, BoolType, Equals, Implies, Not, Or,
                                         UserType)
 
 PRIMARY_ORDER = ("switch", "open", "pour", "scoop", "sprinkle", "pick-and-place", "spread",
-                 "heat", "mix", "cut")
+                 "mix", "heat", "cut")
 MOVING_SKILLS = frozenset({"pick-and-place", "pour", "scoop", "sprinkle", "spread"})
 TOOL_SKILLS = ("cut", "mix", "scoop", "spread")
 STATES = ("cut", "cooked", "mixed")
@@ -47,31 +48,48 @@ class Vocabulary:
     """The types, fluents and constant objects every compiled problem shares."""
 
     thing: UserType
+    body: UserType              # what lies somewhere or holds things: food, vessel, machine
+    food: UserType              # an ingredient or product
+    vessel: UserType            # a container
+    machine: UserType           # an appliance
+    utensil: UserType           # a tool: held, never a place
     relation: UserType          # every relation a subgoal names
     spatial: UserType           # in, on: where a thing lies
     power: UserType             # power_on, power_off: switch settings
     lid: UserType               # open, closed: lid settings
     state: UserType
     at: Fluent                 # at(x, p, r): x lies r (in/on) p
+    within: Fluent             # within(x, p): x lies in or on p (at, whatever the relation)
+    placed: Fluent             # x lies somewhere (tools and appliances lie nowhere)
+    sealed: Fluent             # x lies in a closed container
+    on_work_surface: Fluent    # x lies on or in a work surface
+    heated: Fluent             # x is a switched-on heat source, or lies in or on one
     exists: Fluent             # a product has been made; raw things always exist
     has: Fluent                # has(x, s): x is cut, cooked or mixed
     powered: Fluent
     closed: Fluent
     item: Fluent               # static: an ingredient or product
-    container: Fluent          # static
-    appliance: Fluent          # static
     product: Fluent            # static
-    component: Fluent          # static: component(c, p)
     heat_source: Fluent        # static
     work_surface: Fluent       # static
-    can: dict[str, Fluent]     # static, per tool skill: can_cut(k), ...
+    equipped: dict[str, Fluent]  # static, nullary, per tool skill: the kitchen can cut, ...
     affords: dict[str, Fluent]  # static, per affordance: pourable(x), ...
     relations: dict[str, Object]  # "in", "on", "power_on", "power_off", "open", "closed"
     states: dict[str, Object]
 
 
+@dataclass(frozen=True)
+class Facts:
+    """What of one world the schemas spell out rather than quantify over: each product with
+    its components. A quantified condition costs the planner's grounder a variable per
+    quantifier; written out over these few constants it costs nothing."""
+
+    products: dict[Object, tuple[Object, ...]]
+
+
 def make_vocabulary() -> Vocabulary:
     thing = UserType("thing")
+    body = UserType("body", thing)
     relation = UserType("relation")
     spatial = UserType("spatial", relation)
     power = UserType("power", relation)
@@ -85,15 +103,19 @@ def make_vocabulary() -> Vocabulary:
         return Fluent(name, boolean, x=thing)
 
     return Vocabulary(
-        thing=thing, relation=relation, spatial=spatial, power=power, lid=lid, state=state,
+        thing=thing, body=body, food=UserType("food", body), vessel=UserType("vessel", body),
+        machine=UserType("machine", body), utensil=UserType("utensil", thing),
+        relation=relation, spatial=spatial, power=power, lid=lid, state=state,
         at=Fluent("at", boolean, x=thing, p=thing, r=spatial),
+        within=Fluent("within", boolean, x=thing, p=thing),
+        placed=unary("placed"), sealed=unary("sealed"), on_work_surface=unary("on_work_surface"),
+        heated=unary("heated"),
         exists=unary("exists"),
         has=Fluent("has", boolean, x=thing, s=state),
         powered=unary("powered"), closed=unary("closed"), item=unary("item"),
-        container=unary("container"), appliance=unary("appliance"), product=unary("product"),
-        component=Fluent("component", boolean, c=thing, p=thing),
+        product=unary("product"),
         heat_source=unary("heat_source"), work_surface=unary("work_surface"),
-        can={skill: unary(f"can_{skill}") for skill in TOOL_SKILLS},
+        equipped={skill: Fluent(f"tool_to_{skill}", boolean) for skill in TOOL_SKILLS},
         affords={a: unary(a) for a in AFFORDANCES},
         relations={name: Object(f"rel_{name}", kind) for name, kind in relation_types.items()},
         states={name: Object(f"state_{name}", state) for name in STATES},
@@ -108,100 +130,105 @@ def action_name(skills: tuple[str, ...]) -> str:
     return "_and_".join(s.replace("-", "_") for s in sorted(skills, key=PRIMARY_ORDER.index))
 
 
-def make_action(skills: tuple[str, ...], v: Vocabulary) -> InstantaneousAction:
+def make_action(skills: tuple[str, ...], v: Vocabulary, facts: Facts) -> InstantaneousAction:
     """The schema for one skill or a compound of skills."""
     primary = primary_skill(skills)
     relation = {"switch": v.power, "open": v.lid}.get(primary, v.spatial)
-    action = InstantaneousAction(action_name(skills), x=v.thing, t=v.thing, r=relation)
+    kinds = {"switch": (v.machine, v.machine), "open": (v.vessel, v.vessel),
+             "pick-and-place": (v.body, v.body)}.get(primary, (v.food, v.body))
+    action = InstantaneousAction(action_name(skills), x=kinds[0], t=kinds[1], r=relation)
     x, t, r = action.parameters
-    action.add_precondition(_precondition(primary, x, t, r, v))
+    action.add_precondition(_precondition(primary, x, t, r, v, facts))
+    if "heat" in skills and primary != "heat":
+        action.add_precondition(_hot(t, v))  # "cook and stir": stirred in, over the heat
     for skill in skills:
-        if skill in v.can:
-            k = Variable("k", v.thing)
-            action.add_precondition(Exists(v.can[skill](k), k))
+        if skill in v.equipped:
+            action.add_precondition(v.equipped[skill]())
         if skill in AFFORDANCE_OF:
-            action.add_precondition(Or(Not(v.item(x)), v.product(x),
-                                       v.affords[AFFORDANCE_OF[skill]](x)))
+            action.add_precondition(Or(v.product(x), v.affords[AFFORDANCE_OF[skill]](x)))
     _add_effects(action, skills, primary, x, t, r, v)
     return action
 
 
-def _precondition(skill: str, x, t, r, v: Vocabulary):
+def _precondition(skill: str, x, t, r, v: Vocabulary, facts: Facts):
     target_ready = And(Not(Equals(x, t)), Implies(v.item(t), v.exists(t)))
     if skill == "switch":
-        return And(v.appliance(x), Equals(x, t),
+        return And(Equals(x, t),
                    Or(And(Equals(r, v.relations["power_on"]), Not(v.powered(x))),
                       And(Equals(r, v.relations["power_off"]), v.powered(x))))
     if skill == "open":
-        return And(Not(v.item(x)), Not(v.appliance(x)), Equals(x, t))
+        return Equals(x, t)
     if skill == "pick-and-place":
         return And(target_ready,
-                   Or(And(v.exists(x), _lies_somewhere(x, v)), _creatable(x, v)))
+                   Or(And(v.exists(x), _lies_somewhere(x, v)), _creatable(x, None, v, facts)))
     if skill in ("pour", "scoop", "sprinkle"):
-        return And(target_ready, v.item(x),
-                   Or(And(v.exists(x), _out_of_open_container(x, t, v)), _creatable(x, v)))
+        return And(target_ready,
+                   Or(And(v.exists(x), _out_of_open_container(x, v)),
+                      _creatable(x, None, v, facts)))
     if skill == "spread":
-        return And(target_ready, v.item(x),
-                   Or(And(v.exists(x), _lies_somewhere(x, v)), _creatable(x, v)))
+        return And(target_ready,
+                   Or(And(v.exists(x), _lies_somewhere(x, v)), _creatable(x, None, v, facts)))
     if skill == "cut":
-        return And(v.item(x),
-                   Or(And(v.exists(x), _lies_on_work_surface(x, v)), _creatable_at(x, t, v)))
-    in_place = Or(And(v.exists(x), _lies_somewhere(x, v)), _creatable_at(x, t, v))
+        return Or(And(v.exists(x), _lies_on_work_surface(x, v)), _creatable(x, t, v, facts))
     if skill == "mix":
-        return And(v.item(x), in_place)
+        return Or(And(v.exists(x), _lies_somewhere(x, v)), _creatable(x, t, v, facts))
     if skill == "heat":
-        return And(v.item(x), in_place, _hot(t, v))
+        return And(Or(And(v.exists(x), v.within(x, t)), _creatable(x, t, v, facts)),
+                   _hot(t, v))
     raise ValueError(f"no schema for skill {skill!r}")
 
 
 def _lies_somewhere(x, v: Vocabulary):
-    p, q = Variable("p", v.thing), Variable("q", v.spatial)
-    return Exists(v.at(x, p, q), p, q)
+    return v.placed(x)
 
 
 def _lies_on_work_surface(x, v: Vocabulary):
-    p, q = Variable("p", v.thing), Variable("q", v.spatial)
-    return Exists(And(v.at(x, p, q), v.work_surface(p)), p, q)
+    return v.on_work_surface(x)
 
 
-def _out_of_open_container(x, t, v: Vocabulary):
-    p, q = Variable("p", v.thing), Variable("q", v.spatial)
-    return Exists(And(v.at(x, p, q), Not(v.closed(p))), p, q)
+def _out_of_open_container(x, v: Vocabulary):
+    return And(v.placed(x), Not(v.sealed(x)))
 
 
-def _creatable(x, v: Vocabulary):
-    c = Variable("c", v.thing)
-    return And(v.product(x), Not(v.exists(x)),
-               Forall(Implies(v.component(c, x), v.exists(c)), c))
-
-
-def _creatable_at(x, t, v: Vocabulary):
-    c, q = Variable("c", v.thing), Variable("q", v.spatial)
-    return And(_creatable(x, v),
-               Forall(Implies(v.component(c, x), Exists(v.at(c, t, q), q)), c))
+def _creatable(x, t, v: Vocabulary, facts: Facts):
+    """`x` is one of the world's products not made yet whose components all exist (and,
+    with a place `t`, lie there): one disjunct per product, its components spelled out."""
+    cases = []
+    for product, components in facts.products.items():
+        ready = [v.exists(c) for c in components]
+        if t is not None:
+            ready += [v.within(c, t) for c in components]
+        cases.append(And(Equals(x, product), Not(v.exists(product)), *ready))
+    return Or(*cases) if cases else FALSE()
 
 
 def _hot(t, v: Vocabulary):
-    a, q = Variable("a", v.thing), Variable("q", v.spatial)
-    in_source = And(v.heat_source(t), v.powered(t))
-    on_source = Exists(And(v.at(t, a, q), v.heat_source(a), v.powered(a)), a, q)
-    return Or(in_source, on_source)
+    """`t` is a switched-on heat source, or lies in or on one: a fluent that switching and
+    moving keep up, since a disjunction over the heat sources would split every schema
+    that heats into one variant per source in the planner's grounding."""
+    return v.heated(t)
 
 
 def _add_effects(action: InstantaneousAction, skills: tuple[str, ...], primary: str,
                  x, t, r, v: Vocabulary) -> None:
     if primary == "switch":
-        action.add_effect(v.powered(x), True, condition=Equals(r, v.relations["power_on"]))
-        action.add_effect(v.powered(x), False, condition=Equals(r, v.relations["power_off"]))
+        y = Variable("y", v.body)
+        for setting, on in (("power_on", True), ("power_off", False)):
+            turn = Equals(r, v.relations[setting])
+            action.add_effect(v.powered(x), on, condition=turn)
+            action.add_effect(v.heated(x), on, condition=And(turn, v.heat_source(x)))
+            action.add_effect(v.heated(y), on, condition=And(turn, v.heat_source(x), v.within(y, x)),
+                              forall=[y])
         return
     if primary == "open":
-        action.add_effect(v.closed(x), True, condition=Equals(r, v.relations["closed"]))
-        action.add_effect(v.closed(x), False, condition=Equals(r, v.relations["open"]))
+        y = Variable("y", v.food)
+        for setting, closed in (("closed", True), ("open", False)):
+            shut = Equals(r, v.relations[setting])
+            action.add_effect(v.closed(x), closed, condition=shut)
+            action.add_effect(v.sealed(y), closed, condition=And(shut, v.within(y, x)),
+                              forall=[y])
         return
-    p, q = Variable("p", v.thing), Variable("q", v.spatial)
-    elsewhere = And(v.at(x, p, q), Not(And(Equals(p, t), Equals(q, r))))
-    action.add_effect(v.at(x, p, q), False, condition=elsewhere, forall=[p, q])
-    action.add_effect(v.at(x, t, r), True)
+    _move(action, x, t, r, v)
     action.add_effect(v.exists(x), True)
     for skill in skills:
         state = SKILL_STATE.get(skill)
@@ -210,6 +237,27 @@ def _add_effects(action: InstantaneousAction, skills: tuple[str, ...], primary: 
         action.add_effect(v.has(x, v.states[state]), True)
         if skill in ("heat", "mix"):
             # Heating or stirring a vessel acts on everything in it.
-            y, s = Variable("y", v.thing), Variable("s", v.spatial)
-            action.add_effect(v.has(y, v.states[state]), True,
-                              condition=Exists(v.at(y, t, s), s), forall=[y])
+            y = Variable("y", v.food)
+            action.add_effect(v.has(y, v.states[state]), True, condition=v.within(y, t),
+                              forall=[y])
+
+
+def _move(action: InstantaneousAction, x, t, r, v: Vocabulary) -> None:
+    """`x` ends `r` `t` and nowhere else. The deletes are conditioned on equalities only,
+    which a grounder settles statically, never on where `x` lies."""
+    p = Variable("p", v.body)
+    elsewhere = Not(Equals(p, t))
+    for relation in (v.relations["in"], v.relations["on"]):
+        action.add_effect(v.at(x, p, relation), False, condition=elsewhere, forall=[p])
+        action.add_effect(v.at(x, t, relation), False, condition=Not(Equals(r, relation)))
+    action.add_effect(v.within(x, p), False, condition=elsewhere, forall=[p])
+    action.add_effect(v.at(x, t, r), True)
+    action.add_effect(v.within(x, t), True)
+    action.add_effect(v.placed(x), True)
+    action.add_effect(v.sealed(x), True, condition=v.closed(t))
+    action.add_effect(v.sealed(x), False, condition=Not(v.closed(t)))
+    action.add_effect(v.on_work_surface(x), True, condition=v.work_surface(t))
+    action.add_effect(v.on_work_surface(x), False, condition=Not(v.work_surface(t)))
+    lit = And(v.heat_source(t), v.powered(t))
+    action.add_effect(v.heated(x), True, condition=lit)
+    action.add_effect(v.heated(x), False, condition=Not(lit))

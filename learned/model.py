@@ -8,6 +8,13 @@ learned. The GRU gate decides how much of the attended memory the new entry keep
 Heads from m_t: actions (multi-label), object and target (pointers over the candidates'
 frozen embeddings, so unseen names can be chosen), relation and stop.
 
+Two additions beyond the paper, both for unseen substitutes: an input ingredient's pointer
+key also carries its object-encoder output (its role in this recipe, by elimination among
+the others), and training disguises ingredient embeddings (swapped with another
+ingredient's, jittered), so the model learns to find a role's ingredient when its name is
+unfamiliar. On the unseen-ingredient split after one epoch: 58% without them, 65% with the
+jitter and linear keys alone, 88% with both.
+
 Every decoder shares one step interface: `start(ctx) -> state`, `step(ctx, state, query)
 -> (m_t, state)`, with states as tuples of batch-first tensors, so greedy and beam search
 work for the baselines too.
@@ -39,6 +46,8 @@ class ModelConfig:
     skills: int = 10
     relations: int = 5
     max_steps: int = 128
+    name_noise: float = 0.5    # training only: noise norm relative to an ingredient embedding's norm
+    name_swap: float = 0.2     # training only: chance an ingredient's embedding is another's
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -155,8 +164,12 @@ class Proposal(nn.Module):
         super().__init__()
         self.config = c
         self.encoder = ObjectEncoder(c)
-        self.object_key = nn.Sequential(nn.Linear(c.text_dim, c.hidden), nn.GELU(), nn.Linear(c.hidden, c.hidden))
-        self.target_key = nn.Sequential(nn.Linear(c.text_dim, c.hidden), nn.GELU(), nn.Linear(c.hidden, c.hidden))
+        # Linear keys keep the text encoder's neighbourhoods, so a new name lands by its kin.
+        self.object_key = nn.Linear(c.text_dim, c.hidden)
+        self.target_key = nn.Linear(c.text_dim, c.hidden)
+        # ... plus, for the input ingredients, what the object encoder made of them in context
+        self.object_context = nn.Linear(c.hidden, c.hidden)
+        self.target_context = nn.Linear(c.hidden, c.hidden)
         self.feed_actions = nn.Linear(c.skills, c.hidden)
         self.feed_relation = nn.Embedding(c.relations, c.hidden)
         self.feed_object = nn.Linear(c.text_dim, c.hidden)
@@ -165,9 +178,13 @@ class Proposal(nn.Module):
         self.heads = Heads(c)
 
     def context(self, inputs: Inputs) -> Context:
+        if self.training:
+            inputs = _disguise_names(inputs, self.config.name_swap, self.config.name_noise)
         e_tgt, tokens, pad = self.encoder(inputs)
+        ingredients = tokens[:, 1:]
         return Context(e_tgt, tokens, pad, inputs.candidates, inputs.candidate_mask,
-                       _keys(self.object_key, inputs), _keys(self.target_key, inputs))
+                       _keys(self.object_key, self.object_context, inputs, ingredients),
+                       _keys(self.target_key, self.target_context, inputs, ingredients))
 
     def feedback(self, ctx: Context, actions: torch.Tensor, objects: torch.Tensor,
                  relations: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
@@ -206,12 +223,39 @@ class Proposal(nn.Module):
         return _losses(self.heads(outputs, ctx), targets)
 
 
-def _keys(project: nn.Module, inputs: Inputs) -> torch.Tensor:
-    """Pointer keys for every candidate; the fixed candidates are the same in every row of a
-    batch, so they are projected once, not once per sample."""
+def _disguise_names(inputs: Inputs, swap: float, noise: float) -> Inputs:
+    """Training-time name augmentation in embedding space, the same for an ingredient
+    wherever it appears (encoder input, pointer key, feedback).
+
+    With chance `swap` an ingredient's vector becomes another ingredient's from elsewhere
+    in the batch, so the model must find a role's ingredient by elimination (the one that
+    none of the recipe's other roles claims), which is what an unseen substitute needs;
+    then every vector is moved by noise of `noise` times its norm, so no role hangs on one
+    exact vector.
+    """
+    ing, mask = inputs.ingredients, inputs.ingredient_mask
+    flat = ing[mask]
+    if swap > 0 and len(flat) > 1:
+        others = flat[torch.randint(len(flat), (len(flat),))]
+        chosen = torch.rand(len(flat), 1) < swap
+        flat = torch.where(chosen, others, flat)
+    if noise > 0:
+        jitter = torch.randn_like(flat)
+        flat = flat + jitter / jitter.norm(dim=-1, keepdim=True).clamp(min=1e-6) * flat.norm(dim=-1, keepdim=True) * noise
+    disguised = ing.masked_scatter(mask.unsqueeze(-1), flat)
+    n = ing.shape[1]
+    candidates = torch.cat([disguised, inputs.candidates[:, n:]], dim=1)
+    return Inputs(disguised, mask, inputs.recipe, candidates, inputs.candidate_mask, inputs.names)
+
+
+def _keys(project: nn.Module, context: nn.Module, inputs: Inputs, encoded: torch.Tensor) -> torch.Tensor:
+    """Pointer keys: the projected frozen embedding of every candidate, plus for the input
+    ingredients their object-encoder output; the fixed candidates are the same in every row
+    of a batch, so they are projected once, not once per sample."""
     n, batch = inputs.ingredients.shape[1], inputs.candidates.shape[0]
     fixed = project(inputs.candidates[0, n:])
-    return torch.cat([project(inputs.ingredients), fixed.unsqueeze(0).expand(batch, -1, -1)], dim=1)
+    own = project(inputs.ingredients) + context(encoded)
+    return torch.cat([own, fixed.unsqueeze(0).expand(batch, -1, -1)], dim=1)
 
 
 def _pick(logits: torch.Tensor, gold: torch.Tensor) -> torch.Tensor:

@@ -89,9 +89,11 @@ def evaluate_foon(proposer: Proposer, foon_dir: Path, scorer: Scorer) -> dict:
 
 
 def compare_models(options: TrainOptions, dataset: Dataset, scorer: Scorer,
-                   models: Sequence[str] = ("rnn", "trnsf", "mem", "ours"), out_dir: Path | None = None) -> dict:
-    """Table I: every model trained on the same data for the same epochs, then evaluated."""
-    table = embedding_table(dataset, options.encoder)
+                   models: Sequence[str] = ("rnn", "trnsf", "mem", "ours"), out_dir: Path | None = None,
+                   table: dict | None = None) -> dict:
+    """Table I: every model trained on the same data for the same epochs, then evaluated.
+    `table` is the phrase -> embedding table (computed with options.encoder when absent)."""
+    table = table or embedding_table(dataset, options.encoder)
     out_dir = Path(out_dir or CHECKPOINTS)
     results = {}
     for name in models:
@@ -103,9 +105,10 @@ def compare_models(options: TrainOptions, dataset: Dataset, scorer: Scorer,
 
 
 def size_ablation(options: TrainOptions, dataset: Dataset, scorer: Scorer,
-                  sizes: Sequence[int] = (2000, 6000, 10000, 18000), out_dir: Path | None = None) -> dict:
+                  sizes: Sequence[int] = (2000, 6000, 10000, 18000), out_dir: Path | None = None,
+                  table: dict | None = None) -> dict:
     """Success against the number of training samples (the paper's Fig. 5 analogue)."""
-    table = embedding_table(dataset, options.encoder)
+    table = table or embedding_table(dataset, options.encoder)
     out_dir = Path(out_dir or CHECKPOINTS)
     results = {}
     for size in sizes:

@@ -50,3 +50,18 @@ def test_foon_samples_are_read_at_run_time(foon_dir):
     assert len(samples) > 50
     assert all(s.subgoals and s.ingredients and len(set(s.ingredients)) == len(s.ingredients) for s in samples)
     assert foon_recipe_name("0001-whipped_cream") == "whipped cream"
+
+
+def test_compare_and_size_ablation_train_every_model_under_one_budget(tmp_path):
+    from learned.evaluate import compare_models, size_ablation
+    from learned.train import TrainOptions
+
+    data = small_dataset(6)
+    cache = EmbeddingCache("hash", root=None, factory=lambda name: HashEncoder())
+    table = embedding_table(data, "hash", cache)
+    options = TrainOptions(epochs=1, batch_size=16, hidden=32, progress=False, encoder="hash")
+    table1 = compare_models(options, data, score, out_dir=tmp_path, table=table)
+    assert list(table1) == ["rnn", "trnsf", "mem", "ours"]
+    assert all(0.0 <= r["unseen_ingredients"] <= 1.0 for r in table1.values())
+    sizes = size_ablation(options, data, score, sizes=(4, 8), out_dir=tmp_path, table=table)
+    assert list(sizes) == ["4", "8"]

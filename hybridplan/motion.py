@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 
-from domains.cooking.kitchen import TOOL, Kitchen
+from domains.cooking.kitchen import CONTAINER, TOOL, Kitchen
 from domains.core import Subgoal
 from domains.pddl.compile import CompiledProblem
 from hybridplan.report import StepReport
@@ -41,6 +41,14 @@ def _tool(skills: tuple[str, ...], kitchen: Kitchen) -> str | None:
     return None
 
 
+def initial_scene(compiled: CompiledProblem, kitchen: Kitchen) -> tuple[dict[str, str], set[str]]:
+    """What the scene must place (thing -> its place) and which of those are containers."""
+    world = compiled.world
+    places = {name: place for name, (_, place) in world.locations.items() if name not in kitchen}
+    containers = {name for name in places if world.kinds.get(name) == CONTAINER}
+    return places, containers
+
+
 def check_motion(compiled: CompiledProblem, plan: Sequence[Subgoal], steps: tuple[StepReport, ...],
                  kitchen: Kitchen, snapshots: Path | None = None) -> tuple[tuple[StepReport, ...], str | None]:
     """Every step's motion verdict; the first infeasible step's reason, if any. Steps after
@@ -48,8 +56,7 @@ def check_motion(compiled: CompiledProblem, plan: Sequence[Subgoal], steps: tupl
     checked = list(steps)
     with MotionChecker(kitchen) as checker:
         # Kitchen objects stand at their fixed poses; the scene places the rest.
-        checker.reset({name: place for name, (_, place) in compiled.world.locations.items()
-                       if name not in kitchen})
+        checker.reset(*initial_scene(compiled, kitchen))
         for index, step in enumerate(motion_steps(compiled, plan, kitchen)):
             verdict = checker.check(step)
             checked[index] = replace(checked[index], motion={

@@ -65,33 +65,35 @@ def _obj(name: str, kind: str, category: str, x: float, y: float, size: Vec3) ->
 
 # Laid out around the base within reach (0.25 m to 0.75 m from its axis), footprints
 # disjoint: prep area in front, bowls and pots to the left, plates and trays to the right,
-# flat tools near the base, the pantry in two arcs behind the arm.
+# flat tools near the base, the pantry in two arcs behind the arm. The stove has room for
+# two pans side by side and the oven for the baking pan, with the switch (the edge nearest
+# the base) clear of both; a rim grasp's fingers clear the neighbouring bowls.
 DEFAULT_KITCHEN = Kitchen(
     objects=(
         _obj("cutting board", CONTAINER, "board", 0.45, 0.00, (0.26, 0.18, 0.02)),
         _obj("mixing bowl", CONTAINER, "bowl", 0.48, 0.22, (0.18, 0.18, 0.10)),
-        _obj("large bowl", CONTAINER, "bowl", 0.31, 0.41, (0.18, 0.18, 0.11)),
-        _obj("small bowl", CONTAINER, "bowl", 0.66, 0.08, (0.12, 0.12, 0.06)),
+        _obj("large bowl", CONTAINER, "bowl", 0.24, 0.41, (0.18, 0.18, 0.11)),
+        _obj("small bowl", CONTAINER, "bowl", 0.68, 0.00, (0.12, 0.12, 0.06)),
         _obj("salad bowl", CONTAINER, "bowl", 0.60, 0.42, (0.20, 0.20, 0.10)),
         _obj("measuring cup", CONTAINER, "cup", 0.66, 0.22, (0.09, 0.09, 0.10)),
-        _obj("glass", CONTAINER, "cup", 0.66, -0.10, (0.07, 0.07, 0.12)),
+        _obj("glass", CONTAINER, "cup", 0.66, -0.14, (0.07, 0.07, 0.12)),
         _obj("mug", CONTAINER, "cup", 0.55, -0.24, (0.08, 0.08, 0.10)),
         _obj("plate", CONTAINER, "plate", 0.38, -0.30, (0.22, 0.22, 0.02)),
         _obj("serving plate", CONTAINER, "plate", 0.12, -0.40, (0.24, 0.24, 0.02)),
-        _obj("frying pan", CONTAINER, "pan", 0.14, 0.62, (0.22, 0.22, 0.05)),
-        _obj("saucepan", CONTAINER, "pot", -0.44, 0.56, (0.16, 0.16, 0.10)),
-        _obj("pot", CONTAINER, "pot", 0.36, 0.62, (0.18, 0.18, 0.14)),
-        _obj("baking pan", CONTAINER, "tray", 0.42, -0.50, (0.24, 0.18, 0.05)),
+        _obj("frying pan", CONTAINER, "pan", 0.17, 0.66, (0.22, 0.22, 0.05)),
+        _obj("saucepan", CONTAINER, "pot", -0.50, 0.55, (0.16, 0.16, 0.10)),
+        _obj("pot", CONTAINER, "pot", 0.39, 0.62, (0.18, 0.18, 0.14)),
+        _obj("baking pan", CONTAINER, "tray", 0.45, -0.52, (0.24, 0.18, 0.05)),
         _obj("baking dish", CONTAINER, "tray", 0.65, -0.35, (0.16, 0.12, 0.06)),
-        _obj("stove", APPLIANCE, "stove", -0.16, 0.45, (0.36, 0.26, 0.04)),
-        _obj("oven", APPLIANCE, "oven", -0.08, -0.66, (0.30, 0.24, 0.20)),
+        _obj("stove", APPLIANCE, "stove", -0.18, 0.52, (0.46, 0.40, 0.04)),
+        _obj("oven", APPLIANCE, "oven", -0.10, -0.70, (0.34, 0.34, 0.20)),
         _obj("toaster", APPLIANCE, "toaster", -0.30, -0.45, (0.20, 0.12, 0.16)),
         _obj("microwave", APPLIANCE, "microwave", 0.24, -0.68, (0.16, 0.16, 0.05)),
         _obj("blender", APPLIANCE, "blender", 0.115, -0.62, (0.08, 0.08, 0.16)),
         _obj("knife", TOOL, "knife", 0.27, 0.14, (0.22, 0.03, 0.02)),
         _obj("bread knife", TOOL, "knife", 0.30, -0.12, (0.24, 0.03, 0.02)),
         _obj("spoon", TOOL, "spoon", 0.28, 0.235, (0.16, 0.04, 0.02)),
-        _obj("ladle", TOOL, "spoon", 0.12, 0.29, (0.20, 0.06, 0.04)),
+        _obj("ladle", TOOL, "spoon", 0.09, 0.25, (0.20, 0.06, 0.04)),
         _obj("whisk", TOOL, "whisk", -0.22, 0.20, (0.20, 0.06, 0.06)),
         _obj("spatula", TOOL, "spatula", 0.13, -0.22, (0.22, 0.06, 0.02)),
         _obj("grater", TOOL, "grater", -0.32, -0.05, (0.10, 0.06, 0.16)),

@@ -13,7 +13,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Mapping
+from typing import Collection, Mapping
 
 import pybullet as p
 
@@ -57,13 +57,14 @@ class MotionChecker:
     def scene(self) -> Scene:
         return self._executor.scene
 
-    def reset(self, initial_places: Mapping[str, str]) -> None:
-        """A fresh scene: the kitchen, packages in pantry slots, ingredients in their places."""
+    def reset(self, initial_places: Mapping[str, str], containers: Collection[str] = ()) -> None:
+        """A fresh scene: the kitchen, packages (and loose table items) in pantry slots,
+        ingredients in their places; `containers` names the packages among the keys."""
         p.resetSimulation(physicsClientId=self.client)
         world = CollisionWorld(self.robot)
         bullet = load_bullet_robot(self.client)
         scene = Scene(self.kitchen, world, self.client)
-        scene.populate(dict(initial_places))
+        scene.populate(dict(initial_places), containers)
         self._executor = Executor(self.robot, world, scene, bullet, self.options.ik,
                                   self.options.paths, HOME.copy())
 

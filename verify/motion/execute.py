@@ -135,7 +135,7 @@ class Executor:
         elif isinstance(op, Take):
             self._take(op.body)
         elif isinstance(op, Empty):
-            self._empty(op.body, op.min_tilt, tcp)
+            self._empty(op.body, op.min_tilt, tcp, op.onto_food)
         elif isinstance(op, SetState):
             if np.linalg.norm(tcp.translation[:2] - op.point[:2]) < PRESS_REACH:
                 self.scene.get(op.body).state = op.state
@@ -200,7 +200,7 @@ class Executor:
         if held is not None:
             self.world.held = replace(held, carried=frozenset(self.scene.dependents(held.name)))
 
-    def _empty(self, name: str, min_tilt: float, tcp: pin.SE3) -> None:
+    def _empty(self, name: str, min_tilt: float, tcp: pin.SE3, onto_food: bool) -> None:
         """`name` leaves the held body for the surface under the TCP when tipped enough."""
         held = self.world.held
         body = self.scene.bodies.get(name)
@@ -212,12 +212,13 @@ class Executor:
             return
         exclude = {held.name, *self.scene.dependents(held.name)}
         surface = self.scene.surface_below(tcp.translation, exclude, tcp.translation[2],
-                                           vessels_only=True)
-        self.scene.settle(name, surface, "in")
+                                           vessels_only=not onto_food)
+        self.scene.settle(name, surface, "on" if onto_food else "in")
         self._refresh_carried()
 
     def _stir(self, product: str) -> None:
-        """A new product appears in the vessel under the tool."""
+        """A new product appears in the vessel under the tool, made of what was in it."""
         surface = self._tool_surface()
         if product not in self.scene.bodies and surface is not None:
             self.scene.create(product, "product", surface, "in")
+            self.scene.merge(product, surface)

@@ -2,7 +2,9 @@
 
 The first attempt starts from the seed (usually the previous waypoint's configuration), so
 consecutive waypoints get nearby solutions and the joint path between them stays short;
-random restarts within the joint limits follow when it fails or lands in collision.
+then come a few elbow-up, tool-down seeds turned toward the target (where the arm works
+over a table, and where a random seed rarely lands), then random restarts within the
+joint limits, while attempts fail or land in collision.
 Iterations, restarts and wall time are all bounded, because an unreachable pose would
 otherwise spin forever.
 """
@@ -17,6 +19,10 @@ import numpy as np
 import pinocchio as pin
 
 from verify.motion.robot import PinRobot
+
+SHOULDER_OFFSET = 0.1333     # UR5e d4: the TCP sits this far beside the arm's plane
+# (shoulder lift, elbow) pairs from folded to stretched; wrist 1 keeps the tool down.
+POSTURES = ((-1.9, 1.9), (-1.4, 1.7), (-1.0, 1.2), (-0.6, 0.6), (-2.3, 2.3))
 
 
 @dataclass(frozen=True)
@@ -49,18 +55,31 @@ def _descend(robot: PinRobot, target: pin.SE3, q: np.ndarray,
     return None
 
 
+def table_seeds(target: pin.SE3) -> list[np.ndarray]:
+    """Elbow-up configurations with the tool down, the arm's plane turned so the TCP lies
+    in the target's direction, the wrist turned to the target's yaw."""
+    x, y = target.translation[:2]
+    reach = max(float(np.hypot(x, y)), SHOULDER_OFFSET + 1e-3)
+    pan = float(np.arctan2(y, x) - np.arcsin(SHOULDER_OFFSET / reach))
+    yaw = float(np.arctan2(target.rotation[1, 0], target.rotation[0, 0]))
+    wrist = float(np.angle(np.exp(1j * (pan - yaw - np.pi / 2))))
+    return [np.array([pan, lift, elbow, -np.pi / 2 - lift - elbow, -np.pi / 2, wrist])
+            for lift, elbow in POSTURES]
+
+
 def solve_ik(robot: PinRobot, target: pin.SE3, seed: np.ndarray,
              is_valid: Callable[[np.ndarray], bool] | None = None,
              options: IKOptions = IKOptions()) -> np.ndarray | None:
     """A configuration whose TCP is at `target` and that `is_valid` accepts, or None."""
     rng = np.random.default_rng(options.seed)
     deadline = time.perf_counter() + options.max_seconds
-    start = np.clip(np.asarray(seed, dtype=float), robot.lower, robot.upper)
-    for _ in range(options.restarts + 1):
-        q = _descend(robot, target, start, options)
+    starts = [np.asarray(seed, dtype=float), *table_seeds(target)]
+    for attempt in range(options.restarts + len(starts)):
+        start = starts[attempt] if attempt < len(starts) else rng.uniform(robot.lower,
+                                                                            robot.upper)
+        q = _descend(robot, target, np.clip(start, robot.lower, robot.upper), options)
         if q is not None and (is_valid is None or is_valid(q)):
             return q
         if time.perf_counter() > deadline:
             return None
-        start = rng.uniform(robot.lower, robot.upper)
     return None

@@ -51,10 +51,13 @@ class Take:
 
 @dataclass(frozen=True)
 class Empty:
-    """`body` leaves the held thing for the surface below, if tilted at least min_tilt."""
+    """`body` leaves the held thing for the surface below, if tilted at least min_tilt;
+    onto food below only when `onto_food` (butter spread on bread), else into the vessel
+    under the food."""
     label: str
     body: str
     min_tilt: float
+    onto_food: bool = False
 
 
 @dataclass(frozen=True)
@@ -95,6 +98,45 @@ def tilted(pose: pin.SE3, angle: float) -> pin.SE3:
     return pose * pin.SE3(pin.utils.rotate("x", angle), np.zeros(3))
 
 
+@dataclass(frozen=True)
+class Hold:
+    """How the gripper holds a body: the grasp pose where it was picked up, the TCP's
+    height above the body's bottom, and the body's centre (xy) at the grasp. Carried
+    elsewhere, the hold swings round the base axis with the arm, so the wrist keeps its
+    posture relative to the arm (a pantry bottle grasped radially is still held radially
+    over the pot)."""
+
+    grasp: pin.SE3
+    hang: float
+    centre: np.ndarray
+    radial: bool = False     # a tool: its long axis (across the fingers) points at the base
+
+    def tcp_at(self, xy: np.ndarray, z: float) -> pin.SE3:
+        """The TCP at xy, height z, with the grasp swung toward xy (a tool turned radial,
+        so its ends stay clear of the vessels beside the one it works in)."""
+        if self.radial:
+            fingers = float(np.arctan2(self.grasp.rotation[1, 0], self.grasp.rotation[0, 0]))
+            turn = _azimuth(xy) + np.pi / 2 - fingers
+        else:
+            turn = _azimuth(xy) - _azimuth(self.grasp.translation)
+        return pin.SE3(_turn(turn) @ self.grasp.rotation, np.array([xy[0], xy[1], z]))
+
+    def body_at(self, xy: np.ndarray, z: float) -> pin.SE3:
+        """The TCP that puts the body's centre at xy, the TCP at height z."""
+        turn = _turn(_azimuth(xy) - _azimuth(self.centre))
+        offset = turn[:2, :2] @ (self.grasp.translation[:2] - self.centre)
+        return pin.SE3(turn @ self.grasp.rotation,
+                       np.array([xy[0] + offset[0], xy[1] + offset[1], z]))
+
+
+def _azimuth(xy: np.ndarray) -> float:
+    return float(np.arctan2(xy[1], xy[0]))
+
+
+def _turn(angle: float) -> np.ndarray:
+    return pin.utils.rotate("z", angle)
+
+
 def grasp_pose(pose: pin.SE3, size: np.ndarray) -> pin.SE3:
     """Top grasp across the narrow side (radial for square bodies, so that neighbours in
     a pantry arc stay clear of the fingers), or a rim grasp on the edge nearest the base."""
@@ -124,8 +166,8 @@ class Planner:
     def transit(self, hang: float, exclude: set[str]) -> float:
         return self.scene.highest_top(exclude) + hang + CLEARANCE
 
-    def pick(self, name: str, expected: pin.SE3, label: str) -> tuple[list[Op], pin.SE3, float]:
-        """Pre-grasp, grasp, close, lift: the ops, the grasp pose and the held hang."""
+    def pick(self, name: str, expected: pin.SE3, label: str) -> tuple[list[Op], Hold]:
+        """Pre-grasp, grasp, close, lift: the ops and the hold."""
         body = self.scene.get(name)
         grasp = grasp_pose(expected, body.size)
         hang = grasp.translation[2] - (expected.translation[2] - body.size[2] / 2)
@@ -136,36 +178,39 @@ class Planner:
                          Move(f"grasp", grasp, frozenset(held)),
                          Grasp(label, name),
                          Move("lift", raised(grasp, lift - grasp.translation[2]), touch)]
-        return ops, grasp, hang
+        return ops, Hold(grasp, hang, expected.translation[:2].copy())
 
-    def put(self, grasp: pin.SE3, hang: float, name: str, xy: np.ndarray, surface: float,
+    def put(self, hold: Hold, name: str, xy: np.ndarray, surface: float,
             target: str) -> list[Op]:
-        """Transfer the held body over xy, lower it onto height `surface`, release, retreat."""
+        """Transfer the held body's centre over xy, lower it onto height `surface`,
+        release, retreat."""
         held = {name, *self.scene.dependents(name)}
-        high = self.transit(hang, held)
-        place = at(grasp, [xy[0], xy[1], surface + hang + 0.003])
+        high = self.transit(hold.hang, held)
+        place = hold.body_at(xy, surface + hold.hang + 0.003)
         touch = frozenset({target, *held})
-        return [Move("transfer", at(grasp, [xy[0], xy[1], high])),
+        return [Move("transfer", raised(place, high - place.translation[2])),
                 Move("place", place, touch), Release("release"),
                 Move("retreat", raised(place, APPROACH), touch)]
 
-    def over(self, grasp: pin.SE3, hang: float, target: Body, above: float) -> pin.SE3:
-        """The held body's grasp pose with its bottom `above` over the target's centre."""
-        xy = target.pose.translation[:2]
-        return at(grasp, [xy[0], xy[1], target.top + hang + above])
+    def over(self, hold: Hold, target: Body, above: float) -> pin.SE3:
+        """The TCP (a held vessel's rim) over the target's centre, the held body's bottom
+        `above` the target's top."""
+        return hold.tcp_at(target.pose.translation[:2], target.top + hold.hang + above)
 
     def use_tool(self, tool: str, middle: list[Op]) -> list[Op]:
         """Grasp the tool, do `middle` with it, put it back where it was."""
         body = self.scene.get(tool)
-        ops, grasp, hang = self.pick(tool, body.pose, "grasp tool")
+        ops, hold = self.pick(tool, body.pose, "grasp tool")
         xy = body.pose.translation[:2]
         surface = body.pose.translation[2] - body.size[2] / 2
-        return ops + middle + self.put(grasp, hang, tool, xy, surface, body.support or "table")
+        return ops + middle + self.put(hold, tool, xy, surface, body.support or TABLE)
 
-    def tool_hang(self, tool: str) -> tuple[pin.SE3, float]:
+    def tool_hold(self, tool: str) -> Hold:
+        """How the gripper will hold `tool` (picked where it lies)."""
         body = self.scene.get(tool)
         grasp = grasp_pose(body.pose, body.size)
-        return grasp, grasp.translation[2] - (body.pose.translation[2] - body.size[2] / 2)
+        return Hold(grasp, grasp.translation[2] - body.bottom, body.pose.translation[:2].copy(),
+                    radial=True)
 
 
 def expected_pose(scene: Scene, name: str, source: str | None) -> pin.SE3:
@@ -173,4 +218,4 @@ def expected_pose(scene: Scene, name: str, source: str | None) -> pin.SE3:
     body = scene.get(name)
     if source is None or source == body.support or source == name:
         return body.pose
-    return scene.rest_pose(body.size, source)
+    return scene.rest_pose(body.size, source, name)

@@ -2,12 +2,16 @@
 
 Every body rests in or on another (its support) or on the table. Moving a body moves what
 rests on it, so a carried bowl takes its contents along. Packages named by a plan
-("jar#2") stand in the kitchen's pantry slots in first-seen order, each ingredient a small
-box on its package or on the place it starts in.
+("jar#2", a basket) stand in the kitchen's pantry slots in first-seen order, and so does
+an ingredient that starts loose on the table; every other ingredient is a small box on its
+package or on the place it starts in. Things in one vessel take separate spots on it, as
+far from each other as it allows, so the fingers can reach each one; a mix merges the
+vessel's contents into its product.
 """
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from dataclasses import dataclass, replace
 
 import coal
@@ -25,9 +29,14 @@ PACKAGE_SIZES: dict[str, tuple[float, float, float]] = {
     "bottle": (0.06, 0.06, 0.16), "carton": (0.06, 0.06, 0.14), "jar": (0.06, 0.06, 0.10),
     "can": (0.06, 0.06, 0.08), "bag": (0.06, 0.05, 0.12), "box": (0.06, 0.05, 0.12),
     "shaker": (0.04, 0.04, 0.10), "package": (0.06, 0.06, 0.08),
+    "basket": (0.07, 0.07, 0.08), "container": (0.06, 0.06, 0.08), "tray": (0.07, 0.06, 0.04),
 }
 DEFAULT_PACKAGE = (0.06, 0.06, 0.10)
 INGREDIENT_SIZE = (0.04, 0.04, 0.03)
+SPOT_GAP = 0.02            # between neighbouring spots for vessels (pans on the stove)
+FOOD_GAP = 0.05            # between neighbouring spots for food: room for the fingers
+PARKED = np.array([50.0, 50.0, -50.0])   # where merged ingredients wait, out of every check
+FOOD = ("ingredient", "product")
 COLOURS = {"table": (0.75, 0.6, 0.45, 1), "container": (0.85, 0.85, 0.9, 1),
            "tool": (0.5, 0.5, 0.55, 1), "appliance": (0.3, 0.3, 0.3, 1),
            "package": (0.9, 0.7, 0.3, 1), "ingredient": (0.8, 0.3, 0.2, 1),
@@ -98,7 +107,8 @@ class Scene:
             size = np.array(obj.size, dtype=float)
             state = "off" if obj.kind == APPLIANCE else None
             self._add(Body(obj.name, obj.kind, size, _centre(obj.pose[0], obj.pose[1],
-                                                            obj.pose[2], size), state=state))
+                                                            obj.pose[2], size), TABLE, "on",
+                           state=state))
 
     # -- building -------------------------------------------------------------------------
     def _add(self, body: Body) -> None:
@@ -113,9 +123,32 @@ class Scene:
         self.by_uid[body.uid] = body.name
         self.world.add_body(body.name, coal.Box(*body.size), body.pose)
 
-    def populate(self, initial_places: dict[str, str]) -> None:
-        """Packages into pantry slots (first-seen order), then each ingredient on its place."""
-        packages = []
+    def populate(self, initial_places: dict[str, str],
+                 containers: Collection[str] = ()) -> None:
+        """Packages and loose table items into pantry slots (first-seen order), then each
+        ingredient on its place. `containers` names the packages among the keys (a package
+        that is only a place, or is named like "jar#2", needs no mention)."""
+        standing = self._pantry_users(initial_places, set(containers))
+        slots = self.kitchen.pantry_slots
+        if len(standing) > len(slots):
+            raise InvalidInputError(f"{len(standing)} packages and loose items but only "
+                                    f"{len(slots)} pantry slots: {standing}")
+        for (name, role), slot in zip(standing.items(), slots):
+            size = np.array(PACKAGE_SIZES.get(package_category(name), DEFAULT_PACKAGE)
+                            if role == "package" else INGREDIENT_SIZE)
+            self._add(Body(name, role, size, _centre(slot[0], slot[1], slot[2], size),
+                           support=TABLE, relation="on",
+                           state="closed" if role == "package" else None))
+        for obj in _support_order(initial_places):
+            if obj not in self.bodies:
+                self.create(obj, "ingredient", initial_places[obj], "on")
+
+    def _pantry_users(self, initial_places: dict[str, str], containers: set[str]) -> dict[str, str]:
+        """What stands in a pantry slot, name -> role, in first-seen order."""
+        def package(name: str) -> bool:
+            return name in containers or is_package(name)
+
+        standing: dict[str, str] = {}
         for obj, place in initial_places.items():
             if not place or not obj:
                 raise InvalidInputError(f"blank object or place in initial places: {obj!r}")
@@ -124,18 +157,10 @@ class Scene:
             if place not in self.bodies and place not in initial_places:
                 if not is_package(place):
                     raise UnknownNameError(f"unknown place {place!r} for {obj!r}")
-                if place not in packages:
-                    packages.append(place)
-        slots = self.kitchen.pantry_slots
-        if len(packages) > len(slots):
-            raise InvalidInputError(f"{len(packages)} packages but only {len(slots)} pantry "
-                                    f"slots: {packages}")
-        for name, slot in zip(packages, slots):
-            size = np.array(PACKAGE_SIZES.get(package_category(name), DEFAULT_PACKAGE))
-            self._add(Body(name, "package", size, _centre(slot[0], slot[1], slot[2], size),
-                           state="closed"))
-        for obj in _support_order(initial_places):
-            self.create(obj, "ingredient", initial_places[obj], "on")
+                standing.setdefault(place, "package")
+            if place == TABLE or package(obj):
+                standing.setdefault(obj, "package" if package(obj) else "ingredient")
+        return standing
 
     def add_box(self, name: str, role: str, size: tuple[float, float, float],
                 centre: tuple[float, float, float]) -> Body:
@@ -158,11 +183,44 @@ class Scene:
         except KeyError:
             raise UnknownNameError(f"unknown object {name!r}") from None
 
-    def rest_pose(self, size: np.ndarray, support: str) -> pin.SE3:
-        """Where a body of this size rests in or on `support`: centred on its top."""
+    def rest_pose(self, size: np.ndarray, support: str, name: str | None = None) -> pin.SE3:
+        """Where a body of this size (named `name`, if it exists) rests in or on `support`:
+        at the spot farthest from what already rests there, on top of any pile there."""
+        xy = self.free_spot(support, size, name)
+        return _centre(xy[0], xy[1], self.surface_at(support, xy, size, name), size)
+
+    def surface_at(self, support: str, xy: np.ndarray, size: np.ndarray,
+                   name: str | None = None) -> float:
+        """The height a body of this size lands at over xy on `support`: the support's top,
+        or the top of the food piled on it there (a blender holds one pile)."""
+        top = self.get(support).top
+        if support == TABLE:
+            return top
+        half = np.asarray(size[:2]) / 2
+        pile = [self.bodies[n] for n in self.dependents(support) if n != name
+                and self.bodies[n].role in FOOD and name not in self.dependents(n)]
+        for body in pile:
+            if np.all(np.abs(body.pose.translation[:2] - xy) < body.size[:2] / 2 + half):
+                top = max(top, body.top)
+        return top
+
+    def free_spot(self, support: str, size: np.ndarray, name: str | None = None) -> np.ndarray:
+        """The xy on `support` farthest from the other bodies resting on it: a grid of
+        spots a body width plus SPOT_GAP apart, nearest the centre on ties."""
         base = self.get(support)
-        x, y = base.pose.translation[:2]
-        return _centre(x, y, base.top, size)
+        centre = base.pose.translation[:2]
+        if base.role == TABLE:
+            return np.asarray(self.get(name).pose.translation[:2] if name in self.bodies
+                              else centre)
+        others = [b.pose.translation[:2] for b in self.bodies.values()
+                  if b.support == support and b.name != name]
+        food = name not in self.bodies or self.bodies[name].role in FOOD
+        spots = _grid(centre, base.size[:2], np.asarray(size[:2]), FOOD_GAP if food else SPOT_GAP)
+        clearance = [min((np.linalg.norm(spot - o) for o in others), default=1.0)
+                     for spot in spots]
+        best = max(range(len(spots)),
+                   key=lambda k: (round(clearance[k], 4), -np.linalg.norm(spots[k] - centre)))
+        return spots[best]
 
     def dependents(self, name: str) -> list[str]:
         """Everything resting (directly or not) in or on `name`."""
@@ -193,8 +251,20 @@ class Scene:
     def settle(self, name: str, support: str, relation: str) -> None:
         """Put a body upright at rest in or on `support`."""
         body = self.get(name)
-        self.move(name, self.rest_pose(body.size, support))
+        self.move(name, self.rest_pose(body.size, support, name))
         body.support, body.relation = support, relation
+
+    def merge(self, product: str, vessel: str) -> None:
+        """The food resting in `vessel` becomes `product`: those bodies leave every check
+        (parked far away, resting on the product) and the product takes the centre."""
+        for body in list(self.bodies.values()):
+            if body.support == vessel and body.role in FOOD and body.name != product:
+                for name in [body.name, *self.dependents(body.name)]:
+                    self._set_pose(self.bodies[name], pin.SE3(np.eye(3), PARKED.copy()))
+                body.support, body.relation = product, "in"
+        made = self.get(product)
+        self.move(product, _centre(*self.get(vessel).pose.translation[:2],
+                                   self.get(vessel).top, made.size))
 
     def surface_below(self, xy: np.ndarray, exclude: set[str], below: float,
                       vessels_only: bool = False) -> str:
@@ -215,8 +285,18 @@ class Scene:
         between the target's bottom and just above its top."""
         body, base = self.get(name), self.get(target)
         xy = body.pose.translation[:2]
-        return (base.covers(xy, tolerance)
-                and base.bottom - tolerance <= body.bottom <= base.top + tolerance)
+        if not base.covers(xy, tolerance):
+            return False
+        return (base.bottom - tolerance <= body.bottom <= base.top + tolerance
+                or self._piled_on(body, target))
+
+    def _piled_on(self, body: Body, target: str) -> bool:
+        """Whether `body` lies on a pile of food that stands in or on `target`."""
+        support = body.support
+        while support is not None and support in self.bodies \
+                and self.bodies[support].role in FOOD:
+            support = self.bodies[support].support
+        return support == target and body.support != target
 
     def highest_top(self, exclude: set[str]) -> float:
         return max(b.top for b in self.bodies.values() if b.name not in exclude)
@@ -242,6 +322,17 @@ class Scene:
         self.by_uid.pop(body.uid, None)
         p.removeBody(body.uid, physicsClientId=self.client)
         self.world.retire(name)
+
+
+def _grid(centre: np.ndarray, area: np.ndarray, size: np.ndarray,
+          gap: float) -> list[np.ndarray]:
+    """Spots for bodies of `size`, `gap` apart, within a footprint `area` around `centre`."""
+    step = float(size.max()) + gap
+    axes = []
+    for extent, width in zip(area, size):
+        count = max(1, int((extent - width) / step + 1e-9) + 1)
+        axes.append((np.arange(count) - (count - 1) / 2) * step)
+    return [centre + np.array([dx, dy]) for dx in axes[0] for dy in axes[1]]
 
 
 def _support_order(initial_places: dict[str, str]) -> list[str]:

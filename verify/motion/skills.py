@@ -10,12 +10,13 @@ from __future__ import annotations
 from typing import Callable
 
 import numpy as np
+import pinocchio as pin
 
 from domains.cooking.kitchen import APPLIANCE, TOOL
 from verify.motion.primitives import (APPROACH, POUR_TILT, SHAKE_TILT, Empty, Move, Op,
                                       Planner, SetState, Stir, Take, at, down, expected_pose,
                                       raised, tilted)
-from verify.motion.scene import Scene
+from verify.motion.scene import FOOD, Scene
 from verify.motion.step import EFFECT, Failure, MotionStep
 
 Phase = Callable[[], list[Op]]
@@ -38,12 +39,32 @@ def default_tool(scene: Scene, skill: str) -> str | None:
     return None
 
 
-def pick_and_place(plan: Planner, step: MotionStep) -> list[Op]:
-    ops, grasp, hang = plan.pick(step.object, expected_pose(plan.scene, step.object,
-                                                            step.source), "grasp")
-    target = plan.scene.get(step.target)
-    return ops + plan.put(grasp, hang, step.object, target.pose.translation[:2], target.top,
-                          step.target)
+def pick_and_place(plan: Planner, step: MotionStep, shake: bool = False) -> list[Op]:
+    """Pick the object, put it on a free spot of the target (shaking it over the target
+    first for a pinch sprinkled from a board)."""
+    ops, hold = plan.pick(step.object, expected_pose(plan.scene, step.object, step.source),
+                          "grasp")
+    scene = plan.scene
+    size = scene.get(step.object).size
+    spot = scene.free_spot(step.target, size, step.object)
+    surface = scene.surface_at(step.target, spot, size, step.object)
+    put = plan.put(hold, step.object, spot, surface, step.target)
+    if shake:
+        over = raised(put[1].pose, 0.06)
+        ops += [put[0], Move("over target", over), Move("shake", raised(over, 0.02)),
+                Move("shake", over)]
+    return ops + put
+
+
+def _is_food(plan: Planner, name: str) -> bool:
+    return plan.scene.get(name).role in FOOD
+
+
+def _pourable(plan: Planner, container: str) -> bool:
+    """A container the gripper can tip: not a work surface (a board, a plate), nor food."""
+    body = plan.scene.get(container)
+    category = next((o.category for o in plan.scene.kitchen.objects if o.name == container), "")
+    return body.role in ("container", "package") and category not in ("board", "plate")
 
 
 def _container_of(plan: Planner, step: MotionStep) -> str:
@@ -53,25 +74,28 @@ def _container_of(plan: Planner, step: MotionStep) -> str:
 def pour(plan: Planner, step: MotionStep, shake: bool = False) -> list[Op]:
     """Grasp the container, hold it over the target, tip it (shake it), put it back."""
     scene = plan.scene
+    if not _pourable(plan, _container_of(plan, step)):
+        return pick_and_place(plan, step, shake=True) if shake else \
+            pick_and_place(plan, step)
     vessel = scene.get(_container_of(plan, step))
     home, home_support = vessel.pose.copy(), vessel.support or "table"
-    ops, grasp, hang = plan.pick(vessel.name, home, "grasp container")
-    over = plan.over(grasp, hang, scene.get(step.target), 0.08 if shake else 0.06)
+    ops, hold = plan.pick(vessel.name, home, "grasp container")
+    over = plan.over(hold, scene.get(step.target), 0.08 if shake else 0.06)
     tip = tilted(over, SHAKE_TILT if shake else POUR_TILT)
     touch = _around(plan, step.target, step.object)
     ops += [Move("over target", over), Move("tilt", tip, touch)]
     if shake:
         ops += [Move("shake", raised(tip, 0.02), touch), Move("shake", tip, touch)]
-    ops += [Empty("pour", step.object, 0.8 if shake else 1.0), Move("untilt", over, touch)]
-    return ops + plan.put(grasp, hang, vessel.name, home.translation[:2],
+    ops += [Empty("pour", step.object, 0.8 if shake else 1.0, _is_food(plan, step.target)),
+            Move("untilt", over, touch)]
+    return ops + plan.put(hold, vessel.name, home.translation[:2],
                           home.translation[2] - vessel.size[2] / 2, home_support)
 
 
-def _tool_over(plan: Planner, tool: str, body_name: str, above: float) -> object:
-    grasp, hang = plan.tool_hang(tool)
+def _tool_over(plan: Planner, tool: str, body_name: str, above: float) -> pin.SE3:
+    hold = plan.tool_hold(tool)
     body = plan.scene.get(body_name)
-    xy = body.pose.translation[:2]
-    return at(grasp, [xy[0], xy[1], body.top + hang + above])
+    return hold.tcp_at(body.pose.translation[:2], body.top + hold.hang + above)
 
 
 def scoop(plan: Planner, step: MotionStep) -> list[Op]:
@@ -85,7 +109,7 @@ def scoop(plan: Planner, step: MotionStep) -> list[Op]:
                         Move("lift", raised(dip, APPROACH), _around(plan, source, step.object)),
                         Move("over target", over),
                         Move("tilt", tilted(over, 1.2), _around(plan, step.target)),
-                        Empty("tip", step.object, 0.8),
+                        Empty("tip", step.object, 0.8, _is_food(plan, step.target)),
                         Move("untilt", over, _around(plan, step.target, step.object))]
     return plan.use_tool(tool, middle)
 
@@ -109,17 +133,17 @@ def spread(plan: Planner, step: MotionStep) -> list[Op]:
                         Take("load knife", step.object),
                         Move("lift", raised(dip, APPROACH), _around(plan, source, step.object)),
                         Move("over target", raised(onto, APPROACH)), Move("lower", onto, touch),
-                        *_strokes(onto, touch), Empty("spread", step.object, 0.0),
+                        *_strokes(onto, touch), Empty("spread", step.object, 0.0, _is_food(plan, step.target)),
                         Move("lift", raised(onto, APPROACH), touch)]
     return plan.use_tool(tool, middle)
 
 
 def cut(plan: Planner, step: MotionStep) -> list[Op]:
     tool = step.tool or default_tool(plan.scene, "cut")
-    grasp, hang = plan.tool_hang(tool)
+    hold = plan.tool_hold(tool)
     food = expected_pose(plan.scene, step.object, step.source)
     top = food.translation[2] + plan.scene.get(step.object).size[2] / 2
-    blade = at(grasp, [food.translation[0], food.translation[1], top + hang + 0.005])
+    blade = hold.tcp_at(food.translation[:2], top + hold.hang + 0.005)
     touch = _around(plan, step.object, step.target)
     middle: list[Op] = [Move("over food", raised(blade, APPROACH))]
     for k in range(3):
@@ -155,8 +179,11 @@ def switch_point(plan: Planner, name: str) -> np.ndarray:
 
 
 def switch(plan: Planner, name: str, state: str) -> list[Op]:
+    """Press the switch with the open fingers lying along the edge, clear of what stands
+    on the appliance."""
     point = switch_point(plan, name)
-    press = down(point + [0.0, 0.0, 0.01], 0.0)
+    inward = plan.scene.get(name).pose.translation[:2] - point[:2]
+    press = down(point + [0.0, 0.0, 0.01], float(np.arctan2(inward[1], inward[0])) + np.pi / 2)
     touch = frozenset({name})
     return [Move("over switch", raised(press, APPROACH)), Move("switch", press, touch),
             SetState("press", name, state, point), Move("release switch",
@@ -166,7 +193,7 @@ def switch(plan: Planner, name: str, state: str) -> list[Op]:
 def open_lid(plan: Planner, step: MotionStep) -> list[Op]:
     body = plan.scene.get(step.object)
     top = body.pose.translation + [0.0, 0.0, body.size[2] / 2]
-    grip = down(top - [0.0, 0.0, min(0.01, body.size[2] / 3)], 0.0)
+    grip = down(top - [0.0, 0.0, min(0.01, body.size[2] / 3)], float(np.arctan2(top[1], top[0])))
     touch = frozenset({step.object})
     return [Move("over lid", raised(grip, APPROACH)), Move("lid", grip, touch),
             SetState("lift lid", step.object, step.relation, top),

@@ -134,8 +134,11 @@ def make_action(skills: tuple[str, ...], v: Vocabulary, facts: Facts) -> Instant
     """The schema for one skill or a compound of skills."""
     primary = primary_skill(skills)
     relation = {"switch": v.power, "open": v.lid}.get(primary, v.spatial)
+    # Food may be put into a tool ("scoop the sugar into the spoon"); it is mixed, cut or
+    # heated only in or on a body.
     kinds = {"switch": (v.machine, v.machine), "open": (v.vessel, v.vessel),
-             "pick-and-place": (v.body, v.body)}.get(primary, (v.food, v.body))
+             "pick-and-place": (v.body, v.thing), "mix": (v.food, v.body),
+             "cut": (v.food, v.body), "heat": (v.food, v.body)}.get(primary, (v.food, v.thing))
     action = InstantaneousAction(action_name(skills), x=kinds[0], t=kinds[1], r=relation)
     x, t, r = action.parameters
     action.add_precondition(_precondition(primary, x, t, r, v, facts))
@@ -245,7 +248,7 @@ def _add_effects(action: InstantaneousAction, skills: tuple[str, ...], primary: 
 def _move(action: InstantaneousAction, x, t, r, v: Vocabulary) -> None:
     """`x` ends `r` `t` and nowhere else. The deletes are conditioned on equalities only,
     which a grounder settles statically, never on where `x` lies."""
-    p = Variable("p", v.body)
+    p = Variable("p", v.thing)
     elsewhere = Not(Equals(p, t))
     for relation in (v.relations["in"], v.relations["on"]):
         action.add_effect(v.at(x, p, relation), False, condition=elsewhere, forall=[p])

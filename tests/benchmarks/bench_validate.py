@@ -1,0 +1,96 @@
+"""Symbolic benchmark: validation time of a 100-step plan, and Fast Downward's planning
+time on every project recipe (its plan validated).
+
+The 100-step plan is a recipe's gold plan padded with switch on / switch off pairs of an
+appliance the goal does not mention, so it stays valid and exercises the simulator.
+
+Run: python tests/benchmarks/bench_validate.py [--time-limit 60] [--recipe NAME ...] [--no-plan]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+from domains.cooking.kitchen import DEFAULT_KITCHEN
+from domains.cooking.recipes import get_recipe, load_recipes
+from domains.core import Subgoal
+from domains.pddl.compile import CompiledProblem, compile_recipe
+from domains.pddl.environment import quiet_environment
+from verify.planner import SymbolicOptions, plan_symbolic
+from verify.symbolic import validate
+
+LONG_PLAN = 100
+
+
+def padded_plan(compiled: CompiledProblem, gold: tuple[Subgoal, ...], length: int) -> list[Subgoal]:
+    """`gold` then on/off pairs of an appliance that starts off, up to `length` steps."""
+    world = compiled.world
+    appliance = next(n for n, k in sorted(world.kinds.items())
+                     if k == "appliance" and n not in world.powered)
+    pair = [Subgoal(("switch",), appliance, "on", appliance),
+            Subgoal(("switch",), appliance, "off", appliance)]
+    plan = list(gold)
+    while len(plan) + 2 <= length:
+        plan += pair
+    return plan
+
+
+def bench_long_plan(name: str = "chicken noodle soup", repeats: int = 3) -> None:
+    compiled = compile_recipe(get_recipe(name), DEFAULT_KITCHEN, extra_places=("stove",))
+    plan = padded_plan(compiled, get_recipe(name).subgoals, LONG_PLAN)
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        verdict = validate(compiled, plan)
+        times.append(time.perf_counter() - start)
+    assert verdict.valid, verdict.reason
+    print(f"validate a {len(plan)}-step plan ({name}, padded): best {min(times):.3f} s, "
+          f"{1000 * min(times) / len(plan):.2f} ms a step")
+
+
+def bench_gold_plans() -> None:
+    steps, seconds = 0, 0.0
+    for recipe in load_recipes():
+        compiled = compile_recipe(recipe, DEFAULT_KITCHEN)
+        start = time.perf_counter()
+        assert validate(compiled, recipe.subgoals).valid, recipe.name
+        seconds += time.perf_counter() - start
+        steps += len(recipe.subgoals)
+    print(f"validate 28 gold plans: {steps} steps in {seconds:.2f} s, "
+          f"{1000 * seconds / steps:.2f} ms a step")
+
+
+def bench_planning(names: list[str], time_limit: float) -> None:
+    options = SymbolicOptions("fast-downward", time_limit)
+    solved, times = 0, []
+    for name in names:
+        recipe = get_recipe(name)
+        compiled = compile_recipe(recipe, DEFAULT_KITCHEN)
+        result = plan_symbolic(compiled, options)
+        valid = result.solved and validate(compiled, result.subgoals).valid
+        solved += valid
+        times.append(result.seconds)
+        print(f"  {name:34s} {len(compiled.world.kinds):3d} things  {result.status:10s} "
+              f"{result.seconds:6.1f} s  {len(result.subgoals):3d} steps (gold {len(recipe.subgoals)})"
+              f"  {'valid' if valid else result.reason or 'INVALID'}", flush=True)
+    times.sort()
+    print(f"fast-downward: {solved}/{len(names)} solved and valid within {time_limit:g} s; "
+          f"median {times[len(times) // 2]:.1f} s, max {times[-1]:.1f} s")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--time-limit", type=float, default=60.0)
+    parser.add_argument("--recipe", action="append", help="plan only these (repeatable)")
+    parser.add_argument("--no-plan", action="store_true", help="validation figures only")
+    args = parser.parse_args()
+    quiet_environment()
+    bench_long_plan()
+    bench_gold_plans()
+    if not args.no_plan:
+        bench_planning(args.recipe or [r.name for r in load_recipes()], args.time_limit)
+
+
+if __name__ == "__main__":
+    main()

@@ -22,6 +22,16 @@ The physics the schemas enforce:
 A compound skill ("cook and stir" is heat + mix) takes the preconditions of its primary
 skill (the one that moves or acts first, by `PRIMARY_ORDER`), the tool requirements of the
 others, and the effects of all.
+
+The formulation is shaped for a classical planner's grounder (Fast Downward's took minutes
+on nested quantifiers over untyped parameters): parameters are typed (food, vessel,
+machine, utensil under body and thing), so a schema grounds only over what it can act on;
+no precondition quantifies: where a thing lies is kept, beside `at`, in fluents that every
+move updates (`within`, `placed`, `sealed`, `on_work_surface`, `heated`), a product's
+components are spelt out per product, and a tool is a nullary fact of the kitchen. Moving
+deletes the old places with effects conditioned on equalities only, which a grounder
+settles statically. The contents of a vessel are still reached by a universal effect
+(heating, mixing, switching, closing).
 """
 
 from __future__ import annotations

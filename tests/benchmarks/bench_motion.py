@@ -1,4 +1,5 @@
-"""Motion benchmark: per-step check time on a 20-step plan, and IK success on reachable targets.
+"""Motion benchmark: per-step check time on a real recipe's gold plan (its first 20 steps),
+and IK success on reachable targets.
 
 Run: python tests/benchmarks/bench_motion.py   (one thread; prints its figures)
 """
@@ -16,33 +17,28 @@ import pinocchio as pin
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from test_motion_check import GOLD, PLACES  # noqa: E402
-from verify.motion.check import MotionChecker, MotionStep  # noqa: E402
+from domains.cooking.kitchen import DEFAULT_KITCHEN  # noqa: E402
+from domains.cooking.recipes import get_recipe  # noqa: E402
+from domains.pddl.compile import compile_recipe  # noqa: E402
+from hybridplan.motion import initial_scene, motion_steps  # noqa: E402
+from verify.motion.check import MotionChecker  # noqa: E402
 from verify.motion.collision import CollisionWorld  # noqa: E402
 from verify.motion.ik import solve_ik  # noqa: E402
 
-EXTRA = [
-    MotionStep(("pick-and-place",), "bread", "cutting board", "plate", "on"),
-    MotionStep(("switch",), "toaster", None, "toaster", "on"),
-    MotionStep(("pick-and-place",), "small bowl", None, "cutting board", "on"),
-    MotionStep(("pour",), "egg", "frying pan", "small bowl", "in"),
-    MotionStep(("switch",), "stove", None, "stove", "off"),
-    MotionStep(("open",), "jar#1", None, "jar#1", "open"),
-    MotionStep(("pick-and-place",), "mug", None, "plate", "on"),
-    MotionStep(("mix",), "dressing", None, "salad bowl", "in", "spoon"),
-    MotionStep(("pick-and-place",), "glass", None, "serving plate", "on"),
-]
+RECIPE = "spaghetti with tomato sauce"   # 25 steps: pours, cuts, heats on two burners, mixes
 
 
-def bench_steps(checker: MotionChecker) -> None:
-    checker.reset(PLACES)
-    steps = (GOLD + EXTRA)[:20]
+def bench_steps(checker: MotionChecker, count: int = 20) -> None:
+    recipe = get_recipe(RECIPE)
+    compiled = compile_recipe(recipe, DEFAULT_KITCHEN)
+    checker.reset(*initial_scene(compiled, DEFAULT_KITCHEN))
+    steps = motion_steps(compiled, list(recipe.subgoals), DEFAULT_KITCHEN)[:count]
     start = time.perf_counter()
     verdicts = [checker.check(step) for step in steps]
     total = time.perf_counter() - start
     times = [v.seconds for v in verdicts]
-    print(f"{len(steps)}-step plan: {sum(v.feasible for v in verdicts)} feasible, total "
-          f"{total:.2f} s, median {1000 * statistics.median(times):.0f} ms, "
+    print(f"{RECIPE}, first {len(steps)} gold steps: {sum(v.feasible for v in verdicts)} "
+          f"feasible, total {total:.2f} s, median {1000 * statistics.median(times):.0f} ms, "
           f"max {1000 * max(times):.0f} ms")
     for step, verdict in zip(steps, verdicts):
         if not verdict.feasible:

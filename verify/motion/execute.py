@@ -20,7 +20,7 @@ from verify.motion.ik import IKOptions, solve_ik
 from verify.motion.paths import PathOptions, densify, plan_path
 from verify.motion.primitives import Empty, Grasp, Move, Op, Release, SetState, Stir, Take
 from verify.motion.robot import BulletRobot, PinRobot
-from verify.motion.scene import Scene
+from verify.motion.scene import MERGED, Scene
 from verify.motion.step import COLLISION, NO_IK, NO_PATH, Failure
 
 CONTACT_DEPTH = 0.003     # pybullet penetration (m) that counts as a collision
@@ -204,7 +204,8 @@ class Executor:
         """`name` leaves the held body for the surface under the TCP when tipped enough."""
         held = self.world.held
         body = self.scene.bodies.get(name)
-        if held is None or body is None or name not in self.scene.dependents(held.name):
+        if held is None or body is None or body.role == MERGED \
+                or name not in self.scene.dependents(held.name):
             return
         vessel = self.scene.get(held.name)
         tilt = float(np.arccos(np.clip(vessel.pose.rotation[2, 2], -1.0, 1.0)))

@@ -37,6 +37,7 @@ SPOT_GAP = 0.02            # between neighbouring spots for vessels (pans on the
 FOOD_GAP = 0.05            # between neighbouring spots for food: room for the fingers
 PARKED = np.array([50.0, 50.0, -50.0])   # where merged ingredients wait, out of every check
 FOOD = ("ingredient", "product")
+MERGED = "merged"          # food that went into a product: no longer a thing of its own
 COLOURS = {"table": (0.75, 0.6, 0.45, 1), "container": (0.85, 0.85, 0.9, 1),
            "tool": (0.5, 0.5, 0.55, 1), "appliance": (0.3, 0.3, 0.3, 1),
            "package": (0.9, 0.7, 0.3, 1), "ingredient": (0.8, 0.3, 0.2, 1),
@@ -78,6 +79,7 @@ class SceneState:
     supports: dict[str, tuple[str | None, str | None]]
     states: dict[str, str | None]
     names: tuple[str, ...]
+    roles: dict[str, str]
 
 
 def package_category(name: str) -> str:
@@ -206,7 +208,8 @@ class Scene:
 
     def free_spot(self, support: str, size: np.ndarray, name: str | None = None) -> np.ndarray:
         """The xy on `support` farthest from the other bodies resting on it: a grid of
-        spots a body width plus SPOT_GAP apart, nearest the centre on ties."""
+        spots a body width plus a gap apart, nearest the centre on ties, then nearest
+        where the body is now (a pan goes to the burner on its side)."""
         base = self.get(support)
         centre = base.pose.translation[:2]
         if base.role == TABLE:
@@ -218,8 +221,10 @@ class Scene:
         spots = _grid(centre, base.size[:2], np.asarray(size[:2]), FOOD_GAP if food else SPOT_GAP)
         clearance = [min((np.linalg.norm(spot - o) for o in others), default=1.0)
                      for spot in spots]
+        here = self.bodies[name].pose.translation[:2] if name in self.bodies else centre
         best = max(range(len(spots)),
-                   key=lambda k: (round(clearance[k], 4), -np.linalg.norm(spots[k] - centre)))
+                   key=lambda k: (round(clearance[k], 4), -round(np.linalg.norm(spots[k] - centre), 4),
+                                  -np.linalg.norm(spots[k] - here)))
         return spots[best]
 
     def dependents(self, name: str) -> list[str]:
@@ -261,6 +266,7 @@ class Scene:
             if body.support == vessel and body.role in FOOD and body.name != product:
                 for name in [body.name, *self.dependents(body.name)]:
                     self._set_pose(self.bodies[name], pin.SE3(np.eye(3), PARKED.copy()))
+                    self.bodies[name].role = MERGED
                 body.support, body.relation = product, "in"
         made = self.get(product)
         self.move(product, _centre(*self.get(vessel).pose.translation[:2],
@@ -305,7 +311,8 @@ class Scene:
     def save(self) -> SceneState:
         return SceneState({n: b.pose.copy() for n, b in self.bodies.items()},
                           {n: (b.support, b.relation) for n, b in self.bodies.items()},
-                          {n: b.state for n, b in self.bodies.items()}, tuple(self.bodies))
+                          {n: b.state for n, b in self.bodies.items()}, tuple(self.bodies),
+                          {n: b.role for n, b in self.bodies.items()})
 
     def restore(self, saved: SceneState) -> None:
         for name in [n for n in self.bodies if n not in saved.names]:
@@ -315,6 +322,7 @@ class Scene:
             self._set_pose(body, saved.poses[name])
             body.support, body.relation = saved.supports[name]
             body.state = saved.states[name]
+            body.role = saved.roles[name]
 
     def _hide(self, name: str) -> None:
         """Bodies made by an undone step leave the scene (the coal world keeps them far)."""

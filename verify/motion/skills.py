@@ -7,6 +7,7 @@ switch).
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Callable
 
 import numpy as np
@@ -140,7 +141,7 @@ def spread(plan: Planner, step: MotionStep) -> list[Op]:
 
 def cut(plan: Planner, step: MotionStep) -> list[Op]:
     tool = step.tool or default_tool(plan.scene, "cut")
-    hold = plan.tool_hold(tool)
+    hold = replace(plan.tool_hold(tool), radial=False)  # the blade swings with the arm
     food = expected_pose(plan.scene, step.object, step.source)
     top = food.translation[2] + plan.scene.get(step.object).size[2] / 2
     blade = hold.tcp_at(food.translation[:2], top + hold.hang + 0.005)

@@ -115,12 +115,19 @@ def scoop(plan: Planner, step: MotionStep) -> list[Op]:
     return plan.use_tool(tool, middle)
 
 
-def _strokes(pose, touch: frozenset[str], count: int = 2) -> list[Op]:
+def _strokes(pose, touch: frozenset[str], reach: float, count: int = 2) -> list[Op]:
+    """Back-and-forth strokes `reach` either side along x, ending over the centre, so
+    what the tool leaves lands on the target and not beside it."""
     ops: list[Op] = []
     for k in range(count):
-        shift = 0.03 if k % 2 == 0 else -0.03
+        shift = reach if k % 2 == 0 else -reach
         ops.append(Move("stroke", at(pose, pose.translation + [shift, 0.0, 0.0]), touch))
-    return ops
+    return ops + [Move("stroke", pose, touch)]
+
+
+def _stroke_reach(plan: Planner, target: str) -> float:
+    """How far a stroke may go from the target's centre and stay over it."""
+    return float(min(0.03, max(0.005, plan.scene.get(target).size[0] / 2 - 0.005)))
 
 
 def spread(plan: Planner, step: MotionStep) -> list[Op]:
@@ -134,7 +141,8 @@ def spread(plan: Planner, step: MotionStep) -> list[Op]:
                         Take("load knife", step.object),
                         Move("lift", raised(dip, APPROACH), _around(plan, source, step.object)),
                         Move("over target", raised(onto, APPROACH)), Move("lower", onto, touch),
-                        *_strokes(onto, touch), Empty("spread", step.object, 0.0, _is_food(plan, step.target)),
+                        *_strokes(onto, touch, _stroke_reach(plan, step.target)),
+                        Empty("spread", step.object, 0.0, _is_food(plan, step.target)),
                         Move("lift", raised(onto, APPROACH), touch)]
     return plan.use_tool(tool, middle)
 

@@ -3,8 +3,9 @@
 Fast Downward (or pyperplan) solves the recipe's problem, or a variant of it: another
 initial state (a mid-plan state, for repair) and other goals (a failing step's
 preconditions). Its plan comes back as subgoals, so it validates, compares and repairs
-like a proposal. The planner runs in a child process of its own process group, so the time
-limit is hard: on expiry the whole group, planner binaries included, is killed.
+like a proposal. The planner runs in a child process, so the time
+limit is hard: on expiry the child and every process under it, planner binaries included,
+are killed.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import multiprocessing
 import os
 import signal
 import time
+from pathlib import Path
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
@@ -41,6 +43,7 @@ RawPlan = list[tuple[str, tuple[str, ...]]]
 class SymbolicOptions:
     planner: str = "fast-downward"
     time_limit: float = 60.0  # seconds, wall clock, for the whole call
+    compounds: bool = False   # offer the planner the compound skills too (a larger grounding)
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -68,29 +71,50 @@ def plan_symbolic(compiled: CompiledProblem, options: SymbolicOptions = Symbolic
     a simulator state works too) to `goals` (boolean expressions over the problem's
     fluents, replacing the recipe's goal), within `options.time_limit` seconds."""
     start = time.monotonic()
-    problem = planning_problem(compiled, initial_state, goals)
+    problem = planning_problem(compiled, initial_state, goals, options.compounds)
     status, raw, reason = _run_in_child(problem, options)
     subgoals = tuple(_subgoal(compiled, name, args) for name, args in raw)
     return SymbolicResult(status, subgoals, time.monotonic() - start, reason)
 
 
 def planning_problem(compiled: CompiledProblem, initial_state: Mapping[FNode, object] | None = None,
-                     goals: Iterable[FNode] | None = None) -> Problem:
-    """The compiled problem, or a copy with another initial state and goal."""
-    if initial_state is None and goals is None:
-        return compiled.problem
-    problem = compiled.problem.clone()
+                     goals: Iterable[FNode] | None = None, compounds: bool = False) -> Problem:
+    """The problem the planner gets: the compiled one with `initial_state` over its initial
+    values and `goals` for its goal, and two reductions that lose no plan for the goal:
+    utensils nothing lies in and no goal names are left out (tools act as facts of the
+    kitchen; one matters as an object only as a place), and, unless `compounds`, so are
+    the compound skills (each is its parts done in one step)."""
+    source = compiled.problem
+    values = dict(source.explicit_initial_values)
     if initial_state is not None:
-        for fluent, value in _values(compiled.problem, initial_state).items():
+        values.update(_values(source, initial_state))
+    goals = list(source.goals if goals is None else goals)
+    if not goals:
+        raise InvalidInputError("goals is empty: give at least one condition to reach")
+    used = set().union(*(_objects_in(e) for e in goals),
+                       *(_objects_in(f) for f, value in values.items() if _is_true(value)))
+    utensil = compiled.vocabulary.utensil
+    problem = Problem(source.name)
+    for fluent in source.fluents:
+        problem.add_fluent(fluent, default_initial_value=source.fluents_defaults.get(fluent))
+    problem.add_objects(o for o in source.all_objects if o.type != utensil or o in used)
+    problem.add_actions(a for skills, a in compiled.actions.items() if compounds or len(skills) == 1)
+    for fluent, value in values.items():
+        if _objects_in(fluent) <= set(problem.all_objects):
             problem.set_initial_value(fluent, value)
-    if goals is not None:
-        goals = list(goals)
-        if not goals:
-            raise InvalidInputError("goals is empty: give at least one condition to reach")
-        problem.clear_goals()
-        for goal in goals:
-            problem.add_goal(goal)
+    for goal in goals:
+        problem.add_goal(goal)
     return problem
+
+
+def _objects_in(expression: FNode) -> set:
+    if expression.is_object_exp():
+        return {expression.object()}
+    return set().union(set(), *(_objects_in(a) for a in expression.args))
+
+
+def _is_true(value) -> bool:
+    return value is True or (isinstance(value, FNode) and value.is_true())
 
 
 def _values(problem: Problem, state) -> dict[FNode, object]:
@@ -115,12 +139,11 @@ def _run_in_child(problem: Problem, options: SymbolicOptions) -> tuple[str, RawP
     except EOFError:
         return ERROR, [], f"the {options.planner} process died (exit code {child.exitcode})"
     finally:
-        _kill_group(child)
+        _kill_tree(child)
         receiver.close()
 
 
 def _child(problem: Problem, options: SymbolicOptions, sender) -> None:
-    os.setpgrp()  # planner binaries join this group, so one kill ends them all
     try:
         sender.send(_solve(problem, options))
     except Exception as error:  # reported to the parent, which has no other way to see it
@@ -142,13 +165,33 @@ def _solve(problem: Problem, options: SymbolicOptions) -> tuple[str, RawPlan, st
     return status, [], f"{options.planner}: {result.status.name.lower()}"
 
 
-def _kill_group(child) -> None:
+def _kill_tree(child) -> None:
+    """End the child and every process under it: the planner drivers start sessions of
+    their own, so killing the child alone would leave them running."""
     if child.is_alive():
-        try:
-            os.killpg(child.pid, signal.SIGKILL)
-        except ProcessLookupError:  # the child had not made its group yet
-            child.kill()
+        for pid in [*_descendants(child.pid), child.pid]:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
     child.join()
+
+
+def _descendants(pid: int) -> list[int]:
+    """Every process below `pid`, read from /proc (none where there is no /proc)."""
+    parents: dict[int, list[int]] = {}
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        parents.setdefault(int(fields[1]), []).append(int(stat.parent.name))
+    found, frontier = [], [pid]
+    while frontier:
+        below = parents.get(frontier.pop(), [])
+        found += below
+        frontier += below
+    return found
 
 
 def _subgoal(compiled: CompiledProblem, action: str, args: tuple[str, ...]) -> Subgoal:

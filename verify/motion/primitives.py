@@ -194,8 +194,9 @@ class Planner:
 
     def over(self, hold: Hold, target: Body, above: float) -> pin.SE3:
         """The TCP (a held vessel's rim) over the target's centre, the held body's bottom
-        `above` the target's top."""
-        return hold.tcp_at(target.pose.translation[:2], target.top + hold.hang + above)
+        `above` the target's top or the food piled in it."""
+        top = self.scene.contents_top(target.name)
+        return hold.tcp_at(target.pose.translation[:2], top + hold.hang + above)
 
     def use_tool(self, tool: str, middle: list[Op]) -> list[Op]:
         """Grasp the tool, do `middle` with it, put it back where it was."""
@@ -216,6 +217,6 @@ class Planner:
 def expected_pose(scene: Scene, name: str, source: str | None) -> pin.SE3:
     """Where the step says the object is: resting on its source, or where it is now."""
     body = scene.get(name)
-    if source is None or source == body.support or source == name:
+    if source is None or source in (body.support, name) or scene.piled_on(body, source):
         return body.pose
     return scene.rest_pose(body.size, source, name)

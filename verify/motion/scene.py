@@ -195,21 +195,27 @@ class Scene:
                    name: str | None = None) -> float:
         """The height a body of this size lands at over xy on `support`: the support's top,
         or the top of the food piled on it there (a blender holds one pile)."""
-        top = self.get(support).top
+        pile = self.pile_top(support, xy, size, name)
+        return pile.top if pile is not None else self.get(support).top
+
+    def pile_top(self, support: str, xy: np.ndarray, size: np.ndarray,
+                 name: str | None = None) -> Body | None:
+        """The highest food in or on `support` that a body of this size over xy would
+        land on, or None when it lands on the support itself."""
         if support == TABLE:
-            return top
+            return None
         half = np.asarray(size[:2]) / 2
         pile = [self.bodies[n] for n in self.dependents(support) if n != name
                 and self.bodies[n].role in FOOD and name not in self.dependents(n)]
-        for body in pile:
-            if np.all(np.abs(body.pose.translation[:2] - xy) < body.size[:2] / 2 + half):
-                top = max(top, body.top)
-        return top
+        under = [b for b in pile
+                 if np.all(np.abs(b.pose.translation[:2] - xy) < b.size[:2] / 2 + half)]
+        return max(under, key=lambda b: b.top, default=None)
 
     def free_spot(self, support: str, size: np.ndarray, name: str | None = None) -> np.ndarray:
         """The xy on `support` farthest from the other bodies resting on it: a grid of
-        spots a body width plus a gap apart, nearest the centre on ties, then nearest
-        where the body is now (a pan goes to the burner on its side)."""
+        spots a body width plus a gap apart; on ties the lowest pile (a full bowl fills
+        evenly), then nearest the centre, then nearest where the body is now (a pan goes
+        to the burner on its side)."""
         base = self.get(support)
         centre = base.pose.translation[:2]
         if base.role == TABLE:
@@ -222,8 +228,10 @@ class Scene:
         clearance = [min((np.linalg.norm(spot - o) for o in others), default=1.0)
                      for spot in spots]
         here = self.bodies[name].pose.translation[:2] if name in self.bodies else centre
+        height = [self.surface_at(support, spot, size, name) for spot in spots]
         best = max(range(len(spots)),
-                   key=lambda k: (round(clearance[k], 4), -round(np.linalg.norm(spots[k] - centre), 4),
+                   key=lambda k: (round(clearance[k], 4), -round(height[k], 4),
+                                  -round(np.linalg.norm(spots[k] - centre), 4),
                                   -np.linalg.norm(spots[k] - here)))
         return spots[best]
 
@@ -254,10 +262,13 @@ class Scene:
         self.world.set_pose(body.name, pose)
 
     def settle(self, name: str, support: str, relation: str) -> None:
-        """Put a body upright at rest in or on `support`."""
+        """Put a body upright at rest in or on `support`, on top of the food piled at its
+        spot there (it rests on that food, as a placed body would, and moves with it)."""
         body = self.get(name)
-        self.move(name, self.rest_pose(body.size, support, name))
-        body.support, body.relation = support, relation
+        pose = self.rest_pose(body.size, support, name)
+        pile = self.pile_top(support, pose.translation[:2], body.size, name)
+        self.move(name, pose)
+        body.support, body.relation = (pile.name if pile else support), relation
 
     def merge(self, product: str, vessel: str) -> None:
         """The food resting in `vessel` becomes `product`: those bodies leave every check
@@ -294,15 +305,20 @@ class Scene:
         if not base.covers(xy, tolerance):
             return False
         return (base.bottom - tolerance <= body.bottom <= base.top + tolerance
-                or self._piled_on(body, target))
+                or self.piled_on(body, target))
 
-    def _piled_on(self, body: Body, target: str) -> bool:
+    def piled_on(self, body: Body, target: str) -> bool:
         """Whether `body` lies on a pile of food that stands in or on `target`."""
         support = body.support
         while support is not None and support in self.bodies \
                 and self.bodies[support].role in FOOD:
             support = self.bodies[support].support
         return support == target and body.support != target
+
+    def contents_top(self, name: str) -> float:
+        """The top of a body or of the highest food piled in or on it."""
+        return max([self.get(name).top, *(self.bodies[n].top for n in self.dependents(name)
+                                          if self.bodies[n].role in FOOD)])
 
     def highest_top(self, exclude: set[str]) -> float:
         return max(b.top for b in self.bodies.values() if b.name not in exclude)

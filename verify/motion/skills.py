@@ -93,21 +93,31 @@ def pour(plan: Planner, step: MotionStep, shake: bool = False) -> list[Op]:
                           home.translation[2] - vessel.size[2] / 2, home_support)
 
 
-def _tool_over(plan: Planner, tool: str, body_name: str, above: float) -> pin.SE3:
+def _tool_over(plan: Planner, tool: str, body_name: str, above: float,
+               over_contents: bool = False) -> pin.SE3:
+    """The TCP with the held tool's bottom `above` the body's top (or above the food
+    piled in it, for a move that must pass over the contents)."""
     hold = plan.tool_hold(tool)
     body = plan.scene.get(body_name)
-    return hold.tcp_at(body.pose.translation[:2], body.top + hold.hang + above)
+    top = plan.scene.contents_top(body_name) if over_contents else body.top
+    return hold.tcp_at(body.pose.translation[:2], top + hold.hang + above)
+
+
+def _clear_above(plan: Planner, pose: pin.SE3, name: str) -> pin.SE3:
+    """`pose` raised by the approach height over the food piled in `name`."""
+    return raised(pose, APPROACH + plan.scene.contents_top(name) - plan.scene.get(name).top)
 
 
 def scoop(plan: Planner, step: MotionStep) -> list[Op]:
     tool = step.tool or default_tool(plan.scene, "scoop")
     source = _container_of(plan, step)
     dip = _tool_over(plan, tool, source, 0.01)
-    over = _tool_over(plan, tool, step.target, 0.06)
-    middle: list[Op] = [Move("over source", raised(dip, APPROACH)),
+    over = _tool_over(plan, tool, step.target, 0.06, over_contents=True)
+    middle: list[Op] = [Move("over source", _clear_above(plan, dip, source)),
                         Move("dip", dip, _around(plan, source, step.object)),
                         Take("scoop", step.object),
-                        Move("lift", raised(dip, APPROACH), _around(plan, source, step.object)),
+                        Move("lift", _clear_above(plan, dip, source),
+                             _around(plan, source, step.object)),
                         Move("over target", over),
                         Move("tilt", tilted(over, 1.2), _around(plan, step.target)),
                         Empty("tip", step.object, 0.8, _is_food(plan, step.target)),
@@ -167,12 +177,13 @@ def mix(plan: Planner, step: MotionStep) -> list[Op]:
     inside = _tool_over(plan, tool, step.target, 0.01)
     radius = min(0.03, float(vessel.size[:2].min()) / 4)
     touch = _around(plan, step.target, step.object)
-    middle: list[Op] = [Move("over vessel", raised(inside, APPROACH)),
+    middle: list[Op] = [Move("over vessel", _clear_above(plan, inside, step.target)),
                         Move("into vessel", inside, touch)]
     for angle in np.linspace(0.0, 2 * np.pi, 7)[1:]:
         offset = radius * np.array([np.cos(angle) - 1.0, np.sin(angle), 0.0])
         middle.append(Move("stir", at(inside, inside.translation + offset), touch))
-    middle += [Stir("stir", step.object), Move("out of vessel", raised(inside, APPROACH), touch)]
+    middle += [Stir("stir", step.object),
+               Move("out of vessel", _clear_above(plan, inside, step.target), touch)]
     return plan.use_tool(tool, middle)
 
 

@@ -18,7 +18,8 @@ import pybullet as p
 from verify.motion.collision import CollisionWorld, Held
 from verify.motion.ik import IKOptions, solve_ik
 from verify.motion.paths import PathOptions, densify, plan_path
-from verify.motion.primitives import Empty, Grasp, Move, Op, Release, SetState, Stir, Take
+from verify.motion.primitives import (Empty, Grasp, Move, Op, Release, SetState, Stir, Take,
+                                      Tilt, raised, tilted)
 from verify.motion.robot import BulletRobot, PinRobot
 from verify.motion.scene import MERGED, Scene
 from verify.motion.step import COLLISION, NO_IK, NO_PATH, Failure
@@ -45,7 +46,12 @@ class Executor:
     # -- moves ----------------------------------------------------------------------------
     def run(self, ops: list[Op]) -> Failure | None:
         for op in ops:
-            failure = self._move(op) if isinstance(op, Move) else self._event(op)
+            if isinstance(op, Move):
+                failure = self._move(op)
+            elif isinstance(op, Tilt):
+                failure = self._tilt(op)
+            else:
+                failure = self._event(op)
             if failure is not None:
                 return failure
         return None
@@ -67,6 +73,23 @@ class Executor:
         failure = self._play(path, move.touch)
         self.q = path[-1]
         return failure
+
+    def _tilt(self, tilt: Tilt) -> Failure | None:
+        """Try each tilt angle in turn; a move that found no IK or path changed nothing, so
+        the next angle starts from the same place."""
+        start = self.robot.tcp_pose(self.q)
+        failure: Failure | None = None
+        for angle in tilt.angles:
+            tip = tilted(start, angle)
+            failure = self._move(Move(tilt.label, tip, tilt.touch))
+            if failure is None:
+                break
+            if failure.kind not in (NO_IK, NO_PATH):
+                return failure
+        if failure is not None or not tilt.shake:
+            return failure
+        return self.run([Move("shake", raised(tip, tilt.shake), tilt.touch),
+                         Move("shake", tip, tilt.touch)])
 
     def _linear(self, pose: pin.SE3, valid) -> list[np.ndarray] | None:
         """A short move as a Cartesian straight line (IK every few cm from the last

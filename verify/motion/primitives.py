@@ -20,8 +20,11 @@ from verify.motion.scene import TABLE, Body, Scene
 GRIPPER_SPAN = 0.075       # widest body the open 2F-85 closes across, with margin
 APPROACH = 0.10            # pre-grasp and retreat height above the grasp
 CLEARANCE = 0.05           # transit margin above the highest body
-POUR_TILT = 1.5            # radians about the finger axis
-SHAKE_TILT = 1.2
+# Tilts (radians about the finger axis) tried in turn: the other way round, or less, where
+# the wrist cannot tip the full angle toward the base over a far or high target.
+POUR_TILTS = (1.5, -1.5, 1.2, -1.2)
+SHAKE_TILTS = (1.2, -1.2, 0.9, -0.9)
+SCOOP_TILTS = (1.2, -1.2, 0.9, -0.9)
 
 
 @dataclass(frozen=True)
@@ -29,6 +32,16 @@ class Move:
     label: str
     pose: pin.SE3
     touch: frozenset[str] = frozenset()   # bodies the robot may touch on the way
+
+
+@dataclass(frozen=True)
+class Tilt:
+    """Tip the held thing about the finger axis, from where the TCP is, by the first of
+    `angles` that has IK and a path; then shake it up and down by `shake` metres."""
+    label: str
+    angles: tuple[float, ...]
+    touch: frozenset[str] = frozenset()
+    shake: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -76,7 +89,7 @@ class Stir:
     product: str
 
 
-Op = Move | Grasp | Release | Take | Empty | SetState | Stir
+Op = Move | Tilt | Grasp | Release | Take | Empty | SetState | Stir
 
 
 def down(xyz: np.ndarray, yaw: float) -> pin.SE3:
@@ -110,6 +123,7 @@ class Hold:
     hang: float
     centre: np.ndarray
     radial: bool = False     # a tool: its long axis (across the fingers) points at the base
+    symmetry: float = 0.0    # a body turn that maps its footprint onto itself (0: none kept)
 
     def tcp_at(self, xy: np.ndarray, z: float) -> pin.SE3:
         """The TCP at xy, height z, with the grasp swung toward xy (a tool turned radial,
@@ -122,8 +136,13 @@ class Hold:
         return pin.SE3(_turn(turn) @ self.grasp.rotation, np.array([xy[0], xy[1], z]))
 
     def body_at(self, xy: np.ndarray, z: float) -> pin.SE3:
-        """The TCP that puts the body's centre at xy, the TCP at height z."""
-        turn = _turn(_azimuth(xy) - _azimuth(self.centre))
+        """The TCP that puts the body's centre at xy, the TCP at height z. A body with a
+        `symmetry` turns by a whole number of it, the nearest to the arm's swing, so its
+        footprint lands aligned as it was (a pan set beside a pot does not clip it)."""
+        swing = _azimuth(xy) - _azimuth(self.centre)
+        if self.symmetry:
+            swing = self.symmetry * round(swing / self.symmetry)
+        turn = _turn(swing)
         offset = turn[:2, :2] @ (self.grasp.translation[:2] - self.centre)
         return pin.SE3(turn @ self.grasp.rotation,
                        np.array([xy[0] + offset[0], xy[1] + offset[1], z]))
@@ -157,6 +176,15 @@ def grasp_pose(pose: pin.SE3, size: np.ndarray) -> pin.SE3:
     return down(np.array([xy[0], xy[1], z]), yaw)
 
 
+def footprint_symmetry(size: np.ndarray) -> float:
+    """For a body grasped by its rim (wider than the gripper), the turn that maps its box
+    footprint onto itself: a quarter turn for a square, a half turn otherwise; 0 for a
+    body small enough that its turn does not matter to its neighbours."""
+    if min(size[0], size[1]) <= GRIPPER_SPAN:
+        return 0.0
+    return np.pi / 2 if np.isclose(size[0], size[1]) else np.pi
+
+
 @dataclass
 class Planner:
     """Builds the ops of each skill for one scene (read only here)."""
@@ -178,7 +206,8 @@ class Planner:
                          Move(f"grasp", grasp, frozenset(held)),
                          Grasp(label, name),
                          Move("lift", raised(grasp, lift - grasp.translation[2]), touch)]
-        return ops, Hold(grasp, hang, expected.translation[:2].copy())
+        return ops, Hold(grasp, hang, expected.translation[:2].copy(),
+                         symmetry=footprint_symmetry(body.size))
 
     def put(self, hold: Hold, name: str, xy: np.ndarray, surface: float,
             target: str) -> list[Op]:

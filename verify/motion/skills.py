@@ -14,9 +14,9 @@ import numpy as np
 import pinocchio as pin
 
 from domains.cooking.kitchen import APPLIANCE, TOOL
-from verify.motion.primitives import (APPROACH, POUR_TILT, SHAKE_TILT, Empty, Move, Op,
-                                      Planner, SetState, Stir, Take, at, down, expected_pose,
-                                      raised, tilted)
+from verify.motion.primitives import (APPROACH, POUR_TILTS, SCOOP_TILTS, SHAKE_TILTS, Empty,
+                                      Move, Op, Planner, SetState, Stir, Take, Tilt, at, down,
+                                      expected_pose, raised)
 from verify.motion.scene import FOOD, Scene
 from verify.motion.step import EFFECT, Failure, MotionStep
 
@@ -82,12 +82,10 @@ def pour(plan: Planner, step: MotionStep, shake: bool = False) -> list[Op]:
     home, home_support = vessel.pose.copy(), vessel.support or "table"
     ops, hold = plan.pick(vessel.name, home, "grasp container")
     over = plan.over(hold, scene.get(step.target), 0.08 if shake else 0.06)
-    tip = tilted(over, SHAKE_TILT if shake else POUR_TILT)
     touch = _around(plan, step.target, step.object)
-    ops += [Move("over target", over), Move("tilt", tip, touch)]
-    if shake:
-        ops += [Move("shake", raised(tip, 0.02), touch), Move("shake", tip, touch)]
-    ops += [Empty("pour", step.object, 0.8 if shake else 1.0, _is_food(plan, step.target)),
+    ops += [Move("over target", over),
+            Tilt("tilt", SHAKE_TILTS if shake else POUR_TILTS, touch, 0.02 if shake else 0.0),
+            Empty("pour", step.object, 0.8 if shake else 1.0, _is_food(plan, step.target)),
             Move("untilt", over, touch)]
     return ops + plan.put(hold, vessel.name, home.translation[:2],
                           home.translation[2] - vessel.size[2] / 2, home_support)
@@ -119,7 +117,7 @@ def scoop(plan: Planner, step: MotionStep) -> list[Op]:
                         Move("lift", _clear_above(plan, dip, source),
                              _around(plan, source, step.object)),
                         Move("over target", over),
-                        Move("tilt", tilted(over, 1.2), _around(plan, step.target)),
+                        Tilt("tilt", SCOOP_TILTS, _around(plan, step.target)),
                         Empty("tip", step.object, 0.8, _is_food(plan, step.target)),
                         Move("untilt", over, _around(plan, step.target, step.object))]
     return plan.use_tool(tool, middle)

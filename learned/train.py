@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import random
 import time
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
 
@@ -27,7 +27,7 @@ from learned.model import ModelConfig
 @dataclass(frozen=True)
 class TrainOptions:
     model: str = "ours"
-    epochs: int = 3
+    epochs: int = 4
     batch_size: int = 64
     lr: float = 3e-4  # the paper: 1e-4; 3e-4 fits the 60-minute CPU budget
     seed: int = 0
@@ -118,7 +118,3 @@ def train(options: TrainOptions, recipes: Sequence[RecipeLike], roles: Roles,
                             DatasetOptions(seed=options.seed, samples_per_recipe=options.samples_per_recipe))
     save_dataset(dataset)
     return fit(options, dataset, embedding_table(dataset, options.encoder))
-
-
-def with_out(options: TrainOptions, out: Path) -> TrainOptions:
-    return replace(options, out=Path(out))

@@ -96,7 +96,7 @@ DEFAULT_KITCHEN = Kitchen(
         _obj("ladle", TOOL, "spoon", 0.09, 0.25, (0.20, 0.06, 0.04)),
         _obj("whisk", TOOL, "whisk", -0.22, 0.20, (0.20, 0.06, 0.06)),
         _obj("spatula", TOOL, "spatula", 0.13, -0.22, (0.22, 0.06, 0.02)),
-        _obj("grater", TOOL, "grater", -0.32, -0.05, (0.10, 0.06, 0.16)),
+        _obj("grater", TOOL, "grater", -0.32, -0.05, (0.10, 0.06, 0.03)),  # a flat grater
         _obj("peeler", TOOL, "peeler", 0.18, 0.06, (0.14, 0.03, 0.02)),
         _obj("fork", TOOL, "fork", 0.20, -0.02, (0.16, 0.03, 0.02)),
     ),

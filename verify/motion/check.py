@@ -91,7 +91,7 @@ class MotionChecker:
 
     def _execute(self, step: MotionStep) -> Failure | None:
         executor = self._executor
-        saved, q, held = executor.scene.save(), executor.q.copy(), executor.world.held
+        saved = executor.save()
         executor.subject = step.object
         planner = Planner(executor.scene)
         failure = None
@@ -102,9 +102,7 @@ class MotionChecker:
         if failure is None:
             failure = effect_failure(executor.scene, step, self.options.effect_tolerance)
         if failure is not None:
-            executor.scene.restore(saved)
-            executor.q, executor.world.held = q, held
-            executor.bullet.set_configuration(q)
+            executor.restore(saved)
         return failure
 
     def add_obstacle(self, name: str, size: tuple[float, float, float],

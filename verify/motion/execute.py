@@ -18,10 +18,10 @@ import pybullet as p
 from verify.motion.collision import CollisionWorld, Held
 from verify.motion.ik import IKOptions, solve_ik
 from verify.motion.paths import PathOptions, densify, plan_path
-from verify.motion.primitives import (Empty, Grasp, Move, Op, Release, SetState, Stir, Take,
+from verify.motion.primitives import (Choice, Empty, Grasp, Move, Op, Release, SetState, Stir, Take,
                                       Tilt, raised, tilted)
 from verify.motion.robot import BulletRobot, PinRobot
-from verify.motion.scene import MERGED, Scene
+from verify.motion.scene import MERGED, Scene, SceneState
 from verify.motion.step import COLLISION, NO_IK, NO_PATH, Failure
 
 CONTACT_DEPTH = 0.003     # pybullet penetration (m) that counts as a collision
@@ -50,6 +50,8 @@ class Executor:
                 failure = self._move(op)
             elif isinstance(op, Tilt):
                 failure = self._tilt(op)
+            elif isinstance(op, Choice):
+                failure = self._choose(op)
             else:
                 failure = self._event(op)
             if failure is not None:
@@ -73,6 +75,29 @@ class Executor:
         failure = self._play(path, move.touch)
         self.q = path[-1]
         return failure
+
+    def save(self) -> tuple[SceneState, np.ndarray, Held | None]:
+        return self.scene.save(), self.q.copy(), self.world.held
+
+    def restore(self, saved: tuple[SceneState, np.ndarray, Held | None]) -> None:
+        scene, self.q, self.world.held = saved
+        self.scene.restore(scene)
+        self.bullet.set_configuration(self.q)
+
+    def _choose(self, choice: Choice) -> Failure | None:
+        """Run the options in turn until one runs through; one that stopped for want of IK
+        or a path is undone first. The first option's failure is the one reported."""
+        saved = self.save()
+        first: Failure | None = None
+        for ops in choice.options:
+            failure = self.run(list(ops))
+            if failure is None:
+                return None
+            first = first or failure
+            self.restore(saved)
+            if failure.kind not in (NO_IK, NO_PATH):
+                return failure
+        return first
 
     def _tilt(self, tilt: Tilt) -> Failure | None:
         """Try each tilt angle in turn; a move that found no IK or path changed nothing, so

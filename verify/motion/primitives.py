@@ -45,6 +45,14 @@ class Tilt:
 
 
 @dataclass(frozen=True)
+class Choice:
+    """Ways to do the same thing (a blade held along the arm's swing, or turned radial),
+    tried in turn: the first that finds IK and paths throughout is kept."""
+    label: str
+    options: tuple[tuple["Op", ...], ...]
+
+
+@dataclass(frozen=True)
 class Grasp:
     label: str
     body: str
@@ -89,7 +97,7 @@ class Stir:
     product: str
 
 
-Op = Move | Tilt | Grasp | Release | Take | Empty | SetState | Stir
+Op = Move | Tilt | Choice | Grasp | Release | Take | Empty | SetState | Stir
 
 
 def down(xyz: np.ndarray, yaw: float) -> pin.SE3:
@@ -123,6 +131,7 @@ class Hold:
     hang: float
     centre: np.ndarray
     radial: bool = False     # a tool: its long axis (across the fingers) points at the base
+    aim: float = 0.0         # a radial tool turned this much more (pi/2: across the radius)
     symmetry: float = 0.0    # a body turn that maps its footprint onto itself (0: none kept)
 
     def tcp_at(self, xy: np.ndarray, z: float) -> pin.SE3:
@@ -130,7 +139,7 @@ class Hold:
         so its ends stay clear of the vessels beside the one it works in)."""
         if self.radial:
             fingers = float(np.arctan2(self.grasp.rotation[1, 0], self.grasp.rotation[0, 0]))
-            turn = _azimuth(xy) + np.pi / 2 - fingers
+            turn = _azimuth(xy) + np.pi / 2 + self.aim - fingers
         else:
             turn = _azimuth(xy) - _azimuth(self.grasp.translation)
         return pin.SE3(_turn(turn) @ self.grasp.rotation, np.array([xy[0], xy[1], z]))

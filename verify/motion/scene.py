@@ -308,10 +308,13 @@ class Scene:
                 or self.piled_on(body, target))
 
     def piled_on(self, body: Body, target: str) -> bool:
-        """Whether `body` lies on a pile of food that stands in or on `target`."""
+        """Whether `body` lies on a pile of food that stands in or on `target`, or that
+        holds `target` (cheese on the butter spread on the bread is on the bread)."""
         support = body.support
         while support is not None and support in self.bodies \
                 and self.bodies[support].role in FOOD:
+            if support == target:
+                return True
             support = self.bodies[support].support
         return support == target and body.support != target
 

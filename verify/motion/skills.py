@@ -14,9 +14,9 @@ import numpy as np
 import pinocchio as pin
 
 from domains.cooking.kitchen import APPLIANCE, TOOL
-from verify.motion.primitives import (APPROACH, POUR_TILTS, SCOOP_TILTS, SHAKE_TILTS, Empty,
-                                      Move, Op, Planner, SetState, Stir, Take, Tilt, at, down,
-                                      expected_pose, raised)
+from verify.motion.primitives import (APPROACH, POUR_TILTS, SCOOP_TILTS, SHAKE_TILTS, Choice,
+                                      Empty, Move, Op, Planner, SetState, Stir, Take, Tilt, at,
+                                      down, expected_pose, raised)
 from verify.motion.scene import FOOD, Scene
 from verify.motion.step import EFFECT, Failure, MotionStep
 
@@ -155,18 +155,28 @@ def spread(plan: Planner, step: MotionStep) -> list[Op]:
     return plan.use_tool(tool, middle)
 
 
-def cut(plan: Planner, step: MotionStep) -> list[Op]:
-    tool = step.tool or default_tool(plan.scene, "cut")
-    hold = replace(plan.tool_hold(tool), radial=False)  # the blade swings with the arm
+def _cut_strokes(plan: Planner, step: MotionStep, tool: str, radial: bool,
+                 aim: float) -> tuple[Op, ...]:
+    hold = replace(plan.tool_hold(tool), radial=radial, aim=aim)
     food = expected_pose(plan.scene, step.object, step.source)
     top = food.translation[2] + plan.scene.get(step.object).size[2] / 2
     blade = hold.tcp_at(food.translation[:2], top + hold.hang + 0.005)
     touch = _around(plan, step.object, step.target)
-    middle: list[Op] = [Move("over food", raised(blade, APPROACH))]
+    stacked = plan.scene.contents_top(step.object) - plan.scene.get(step.object).top
+    ops: list[Op] = [Move("over food", raised(blade, APPROACH + stacked))]  # over a sandwich
     for k in range(3):
         stroke = at(blade, blade.translation + [0.0, 0.015 * (k - 1), 0.0])
-        middle += [Move("stroke", stroke, touch), Move("raise", raised(stroke, 0.03), touch)]
-    return plan.use_tool(tool, middle)
+        ops += [Move("stroke", stroke, touch), Move("raise", raised(stroke, 0.03), touch)]
+    return tuple(ops + [Move("lift", raised(blade, APPROACH + stacked), touch)])
+
+
+def cut(plan: Planner, step: MotionStep) -> list[Op]:
+    """Three strokes across the food: the blade as it swings with the arm, or, where
+    that clips a neighbour of the board, turned to point at the base, or across."""
+    tool = step.tool or default_tool(plan.scene, "cut")
+    options = tuple(_cut_strokes(plan, step, tool, radial, aim)
+                    for radial, aim in ((False, 0.0), (True, 0.0), (True, np.pi / 2)))
+    return plan.use_tool(tool, [Choice("cut", options)])
 
 
 def mix(plan: Planner, step: MotionStep) -> list[Op]:

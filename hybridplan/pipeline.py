@@ -14,7 +14,7 @@ from functools import lru_cache
 from pathlib import Path
 
 from domains.cooking.adapt import omit_ingredients
-from domains.cooking.catalogue import CATALOGUE
+from domains.cooking.catalogue import CATALOGUE, affordances_of
 from domains.cooking.kitchen import DEFAULT_KITCHEN, Kitchen
 from domains.cooking.recipes import load_recipes
 from domains.cooking.substitutions import ROLES, rename_ingredients
@@ -154,8 +154,7 @@ def compile_fitted(fitted: FittedRecipe, kitchen: Kitchen, extra_places: set[str
     typed_by = {name: match["name"] for name, match in fitted.resolved.get("typed_by", {}).items()}
 
     def affordances(name: str) -> frozenset[str] | None:
-        known = CATALOGUE.get(typed_by.get(name, name))
-        return known.affordances if known else None
+        return affordances_of(typed_by.get(name, name))
 
     world = build_world(fitted.recipe.subgraph, kitchen, affordances, fitted.extras, extra_places)
     if fitted.extras and fitted.recipe.subgoals:

@@ -8,6 +8,7 @@ from dataclasses import replace
 import pytest
 from unified_planning.shortcuts import SequentialSimulator
 
+from domains.cooking.catalogue import affordances_of
 from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.cooking.recipes import get_recipe, load_recipes
 from domains.pddl.compile import compile_recipe
@@ -21,9 +22,10 @@ def _quiet() -> None:
 
 
 def test_every_gold_plan_is_valid():
+    """With the catalogue's affordances, as plan_and_verify compiles them."""
     invalid = {}
     for recipe in load_recipes():
-        verdict = validate(compile_recipe(recipe, DEFAULT_KITCHEN), recipe.subgoals)
+        verdict = validate(compile_recipe(recipe, DEFAULT_KITCHEN, affordances_of), recipe.subgoals)
         if not verdict.valid:
             invalid[recipe.name] = verdict.reason
         assert verdict.reason is None or not verdict.valid

@@ -385,6 +385,12 @@ def ingredient_names() -> tuple[str, ...]:
     return tuple(sorted(CATALOGUE))
 
 
+def affordances_of(name: str) -> frozenset[str] | None:
+    """An ingredient's affordances for the compiler; None (unrestricted) when unknown."""
+    found = CATALOGUE.get(name)
+    return found.affordances if found else None
+
+
 def get_ingredient(name: str) -> Ingredient:
     """The catalogue entry for `name`; UnknownNameError (naming it) if there is none."""
     try:

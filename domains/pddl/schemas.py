@@ -50,7 +50,7 @@ STATES = ("cut", "cooked", "mixed")
 SKILL_STATE = {"cut": "cut", "heat": "cooked", "mix": "mixed"}
 AFFORDANCE_OF = {"pour": "pourable", "sprinkle": "sprinklable", "cut": "cuttable",
                  "spread": "spreadable", "scoop": "scoopable"}
-AFFORDANCES = tuple(sorted(set(AFFORDANCE_OF.values())))
+AFFORDANCES = tuple(sorted({*AFFORDANCE_OF.values(), "crackable"}))
 
 
 @dataclass(frozen=True)
@@ -95,6 +95,7 @@ class Facts:
     quantifier; written out over these few constants it costs nothing."""
 
     products: dict[Object, tuple[Object, ...]]
+    places: tuple[Object, ...] = ()
 
 
 def make_vocabulary() -> Vocabulary:
@@ -158,7 +159,8 @@ def make_action(skills: tuple[str, ...], v: Vocabulary, facts: Facts) -> Instant
         if skill in v.equipped:
             action.add_precondition(v.equipped[skill]())
         if skill in AFFORDANCE_OF:
-            action.add_precondition(Or(v.product(x), v.affords[AFFORDANCE_OF[skill]](x)))
+            action.add_precondition(Or(v.product(x), v.affords[AFFORDANCE_OF[skill]](x),
+                                       *_pours_anyway(skill, x, v)))
     _add_effects(action, skills, primary, x, t, r, v)
     return action
 
@@ -204,15 +206,29 @@ def _out_of_open_container(x, v: Vocabulary):
 
 
 def _creatable(x, t, v: Vocabulary, facts: Facts):
-    """`x` is one of the world's products not made yet whose components all exist (and,
-    with a place `t`, lie there): one disjunct per product, its components spelled out."""
+    """`x` is one of the world's products not made yet whose components all exist and lie
+    in `t` (the skills that make things where they are: mix, cut, heat), or, with no `t`
+    (a product poured or placed into being, an egg cracked into a bowl), lie together in
+    one place it comes out of: one disjunct per product, its components spelled out."""
     cases = []
     for product, components in facts.products.items():
         ready = [v.exists(c) for c in components]
         if t is not None:
             ready += [v.within(c, t) for c in components]
+        elif len(components) > 1:
+            ready.append(Or(*(And(*(v.within(c, p) for c in components)) for p in facts.places)))
         cases.append(And(Equals(x, product), Not(v.exists(product)), *ready))
     return Or(*cases) if cases else FALSE()
+
+
+def _pours_anyway(skill: str, x, v: Vocabulary) -> tuple:
+    """What pours without being a pourable: a cracked egg, and a heated solid (melted
+    butter or chocolate), which scoops too."""
+    if skill == "pour":
+        return v.affords["crackable"](x), v.has(x, v.states["cooked"])
+    if skill == "scoop":
+        return (v.has(x, v.states["cooked"]),)
+    return ()
 
 
 def _hot(t, v: Vocabulary):

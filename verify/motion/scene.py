@@ -272,16 +272,15 @@ class Scene:
 
     def merge(self, product: str, vessel: str) -> None:
         """The food resting in `vessel` becomes `product`: those bodies leave every check
-        (parked far away, resting on the product) and the product takes the centre."""
+        (parked far away, resting on the product) and the product takes the spot nearest
+        the centre, so food put in later gets a spot clear of it for the fingers."""
         for body in list(self.bodies.values()):
             if body.support == vessel and body.role in FOOD and body.name != product:
                 for name in [body.name, *self.dependents(body.name)]:
                     self._set_pose(self.bodies[name], pin.SE3(np.eye(3), PARKED.copy()))
                     self.bodies[name].role = MERGED
                 body.support, body.relation = product, "in"
-        made = self.get(product)
-        self.move(product, _centre(*self.get(vessel).pose.translation[:2],
-                                   self.get(vessel).top, made.size))
+        self.move(product, self.rest_pose(self.get(product).size, vessel, product))
 
     def surface_below(self, xy: np.ndarray, exclude: set[str], below: float,
                       vessels_only: bool = False) -> str:

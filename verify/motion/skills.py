@@ -172,10 +172,11 @@ def _cut_strokes(plan: Planner, step: MotionStep, tool: str, radial: bool,
 
 def cut(plan: Planner, step: MotionStep) -> list[Op]:
     """Three strokes across the food: the blade as it swings with the arm, or, where
-    that clips a neighbour of the board, turned to point at the base, or across."""
+    that clips a neighbour of the board, turned to point at the base, across, or aslant."""
     tool = step.tool or default_tool(plan.scene, "cut")
     options = tuple(_cut_strokes(plan, step, tool, radial, aim)
-                    for radial, aim in ((False, 0.0), (True, 0.0), (True, np.pi / 2)))
+                    for radial, aim in ((False, 0.0), (True, 0.0), (True, np.pi / 2),
+                                        (True, np.pi / 4), (True, -np.pi / 4)))
     return plan.use_tool(tool, [Choice("cut", options)])
 
 

@@ -135,9 +135,7 @@ def compile_world(world: World) -> CompiledProblem:
 def _facts(world: World, objects: dict[str, Object]) -> Facts:
     products = {objects[p]: tuple(objects[c] for c in sorted(cs) if c in objects)
                 for p, cs in sorted(world.products.items())}
-    # Where a product's components may lie together: anything not itself an ingredient.
-    places = tuple(objects[n] for n, kind in sorted(world.kinds.items()) if kind != ITEM)
-    return Facts(products, places)
+    return Facts(products)
 
 
 def _objects(world: World, v: Vocabulary, reserved: set[str]) -> tuple[dict[str, Object], dict[str, str]]:

@@ -95,7 +95,6 @@ class Facts:
     quantifier; written out over these few constants it costs nothing."""
 
     products: dict[Object, tuple[Object, ...]]
-    places: tuple[Object, ...] = ()
 
 
 def make_vocabulary() -> Vocabulary:
@@ -208,15 +207,15 @@ def _out_of_open_container(x, v: Vocabulary):
 def _creatable(x, t, v: Vocabulary, facts: Facts):
     """`x` is one of the world's products not made yet whose components all exist and lie
     in `t` (the skills that make things where they are: mix, cut, heat), or, with no `t`
-    (a product poured or placed into being, an egg cracked into a bowl), lie together in
-    one place it comes out of: one disjunct per product, its components spelled out."""
+    (poured or placed into being: an egg cracked into a bowl), a product of one component:
+    one disjunct per product, its components spelled out."""
     cases = []
     for product, components in facts.products.items():
         ready = [v.exists(c) for c in components]
         if t is not None:
             ready += [v.within(c, t) for c in components]
         elif len(components) > 1:
-            ready.append(Or(*(And(*(v.within(c, p) for c in components)) for p in facts.places)))
+            continue  # a mixture is made where its parts lie, never poured into being
         cases.append(And(Equals(x, product), Not(v.exists(product)), *ready))
     return Or(*cases) if cases else FALSE()
 

@@ -84,7 +84,7 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
     lap("compile")
     report = dict(recipe=recipe, ingredients=tuple(ingredients), resolved=fitted.resolved,
                   timings=timings, candidates=len(candidates))
-    motion = snapshots if motion and snapshots is not None else motion
+    checks = MotionRequest(motion, snapshots, kitchen)
     missing = _missing_equipment(fitted.recipe, kitchen)
     if missing:
         return PlanReport(status=FAILED, steps=(), reason=f"the kitchen has no {missing}, "
@@ -93,19 +93,19 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
         verdict = validate(compiled, candidate.subgoals)
         if verdict.valid:
             lap("validate")
-            return _finish(VERIFIED, compiled, candidate.subgoals, verdict, (), motion, kitchen, report, lap)
+            return _finish(VERIFIED, compiled, candidate.subgoals, verdict, (), checks, report, lap)
     lap("validate")
     best = candidates[0].subgoals if candidates else ()
     if not repair:
         verdict = validate(compiled, best)
-        return _finish(FAILED, compiled, best, verdict, (), False, kitchen, report, lap)
+        return _finish(FAILED, compiled, best, verdict, (), checks, report, lap)
     result = repair_plan(compiled, best, fitted.recipe.subgoals,
                          RepairOptions(time_limit=max(1.0, time_limit - sum(timings.values()))))
     verdict = validate(compiled, result.subgoals)
     lap("repair")
     edits = tuple(edit.to_dict() for edit in result.edits)
     status = REPAIRED if verdict.valid else FAILED
-    return _finish(status, compiled, result.subgoals, verdict, edits, motion, kitchen, report, lap,
+    return _finish(status, compiled, result.subgoals, verdict, edits, checks, report, lap,
                    reason=None if verdict.valid else (result.exhausted or verdict.reason))
 
 
@@ -173,17 +173,24 @@ def _missing_equipment(recipe: Recipe, kitchen: Kitchen) -> str | None:
     return ", ".join(absent) or None
 
 
+@dataclass(frozen=True)
+class MotionRequest:
+    wanted: bool
+    snapshots: Path | None
+    kitchen: Kitchen
+
+
 def _finish(status: str, compiled: CompiledProblem, plan: Sequence[Subgoal], verdict: Verdict,
-            edits: tuple[dict, ...], motion: bool | Path, kitchen: Kitchen, report: dict, lap,
+            edits: tuple[dict, ...], motion: MotionRequest, report: dict, lap,
             reason: str | None = None) -> PlanReport:
     steps = _step_reports(compiled, plan, verdict, edits)
     if status == FAILED and reason is None:
         reason = verdict.reason or "no valid plan"
-    if motion and status != FAILED:
+    if motion.wanted and status != FAILED:
+        # Imported here: pybullet and Pinocchio load only when motion is asked for.
         from hybridplan.motion import check_motion
 
-        folder = motion if isinstance(motion, Path) else None
-        steps, motion_failure = check_motion(compiled, plan, steps, kitchen, snapshots=folder)
+        steps, motion_failure = check_motion(compiled, plan, steps, motion.kitchen, snapshots=motion.snapshots)
         lap("motion")
         if motion_failure:
             status, reason = FAILED, motion_failure

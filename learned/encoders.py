@@ -63,7 +63,9 @@ class HFTextEncoder:
         if self.pooling not in POOLINGS:
             raise UnknownNameError(f"unknown pooling {self.pooling!r}; choose from {POOLINGS}")
         from transformers import AutoModel, AutoTokenizer
+        from transformers.utils import logging as hf_logging
 
+        hf_logging.disable_progress_bar()  # a bar per load would clutter every CLI call
         local = Path(self.source).is_dir()
         self.tokenizer = AutoTokenizer.from_pretrained(self.source, local_files_only=local)
         self.model = AutoModel.from_pretrained(self.source, local_files_only=local).eval()

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Collection, Mapping
 
-import pybullet as p
+from verify.motion.bullet import p
 
 from domains.cooking.kitchen import DEFAULT_KITCHEN, Kitchen
 from domains.errors import InvalidInputError, UnknownNameError

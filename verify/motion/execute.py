@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
-import pybullet as p
+from verify.motion.bullet import p
 
 from verify.motion.collision import CollisionWorld, Held
 from verify.motion.ik import IKOptions, solve_ik

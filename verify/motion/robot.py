@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import airo_models
 import numpy as np
 import pinocchio as pin
-import pybullet as p
+from verify.motion.bullet import p, quiet
 
 ARM_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
               "wrist_1_joint", "wrist_2_joint", "wrist_3_joint")
@@ -139,12 +139,14 @@ def _joint_indices(body: int, client: int) -> dict[str, int]:
 def load_bullet_robot(client: int) -> BulletRobot:
     """Load arm and gripper into a pybullet client and fix the gripper at tool0."""
     arm_urdf, gripper_urdf = _urdfs()
-    arm = p.loadURDF(arm_urdf, useFixedBase=True, physicsClientId=client)
+    with quiet():
+        arm = p.loadURDF(arm_urdf, useFixedBase=True, physicsClientId=client)
     indices = _joint_indices(arm, client)
     tool0 = indices["tool0"]
     pos, orn = p.getLinkState(arm, tool0, computeForwardKinematics=True,
                               physicsClientId=client)[4:6]
-    gripper = p.loadURDF(gripper_urdf, pos, orn, physicsClientId=client)
+    with quiet():
+        gripper = p.loadURDF(gripper_urdf, pos, orn, physicsClientId=client)
     constraint = p.createConstraint(arm, tool0, gripper, -1, p.JOINT_FIXED, (0, 0, 0),
                                     (0, 0, 0), (0, 0, 0), physicsClientId=client)
     robot = BulletRobot(client, arm, gripper, tuple(indices[n] for n in ARM_JOINTS), tool0,

@@ -17,7 +17,7 @@ from dataclasses import dataclass, replace
 import coal
 import numpy as np
 import pinocchio as pin
-import pybullet as p
+from verify.motion.bullet import p
 
 from domains.cooking.kitchen import APPLIANCE, Kitchen
 from domains.errors import InvalidInputError, UnknownNameError

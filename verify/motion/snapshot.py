@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Callable, Iterable
 
 import numpy as np
-import pybullet as p
+from verify.motion.bullet import p
 
 WIDTH, HEIGHT = 480, 360
 

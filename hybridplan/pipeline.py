@@ -59,10 +59,13 @@ class FittedRecipe:
 def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen | None = None,
                     beams: int = 3, repair: bool = True, motion: bool = False,
                     time_limit: float = 30.0, proposer: Proposer | None = None,
-                    resolver: NameResolver | None = None, snapshots: Path | None = None) -> PlanReport:
+                    resolver: NameResolver | None = None, snapshots: Path | None = None,
+                    planner_seconds: float = 0.0) -> PlanReport:
     """Plan `recipe` with `ingredients` and check the plan; see PlanReport.status.
     With `motion`, every step is also run on the simulated arm, and with `snapshots` a
-    picture of the scene after each step is saved in that folder."""
+    picture of the scene after each step is saved in that folder. `planner_seconds` lets
+    repair call Fast Downward (for that long a call) where the recipe's own steps cannot
+    mend the plan; it is off by default because one call takes 5 to 50 s here."""
     check_request(recipe, ingredients, beams)
     kitchen = kitchen or DEFAULT_KITCHEN
     resolver = resolver or default_resolver()
@@ -100,7 +103,8 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
         verdict = validate(compiled, best)
         return _finish(FAILED, compiled, best, verdict, (), checks, report, lap)
     result = repair_plan(compiled, best, fitted.recipe.subgoals,
-                         RepairOptions(time_limit=max(1.0, time_limit - sum(timings.values()))))
+                         RepairOptions(time_limit=max(1.0, time_limit - sum(timings.values())),
+                                       planner_seconds=planner_seconds))
     verdict = validate(compiled, result.subgoals)
     lap("repair")
     edits = tuple(edit.to_dict() for edit in result.edits)

@@ -2,10 +2,13 @@
 
 Walk the plan in the simulator. At the first step that cannot apply, try to make it
 applicable by inserting one step from `suggestions` (the recipe's own subgoals: the
-knowledge of how this dish is made); if no single insertion does, drop the step. After the
-last step, complete towards the goal by appending the suggested steps that apply, in their
-order. Every edit is recorded with its reason; the number of edits and the time are bounded.
-The result is only a repair if `verify.symbolic.validate` accepts it: the caller checks.
+knowledge of how this dish is made); failing that, and with `planner_seconds` to spend,
+insert the steps Fast Downward finds from the current state to the step's preconditions;
+failing both, drop the step. After the last step, complete towards the goal with the
+suggested steps that apply, in their order, then, if the goal is still unmet, with Fast
+Downward's plan from there. Every edit is recorded with its reason; the number of edits and
+the time are bounded. The result is only a repair if `verify.symbolic.validate` accepts
+it: the caller checks.
 """
 
 from __future__ import annotations
@@ -20,12 +23,14 @@ from unified_planning.shortcuts import SequentialSimulator
 from domains.core import Subgoal
 from domains.pddl.compile import CompiledProblem
 from domains.pddl.environment import quiet_environment
+from verify.planner import SymbolicOptions, plan_symbolic
 
 
 @dataclass(frozen=True)
 class RepairOptions:
     max_edits: int = 40
     time_limit: float = 20.0
+    planner_seconds: float = 0.0  # Fast Downward's share per call; 0: knowledge only (it takes 5-50 s)
 
 
 @dataclass(frozen=True)
@@ -95,17 +100,53 @@ def repair_plan(compiled: CompiledProblem, plan: Sequence[Subgoal], suggestions:
                 return RepairResult(tuple(repaired), tuple(edits), stop)
             if not walker.applicable(subgoal):
                 inserted = _enabling_step(walker, subgoal, suggestions, repaired)
-                if inserted is None:
+                steps = [inserted] if inserted is not None else _planned(
+                    walker, _preconditions(compiled, subgoal), options, deadline)
+                if not steps:
                     edits.append(Edit("drop", len(repaired), subgoal,
-                                      "not applicable, and no single suggested step makes it so"))
+                                      "not applicable, and no suggested or planned step makes it so"))
                     continue
-                edits.append(Edit("insert", len(repaired), inserted, f"makes {subgoal} applicable"))
-                walker.state = walker.after(inserted)
-                repaired.append(inserted)
+                source = "" if inserted is not None else " (Fast Downward)"
+                for step in steps:
+                    edits.append(Edit("insert", len(repaired), step, f"makes {subgoal} applicable{source}"))
+                    walker.state = walker.after(step)
+                    repaired.append(step)
             walker.state = walker.after(subgoal)
             repaired.append(subgoal)
         stop = _complete(walker, suggestions, repaired, edits, budget_left)
+        if stop is None and not walker.goals_met():
+            for step in _planned(walker, None, options, deadline):
+                edits.append(Edit("complete", len(repaired), step, "towards the unmet goal (Fast Downward)"))
+                walker.state = walker.after(step)
+                repaired.append(step)
     return RepairResult(tuple(repaired), tuple(edits), stop)
+
+
+def _preconditions(compiled: CompiledProblem, subgoal: Subgoal) -> list | None:
+    """The grounded preconditions of a subgoal's action, as planner goals."""
+    action = compiled.ground(subgoal).action
+    if action is None:
+        return None
+    substitute = compiled.problem.environment.substituter.substitute
+    bindings = dict(zip(action.action.parameters, action.actual_parameters))
+    return [substitute(condition, bindings) for condition in action.action.preconditions]
+
+
+def _planned(walker: _Walker, goals, options: RepairOptions, deadline: float) -> list[Subgoal]:
+    """Fast Downward's steps from the current state to `goals` (None: the recipe's goal),
+    when the options give it time; each step is checked as it is taken."""
+    seconds = min(options.planner_seconds, deadline - time.monotonic())
+    if seconds < 1.0 or goals == []:
+        return []
+    result = plan_symbolic(walker.compiled, SymbolicOptions(time_limit=seconds),
+                           initial_state=walker.state, goals=goals)
+    steps, state = [], walker.state
+    for step in result.subgoals if result.solved else ():
+        if not walker.applicable(step, state):
+            return []
+        state = walker.after(step, state)
+        steps.append(step)
+    return steps
 
 
 def _enabling_step(walker: _Walker, blocked: Subgoal, suggestions: Sequence[Subgoal],

@@ -20,13 +20,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--beams", type=int, default=3, help="candidate plans to propose (default 3)")
     p.add_argument("--no-repair", action="store_true", help="report the proposal's verdict without repairing")
     p.add_argument("--time-limit", type=float, default=30.0, help="seconds for the whole call (default 30)")
+    p.add_argument("--planner-seconds", type=float, default=0.0,
+                   help="let repair call Fast Downward for up to this long (default 0: off; it takes 5-50 s)")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     torch.set_num_threads(1)
     report = plan_and_verify(args.recipe, args.ingredient, beams=args.beams, repair=not args.no_repair,
-                             motion=args.motion, time_limit=args.time_limit)
+                             motion=args.motion, time_limit=args.time_limit,
+                             planner_seconds=args.planner_seconds)
     if args.format == "json":
         print(report.to_json())
     elif args.format == "md":

@@ -7,34 +7,10 @@ import json
 
 import pytest
 
+from foon_samples import TWO_SHAKERS as SPRINKLES
 from hybridplan.cli import main
 
-SPRINKLES = """\
-O\tsalt\t1
-S\tin\t[shaker]
-O\tshaker\t0
-S\tcontains\t{salt}
-O\tpot\t0
-S\tempty
-M\tsprinkle\t<Assumed>
-O\tsalt\t1
-S\tin\t[pot]
-O\tpot\t0
-S\tcontains\t{salt}
-//
-O\tpepper\t1
-S\tin\t[shaker]
-O\tshaker\t0
-S\tcontains\t{pepper}
-O\tpot\t0
-S\tcontains\t{salt}
-M\tsprinkle\t<Assumed>
-O\tpepper\t1
-S\tin\t[pot]
-O\tpot\t0
-S\tcontains\t{salt,pepper}
-//
-"""
+
 GOLD_LINES = [  # salt as derived; pepper with another motion
     {"ingredient": "salt", "state": [{"physical_state": "", "location": "shaker"}],
      "motion": ["sprinkle"], "end_product": None},

@@ -17,33 +17,9 @@ from domains.pddl.compile import CompiledProblem, compile_recipe
 from domains.pddl.environment import quiet_environment
 from domains.pddl.writer import DOMAIN_FILE, PROBLEM_FILE, pddl_names, write_pddl
 from domains.recipe import Recipe
+from foon_samples import TWO_SHAKERS
 
-TWO_SHAKERS = """\
-O\tsalt\t1
-S\tin\t[shaker]
-O\tshaker\t0
-S\tcontains\t{salt}
-O\tpot\t0
-S\tempty
-M\tsprinkle\t<Assumed>
-O\tsalt\t1
-S\tin\t[pot]
-O\tpot\t0
-S\tcontains\t{salt}
-//
-O\tpepper\t1
-S\tin\t[shaker]
-O\tshaker\t0
-S\tcontains\t{pepper}
-O\tpot\t0
-S\tcontains\t{salt}
-M\tsprinkle\t<Assumed>
-O\tpepper\t1
-S\tin\t[pot]
-O\tpot\t0
-S\tcontains\t{salt,pepper}
-//
-"""
+
 
 
 def handmade(text: str, name: str = "handmade") -> Recipe:

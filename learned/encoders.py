@@ -41,6 +41,18 @@ def _check_phrases(phrases: Sequence[str]) -> list[str]:
     return list(phrases)
 
 
+@torch.no_grad()
+def _encode_in_batches(encoder, phrases: Sequence[str], embed) -> torch.Tensor:
+    """Tokenise `phrases` in batches and stack what `embed(batch)` gives, as float32."""
+    phrases = _check_phrases(phrases)
+    out = [torch.zeros(0, encoder.dim)]
+    for start in range(0, len(phrases), encoder.batch_size):
+        batch = encoder.tokenizer(phrases[start:start + encoder.batch_size], padding=True,
+                                  truncation=True, max_length=32, return_tensors="pt")
+        out.append(embed(batch).float())
+    return torch.cat(out)
+
+
 def _mean_pool(hidden: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
     weights = mask.unsqueeze(-1).to(hidden.dtype)
     return (hidden * weights).sum(1) / weights.sum(1).clamp(min=1.0)
@@ -72,18 +84,13 @@ class HFTextEncoder:
         self.model.requires_grad_(False)
         self.dim = int(self.model.config.hidden_size)
 
-    @torch.no_grad()
     def encode(self, phrases: Sequence[str]) -> torch.Tensor:
-        phrases = _check_phrases(phrases)
-        out = [torch.zeros(0, self.dim)]
-        for start in range(0, len(phrases), self.batch_size):
-            batch = self.tokenizer(phrases[start:start + self.batch_size], padding=True,
-                                   truncation=True, max_length=32, return_tensors="pt")
-            hidden = self.model(input_ids=batch["input_ids"],
-                                attention_mask=batch["attention_mask"]).last_hidden_state
-            pooled = hidden[:, 0] if self.pooling == "cls" else _mean_pool(hidden, batch["attention_mask"])
-            out.append(pooled.float())
-        return torch.cat(out)
+        return _encode_in_batches(self, phrases, self._pool)
+
+    def _pool(self, batch) -> torch.Tensor:
+        hidden = self.model(input_ids=batch["input_ids"],
+                            attention_mask=batch["attention_mask"]).last_hidden_state
+        return hidden[:, 0] if self.pooling == "cls" else _mean_pool(hidden, batch["attention_mask"])
 
 
 @dataclass
@@ -104,16 +111,11 @@ class CLIPTextEncoder:
         self.model.requires_grad_(False)
         self.dim = int(self.model.config.projection_dim)
 
-    @torch.no_grad()
     def encode(self, phrases: Sequence[str]) -> torch.Tensor:
-        phrases = _check_phrases(phrases)
-        out = [torch.zeros(0, self.dim)]
-        for start in range(0, len(phrases), self.batch_size):
-            batch = self.tokenizer(phrases[start:start + self.batch_size], padding=True,
-                                   truncation=True, max_length=32, return_tensors="pt")
-            result = self.model(input_ids=batch["input_ids"], attention_mask=batch["attention_mask"])
-            out.append(result.text_embeds.float())
-        return torch.cat(out)
+        return _encode_in_batches(self, phrases, self._project)
+
+    def _project(self, batch) -> torch.Tensor:
+        return self.model(input_ids=batch["input_ids"], attention_mask=batch["attention_mask"]).text_embeds
 
 
 def minilm_path() -> str:

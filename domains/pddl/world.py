@@ -167,8 +167,9 @@ def _cut_places(subgraph: Subgraph, roles: ObjectRoles, subgoals, place) -> set[
     where = dict(initial_places(subgraph, roles))
     surfaces = set()
     for subgoal in subgoals:
-        if "cut" in subgoal.actions and subgoal.object in where:
-            surfaces.add(place(where[subgoal.object][1], subgoal.object))
+        if "cut" in subgoal.actions:
+            # What FOON never places lies on the table (see _place_unplaced): cut there.
+            surfaces.add(place(where.get(subgoal.object, ("on", TABLE))[1], subgoal.object))
         if subgoal.relation in ("in", "on"):
             where[subgoal.object] = (subgoal.relation, subgoal.target)
     return surfaces

@@ -26,9 +26,9 @@ POWER_ON = frozenset({"on", "preheated", "turned on", "lit"})
 POWER_OFF = frozenset({"off", "off (ready)", "turned off"})
 LID_OPEN = frozenset({"open", "opened", "uncovered", "unwrapped", "unsealed"})
 LID_CLOSED = frozenset({"closed", "covered", "wrapped", "sealed"})
-APPLIANCE_WORDS = ("stove", "oven", "microwave", "toaster", "grill", "griddle", "burner",
-                   "cooker", "fryer", "waffle", "stovetop", "hot plate", "kettle", "broiler",
-                   "blender", "mixer", "processor")
+HEAT_SOURCE_WORDS = ("stove", "oven", "microwave", "toaster", "grill", "griddle", "burner",
+                     "cooker", "fryer", "waffle", "stovetop", "hot plate", "kettle", "broiler")
+APPLIANCE_WORDS = (*HEAT_SOURCE_WORDS, "blender", "mixer", "processor")
 TABLE = "table"  # where something lies that FOON never places
 
 
@@ -51,9 +51,6 @@ class ObjectRoles:
 
     def is_vessel(self, label: str) -> bool:
         return label in self.containers and not self.is_item(label)
-
-    def is_container(self, label: str) -> bool:
-        return self.is_vessel(label)
 
     def is_item(self, label: str) -> bool:
         """An ingredient or product: something that lies in or on a place at some point
@@ -186,7 +183,7 @@ def _relational(node: ObjectNode) -> set[str]:
 def _products(unit: FunctionalUnit, roles: ObjectRoles) -> list[ObjectNode]:
     inputs = {node.label for node in unit.inputs}
     return [node for node in unit.outputs
-            if node.label not in inputs and not roles.is_container(node.label)]
+            if node.label not in inputs and not roles.is_vessel(node.label)]
 
 
 def _moved_items(unit: FunctionalUnit, roles: ObjectRoles) -> list[ObjectNode]:

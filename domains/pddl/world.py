@@ -14,9 +14,9 @@ from dataclasses import dataclass, field
 
 from domains.cooking.kitchen import APPLIANCE, CONTAINER, TOOL, Kitchen
 from domains.foon.model import ObjectNode, Subgraph
-from domains.foon.subgoals import (LID_CLOSED, POWER_OFF, POWER_ON, TABLE, ObjectRoles,
-                                   derive_subgoals, initial_places, is_appliance_label,
-                                   object_roles)
+from domains.foon.subgoals import (HEAT_SOURCE_WORDS, LID_CLOSED, POWER_OFF, POWER_ON, TABLE,
+                                   ObjectRoles, derive_subgoals, initial_places,
+                                   is_appliance_label, object_roles)
 
 ITEM = "item"
 
@@ -33,8 +33,6 @@ for _canonical, _words in {
         CANONICAL_STATES[_word] = _canonical
 SKILL_STATES = {"cut": "cut", "heat": "cooked", "mix": "mixed"}
 
-HEAT_SOURCE_WORDS = ("stove", "oven", "microwave", "toaster", "grill", "griddle", "burner",
-                     "cooker", "fryer", "waffle", "stovetop", "hot plate", "kettle", "broiler")
 TOOL_SKILLS: dict[str, tuple[str, ...]] = {
     "knife": ("cut", "spread"), "cleaver": ("cut",), "grater": ("cut",), "peeler": ("cut",),
     "zester": ("cut",), "slicer": ("cut",), "scissors": ("cut",), "grinder": ("cut",),
@@ -207,7 +205,7 @@ def _products(subgraph: Subgraph, roles: ObjectRoles) -> dict[str, set[str]]:
         inputs = {node.label for node in unit.inputs}
         seen |= inputs
         for node in unit.outputs:
-            if node.label not in seen and not roles.is_container(node.label):
+            if node.label not in seen and not roles.is_vessel(node.label):
                 products[node.label] = _components(unit, node, roles) - {node.label}
         seen |= {node.label for node in unit.outputs}
     return products
@@ -237,7 +235,7 @@ def _kinds(subgraph: Subgraph, first: Mapping[str, ObjectNode], roles: ObjectRol
             kinds[label] = APPLIANCE
         elif label in products or roles.is_item(label):
             kinds[label] = ITEM
-        elif roles.is_container(label):
+        elif roles.is_vessel(label):
             kinds[label] = CONTAINER
         elif is_appliance_label(label):
             kinds[label] = APPLIANCE

@@ -29,14 +29,22 @@ class NameResolver:
 
     def __init__(self, encoder: TextEncoder | None = None) -> None:
         self._encoder = encoder
+        self._vectors: dict[str, torch.Tensor] = {}  # phrase -> unit vector, encoded once
 
     @cached_property
     def encoder(self) -> TextEncoder:
         return self._encoder or get_encoder("minilm-mean")
 
     def similarities(self, phrases: Sequence[str], choices: Sequence[str]) -> torch.Tensor:
-        vectors = torch.nn.functional.normalize(self.encoder.encode([*phrases, *choices]), dim=-1)
-        return vectors[: len(phrases)] @ vectors[len(phrases):].T
+        return self._unit(phrases) @ self._unit(choices).T
+
+    def _unit(self, phrases: Sequence[str]) -> torch.Tensor:
+        """Unit vectors of `phrases`; the catalogue and the titles are encoded only once."""
+        new = list(dict.fromkeys(p for p in phrases if p not in self._vectors))
+        if new:
+            encoded = torch.nn.functional.normalize(self.encoder.encode(new), dim=-1)
+            self._vectors.update(zip(new, encoded))
+        return torch.stack([self._vectors[p] for p in phrases])
 
     def nearest(self, phrase: str, choices: Sequence[str]) -> Match:
         scores = self.similarities([phrase], choices)[0]

@@ -103,11 +103,11 @@ class Proposer:
     def _subgoal(self, names: list[str], a: int, o: int, r: int, g: int) -> Subgoal:
         return Subgoal(self.vocab.action_sets[a], names[o], self.vocab.relations[r], names[g])
 
-    @torch.no_grad()
+    @torch.inference_mode()
     def greedy(self, inputs: Inputs, max_steps: int = 60) -> list[Candidate]:
         """The most likely choice at every step (stop when stopping beats going on), for a
         whole batch at once."""
-        ctx = self.model.context(inputs)
+        ctx = self.model.decoding_context(inputs)
         state, prev = self.model.start(ctx), None
         batch = ctx.e_tgt.shape[0]
         plans: list[list[Subgoal]] = [[] for _ in range(batch)]
@@ -128,10 +128,10 @@ class Proposer:
             prev = self._feed(ctx, a, o, r, g)
         return [Candidate(tuple(p), float(sc)) for p, sc in zip(plans, scores)]
 
-    @torch.no_grad()
+    @torch.inference_mode()
     def beam(self, inputs: Inputs, beams: int, max_steps: int = 60) -> list[Candidate]:
         """Beam search over whole subgoals for one request (inputs of batch size 1)."""
-        root = self.model.context(inputs)
+        root = self.model.decoding_context(inputs)
         names = inputs.names[0]
         ctx, state, prev = root, self.model.start(root), None
         scores = torch.zeros(1)

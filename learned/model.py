@@ -23,7 +23,7 @@ work for the baselines too.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import torch
 import torch.nn.functional as F
@@ -64,9 +64,32 @@ class Context:
     candidate_mask: torch.Tensor  # (B, C) True where choosable
     object_keys: torch.Tensor    # (B, C, H)
     target_keys: torch.Tensor    # (B, C, H)
+    lookup: "Lookup | None" = None  # decoding only
 
     def select(self, index: torch.Tensor) -> "Context":
-        return Context(*(getattr(self, f)[index] for f in self.__dataclass_fields__))
+        return Context(*(None if getattr(self, f) is None else getattr(self, f)[index]
+                         for f in self.__dataclass_fields__))
+
+
+@dataclass
+class Lookup:
+    """Per-candidate tables that decoding would otherwise recompute at every step, since a
+    step reads them for one choice per row. A decoding step is bound by reading weights, not
+    by arithmetic, so a (C, H) table read beats an (H, H) weight read:
+    - the feedback embedding of each candidate as object and as target (a linear map
+      commutes with choosing a row);
+    - the pointer keys pulled through the heads' query projections:
+      (W z + b) . k = z . (k W) + b . k."""
+
+    feed_object: torch.Tensor    # (B, C, H)
+    feed_target: torch.Tensor    # (B, C, H)
+    object_query: torch.Tensor   # (B, C, H)
+    object_bias: torch.Tensor    # (B, C)
+    target_query: torch.Tensor   # (B, C, H)
+    target_bias: torch.Tensor    # (B, C)
+
+    def __getitem__(self, index: torch.Tensor) -> "Lookup":
+        return Lookup(*(getattr(self, f)[index] for f in self.__dataclass_fields__))
 
 
 @dataclass
@@ -148,12 +171,26 @@ class Heads(nn.Module):
         mask = ctx.candidate_mask if m.dim() == 2 else ctx.candidate_mask.unsqueeze(1)
 
         def point(query: nn.Linear, keys: torch.Tensor) -> torch.Tensor:
-            scores = torch.einsum("b...h,bch->b...c", query(z), keys) * self.scale
-            return scores.masked_fill(~mask, float("-inf"))
+            scores = torch.einsum("b...h,bch->b...c", query(z), keys)
+            return (scores * self.scale).masked_fill(~mask, float("-inf"))
 
-        return StepLogits(self.actions(z), point(self.object_query, ctx.object_keys),
-                          self.relations(z), point(self.target_query, ctx.target_keys),
-                          self.stop(z).squeeze(-1))
+        def point_up(table: torch.Tensor, bias: torch.Tensor) -> torch.Tensor:
+            scores = torch.einsum("bh,bch->bc", z, table) + bias
+            return (scores * self.scale).masked_fill(~mask, float("-inf"))
+
+        if ctx.lookup is not None and m.dim() == 2:
+            look = ctx.lookup
+            objects = point_up(look.object_query, look.object_bias)
+            targets = point_up(look.target_query, look.target_bias)
+        else:
+            objects = point(self.object_query, ctx.object_keys)
+            targets = point(self.target_query, ctx.target_keys)
+        return StepLogits(self.actions(z), objects, self.relations(z), targets, self.stop(z).squeeze(-1))
+
+    def lookup(self, ctx: Context, feed_object: nn.Linear, feed_target: nn.Linear) -> Lookup:
+        return Lookup(feed_object(ctx.candidates), feed_target(ctx.candidates),
+                      ctx.object_keys @ self.object_query.weight, ctx.object_keys @ self.object_query.bias,
+                      ctx.target_keys @ self.target_query.weight, ctx.target_keys @ self.target_query.bias)
 
 
 class Proposal(nn.Module):
@@ -191,10 +228,18 @@ class Proposal(nn.Module):
         """The embedding of a chosen subgoal: its action set, relation, and the frozen
         embeddings of its object and target (so an unseen name feeds back sensibly)."""
         rows = torch.arange(ctx.candidates.shape[0], device=objects.device)
-        obj = ctx.candidates[rows, objects.clamp(min=0)]
-        tgt = ctx.candidates[rows, targets.clamp(min=0)]
-        return (self.feed_actions(actions) + self.feed_relation(relations.clamp(min=0))
-                + self.feed_object(obj) + self.feed_target(tgt))
+        objects, targets = objects.clamp(min=0), targets.clamp(min=0)
+        if ctx.lookup is not None:
+            chosen = ctx.lookup.feed_object[rows, objects] + ctx.lookup.feed_target[rows, targets]
+        else:
+            chosen = (self.feed_object(ctx.candidates[rows, objects])
+                      + self.feed_target(ctx.candidates[rows, targets]))
+        return self.feed_actions(actions) + self.feed_relation(relations.clamp(min=0)) + chosen
+
+    def decoding_context(self, inputs: Inputs) -> Context:
+        """The context with its per-candidate lookup tables, for step-by-step decoding."""
+        ctx = self.context(inputs)
+        return replace(ctx, lookup=self.heads.lookup(ctx, self.feed_object, self.feed_target))
 
     def query(self, ctx: Context, prev: torch.Tensor | None) -> torch.Tensor:
         start = self.begin.expand_as(ctx.e_tgt)

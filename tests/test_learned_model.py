@@ -99,6 +99,25 @@ def test_transformer_teacher_matches_its_step_by_step_decoding():
     assert torch.allclose(parallel, sequential, atol=1e-4)
 
 
+@pytest.mark.parametrize("kind", sorted(MODELS))
+def test_decoding_lookup_tables_give_the_same_logits_and_feedback(kind):
+    """The per-candidate tables of decoding_context are an algebraic shortcut: the step
+    logits and the feedback must equal those computed from the weights."""
+    data = small_dataset(10)
+    inputs, targets = collate(data.splits["train"][:3], data.vocab, _embed)
+    model = build_model(ModelConfig(kind=kind, text_dim=16, hidden=32, ff=64, relations=len(data.vocab.relations))).eval()
+    with torch.no_grad():
+        plain, fast = model.context(inputs), model.decoding_context(inputs)
+        assert plain.lookup is None and fast.lookup is not None
+        m, _ = model.step(plain, model.start(plain), model.query(plain, None), 0)
+        for field in ("actions", "objects", "relations", "targets", "stop"):
+            a, b = getattr(model.heads(m, plain), field), getattr(model.heads(m, fast), field)
+            assert torch.equal(torch.isinf(a), torch.isinf(b))
+            assert torch.allclose(a[torch.isfinite(a)], b[torch.isfinite(b)], atol=1e-5)
+        step = (targets.actions[:, 0], targets.objects[:, 0], targets.relations[:, 0], targets.targets[:, 0])
+        assert torch.allclose(model.feedback(plain, *step), model.feedback(fast, *step), atol=1e-5)
+
+
 def test_unknown_model_is_named():
     with pytest.raises(UnknownNameError, match="lstm"):
         build_model(ModelConfig(kind="lstm"))

@@ -125,7 +125,6 @@ def test_unknown_model_is_named():
         TrainOptions(model="lstm").check()
 
 
-@pytest.mark.slow
 def test_tiny_training_run_overfits_to_every_sample(tiny):
     data, proposer = tiny
     train = data.splits["train"]

@@ -121,3 +121,15 @@ def test_switch_and_open_change_state(checker):
     assert checker.scene.get("toaster").state == "on"
     assert checker.check(MotionStep(("open",), "jar#1", None, "jar#1", "open")).feasible
     assert checker.scene.get("jar#1").state == "open"
+
+
+def test_bread_under_a_tall_pile_is_lifted_from_the_side_with_the_pile(checker):
+    """A top grasp's palm would crush the six layers on the bread; the side grasp reaches
+    under them and the whole sandwich moves."""
+    layers = ["ham", "cheese", "turkey", "tomato", "lettuce", "bacon"]
+    places = {"bread": "cutting board", **dict(zip(layers, ["bread", *layers[:-1]]))}
+    checker.reset(places)
+    verdict = checker.check(MotionStep(("pick-and-place",), "bread", "cutting board",
+                                       "serving plate", "on"))
+    assert verdict.feasible, verdict.reason
+    assert all(checker.scene.rests(n, "on", "serving plate", 0.02) for n in ["bread", *layers])

@@ -4,7 +4,8 @@ A primitive is planned from what the step claims (the object is at its source), 
 where the object really is, so a wrong claim shows up in execution: the gripper closes on
 nothing, or pours from a container that does not hold the object, and the effect check
 fails. Grasps are predefined: a top grasp across the narrow side of small bodies, a rim
-grasp on the edge nearest the robot for wide ones.
+grasp on the edge nearest the robot for wide ones, and a side grasp for food with more food
+piled on it (the bread under a sandwich), whose pile the palm of a top grasp would crush.
 """
 
 from __future__ import annotations
@@ -15,11 +16,17 @@ import numpy as np
 import pinocchio as pin
 
 from verify.motion.robot import FINGERTIP_BELOW_TCP
-from verify.motion.scene import TABLE, Body, Scene
+from verify.motion.scene import FOOD, TABLE, Body, Scene
 
 GRIPPER_SPAN = 0.075       # widest body the open 2F-85 closes across, with margin
-APPROACH = 0.10            # pre-grasp and retreat height above the grasp
+APPROACH = 0.10            # pre-grasp and retreat distance from the grasp, along the tool
 CLEARANCE = 0.05           # transit margin above the highest body
+# Side grasp: the tool pitched this far below horizontal, pointing away from the base, so
+# the palm stays beside the pile and the wrist above the neighbouring flat tools (measured:
+# 0.3 to 0.5 rad hit the table or the peeler and fork, 0.8 and more the layer above).
+SIDE_PITCH = 0.7
+SIDE_BACK = 0.01           # the pads close on the body's near half: knuckles clear the pile
+SIDE_LIFT = 0.025          # TCP above the body's bottom: the tilted fingertips clear its support
 # Tilts (radians about the finger axis) tried in turn: the other way round, or less, where
 # the wrist cannot tip the full angle toward the base over a far or high target.
 POUR_TILTS = (1.5, -1.5, 1.2, -1.2)
@@ -110,6 +117,12 @@ def raised(pose: pin.SE3, height: float) -> pin.SE3:
     return pin.SE3(pose.rotation, pose.translation + np.array([0.0, 0.0, height]))
 
 
+def backed(pose: pin.SE3, distance: float) -> pin.SE3:
+    """The pose moved `distance` back along the tool axis: the way into and out of a
+    grasp (straight up for a tool pointing down)."""
+    return pose * pin.SE3(np.eye(3), np.array([0.0, 0.0, -distance]))
+
+
 def at(pose: pin.SE3, xyz: np.ndarray) -> pin.SE3:
     return pin.SE3(pose.rotation, np.asarray(xyz, dtype=float))
 
@@ -165,13 +178,29 @@ def _turn(angle: float) -> np.ndarray:
     return pin.utils.rotate("z", angle)
 
 
-def grasp_pose(pose: pin.SE3, size: np.ndarray) -> pin.SE3:
+def side_grasp(pose: pin.SE3, size: np.ndarray) -> pin.SE3:
+    """The tool pitched down toward the body from the base's side, fingers closing
+    across it horizontally, below what is piled on it."""
+    centre = pose.translation
+    radial = centre[:2] / max(float(np.linalg.norm(centre[:2])), 1e-9)
+    axis = np.array([*(np.cos(SIDE_PITCH) * radial), -np.sin(SIDE_PITCH)])
+    fingers = np.array([-radial[1], radial[0], 0.0])
+    rotation = np.column_stack([fingers, np.cross(axis, fingers), axis])
+    xy = centre[:2] - SIDE_BACK * radial
+    z = max(float(centre[2]), float(centre[2] - size[2] / 2) + SIDE_LIFT)
+    return pin.SE3(rotation, np.array([xy[0], xy[1], z]))
+
+
+def grasp_pose(pose: pin.SE3, size: np.ndarray, piled: bool = False) -> pin.SE3:
     """Top grasp across the narrow side (radial for square bodies, so that neighbours in
-    a pantry arc stay clear of the fingers), or a rim grasp on the edge nearest the base."""
+    a pantry arc stay clear of the fingers), a side grasp under a pile, or a rim grasp on
+    the edge nearest the base."""
     centre = pose.translation
     bottom, top = centre[2] - size[2] / 2, centre[2] + size[2] / 2
     z = max(top - 0.015, bottom + FINGERTIP_BELOW_TCP + 0.003)  # fingertips clear the table
     if min(size[0], size[1]) <= GRIPPER_SPAN:
+        if piled:
+            return side_grasp(pose, size)
         if max(size[0], size[1]) < 1.3 * min(size[0], size[1]):
             yaw = float(np.arctan2(centre[1], centre[0]))  # near-square: fingers radial
         else:
@@ -206,17 +235,22 @@ class Planner:
     def pick(self, name: str, expected: pin.SE3, label: str) -> tuple[list[Op], Hold]:
         """Pre-grasp, grasp, close, lift: the ops and the hold."""
         body = self.scene.get(name)
-        grasp = grasp_pose(expected, body.size)
+        grasp = grasp_pose(expected, body.size, self._piled(name))
         hang = grasp.translation[2] - (expected.translation[2] - body.size[2] / 2)
         held = {name, *self.scene.dependents(name)}
         lift = self.transit(hang, held)
         touch = frozenset({*held, body.support or TABLE})
-        ops: list[Op] = [Move(f"pre-grasp", raised(grasp, APPROACH)),
+        ops: list[Op] = [Move("pre-grasp", backed(grasp, APPROACH)),
                          Move(f"grasp", grasp, frozenset(held)),
                          Grasp(label, name),
                          Move("lift", raised(grasp, lift - grasp.translation[2]), touch)]
         return ops, Hold(grasp, hang, expected.translation[:2].copy(),
                          symmetry=footprint_symmetry(body.size))
+
+    def _piled(self, name: str) -> bool:
+        """Whether `name` is food with food piled on it."""
+        return self.scene.get(name).role in FOOD and self.scene.contents_top(name) > \
+            self.scene.get(name).top + 1e-6
 
     def put(self, hold: Hold, name: str, xy: np.ndarray, surface: float,
             target: str) -> list[Op]:
@@ -228,7 +262,7 @@ class Planner:
         touch = frozenset({target, *held})
         return [Move("transfer", raised(place, high - place.translation[2])),
                 Move("place", place, touch), Release("release"),
-                Move("retreat", raised(place, APPROACH), touch)]
+                Move("retreat", backed(place, APPROACH), touch)]
 
     def over(self, hold: Hold, target: Body, above: float) -> pin.SE3:
         """The TCP (a held vessel's rim) over the target's centre, the held body's bottom

@@ -133,3 +133,12 @@ def test_bread_under_a_tall_pile_is_lifted_from_the_side_with_the_pile(checker):
                                        "serving plate", "on"))
     assert verdict.feasible, verdict.reason
     assert all(checker.scene.rests(n, "on", "serving plate", 0.02) for n in ["bread", *layers])
+
+
+def test_scooped_food_lands_with_what_lies_on_it_and_the_spoon_clears_both(checker):
+    """The spoon hovers high enough over the bread for the egg and the chives on it."""
+    checker.reset({"egg mixture": "frying pan", "chives": "egg mixture", "bread": "plate"})
+    verdict = checker.check(MotionStep(("scoop",), "egg mixture", "frying pan", "bread", "on",
+                                       "spoon"))
+    assert verdict.feasible, verdict.reason
+    assert checker.scene.rests("chives", "on", "bread", 0.02)

@@ -72,6 +72,13 @@ def _container_of(plan: Planner, step: MotionStep) -> str:
     return step.source or plan.scene.get(step.object).support or step.object
 
 
+def _clear_of_drop(plan: Planner, name: str, margin: float) -> float:
+    """How high to hold a vessel or spoon over the target so that it is still clear once
+    `name` lands there: the margin plus the food piled on `name`, which lands with it
+    (chives sprinkled on the egg scooped onto bread)."""
+    return margin + plan.scene.contents_top(name) - plan.scene.get(name).top
+
+
 def pour(plan: Planner, step: MotionStep, shake: bool = False) -> list[Op]:
     """Grasp the container, hold it over the target, tip it (shake it), put it back."""
     scene = plan.scene
@@ -81,7 +88,8 @@ def pour(plan: Planner, step: MotionStep, shake: bool = False) -> list[Op]:
     vessel = scene.get(_container_of(plan, step))
     home, home_support = vessel.pose.copy(), vessel.support or "table"
     ops, hold = plan.pick(vessel.name, home, "grasp container")
-    over = plan.over(hold, scene.get(step.target), 0.08 if shake else 0.06)
+    over = plan.over(hold, scene.get(step.target),
+                     _clear_of_drop(plan, step.object, 0.08 if shake else 0.06))
     touch = _around(plan, step.target, step.object)
     ops += [Move("over target", over),
             Tilt("tilt", SHAKE_TILTS if shake else POUR_TILTS, touch, 0.02 if shake else 0.0),
@@ -110,7 +118,8 @@ def scoop(plan: Planner, step: MotionStep) -> list[Op]:
     tool = step.tool or default_tool(plan.scene, "scoop")
     source = _container_of(plan, step)
     dip = _tool_over(plan, tool, source, 0.01)
-    over = _tool_over(plan, tool, step.target, 0.06, over_contents=True)
+    over = _tool_over(plan, tool, step.target, _clear_of_drop(plan, step.object, 0.06),
+                      over_contents=True)
     middle: list[Op] = [Move("over source", _clear_above(plan, dip, source)),
                         Move("dip", dip, _around(plan, source, step.object)),
                         Take("scoop", step.object),

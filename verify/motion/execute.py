@@ -71,10 +71,19 @@ class Executor:
             path = plan_path(self.q, goal, valid, self.robot.lower, self.robot.upper,
                              self.paths)
         if path is None:
-            return Failure(NO_PATH, "no path in time")
+            return Failure(NO_PATH, self._no_path_reason(move))
         failure = self._play(path, move.touch)
         self.q = path[-1]
         return failure
+
+    def _no_path_reason(self, move: Move) -> str:
+        """Why the planner found nothing: the move starts touching a body it may not
+        touch (the previous move left it there), or none was found within the bound."""
+        hit = self.world.first_collision(self.q, move.touch)
+        where = f"{move.label} of {self.subject}"
+        if hit is not None:
+            return f"no path for {where}: it starts touching {hit}"
+        return f"no path in time for {where}"
 
     def save(self) -> tuple[SceneState, np.ndarray, Held | None]:
         return self.scene.save(), self.q.copy(), self.world.held

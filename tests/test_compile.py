@@ -76,7 +76,8 @@ def test_initial_state_is_the_worlds(all_compiled):
     for compiled in all_compiled:
         v, obj, world = compiled.vocabulary, compiled.objects, compiled.world
         for thing, (relation, place) in world.locations.items():
-            assert initially(compiled, v.at(obj[thing], obj[place], v.relations[relation])), thing
+            assert initially(compiled, v.at(obj[thing], obj[place])), thing
+            assert initially(compiled, v.lies(obj[thing], v.relations[relation])), thing
         for appliance in (n for n, kind in world.kinds.items() if kind == "appliance"):
             assert initially(compiled, v.powered(obj[appliance])) == (appliance in world.powered)
         for thing in world.kinds:
@@ -91,8 +92,9 @@ def test_initial_state_spot_checks():
     mix_box = pudding.world.locations["vanilla pudding mix"][1]
     assert mix_box.startswith("box#") and mix_box in pudding.world.closed
     assert initial[v.closed(obj[mix_box])].is_true()
-    assert initial[v.at(obj["banana"], obj["basket"], v.relations["in"])].is_true()
-    assert initial[v.at(obj["banana"], obj["cutting board"], v.relations["on"])].is_false()
+    assert initial[v.at(obj["banana"], obj["basket"])].is_true()
+    assert initial[v.lies(obj["banana"], v.relations["in"])].is_true()
+    assert initial[v.at(obj["banana"], obj["cutting board"])].is_false()
     assert initial[v.exists(obj["pudding cream"])].is_false()  # made by the recipe
     bread = compiled_of("banana bread")
     assert initial_is(bread, bread.vocabulary.powered, "oven", False)
@@ -109,7 +111,8 @@ def test_goal_is_the_worlds(all_compiled):
         v, obj, world = compiled.vocabulary, compiled.objects, compiled.world
         goals = set(compiled.problem.goals)
         for thing, (relation, place) in world.goal_locations.items():
-            assert v.at(obj[thing], obj[place], v.relations[relation]) in goals, thing
+            assert v.at(obj[thing], obj[place]) in goals, thing
+            assert v.lies(obj[thing], v.relations[relation]) in goals, thing
         for thing, state in world.goal_states:
             assert v.has(obj[thing], v.states[state]) in goals, (thing, state)
     bread = compiled_of("banana bread")

@@ -36,7 +36,8 @@ def test_empty_plan_leaves_the_goals_unmet():
     compiled = compile_recipe(get_recipe("banana bread"), DEFAULT_KITCHEN)
     verdict = validate(compiled, [])
     assert not verdict.valid and verdict.failing_step is None
-    assert "at(banana_bread_batter, serving_plate, rel_on)" in verdict.unsatisfied_goals
+    assert {"at(banana_bread_batter, serving_plate)", "lies(banana_bread_batter, rel_on)"} <= set(
+        verdict.unsatisfied_goals)
     assert verdict.reason.startswith("goals not reached")
 
 

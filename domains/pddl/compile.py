@@ -11,7 +11,8 @@ import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
-from unified_planning.model import InstantaneousAction, Object, Problem
+from unified_planning.engines.sequential_simulator import UPSequentialSimulator
+from unified_planning.model import InstantaneousAction, Object, Problem, ProblemKind
 from unified_planning.plans import ActionInstance, SequentialPlan
 
 from domains.cooking.kitchen import APPLIANCE, CONTAINER, TOOL, Kitchen
@@ -38,16 +39,39 @@ class Grounding:
     error: str | None = None
 
 
+class RecipeProblem(Problem):
+    """A problem complete once compiled, whose kind is worked out once. unified-planning
+    recomputes `Problem.kind` on every read, walking every action (tens of ms here), and
+    reads it several times for each simulator or validator it makes."""
+
+    _kind: ProblemKind | None = None
+
+    @property
+    def kind(self) -> ProblemKind:
+        if self._kind is None:
+            self._kind = super().kind
+        return self._kind
+
+
 @dataclass
 class CompiledProblem:
     """A recipe's planning problem with the maps between its names and the problem's."""
 
     world: World
-    problem: Problem
+    problem: RecipeProblem
     vocabulary: Vocabulary
     objects: dict[str, Object]                       # instance name -> object
     actions: dict[tuple[str, ...], InstantaneousAction]
     names: dict[str, str] = field(default_factory=dict)  # object name -> instance name
+    _simulator: UPSequentialSimulator | None = field(default=None, init=False, repr=False, compare=False)
+
+    def simulator(self) -> UPSequentialSimulator:
+        """unified-planning's sequential simulator of this problem, made once and shared:
+        it grounds an action (milliseconds) the first time it meets it and keeps it, so
+        every validation and repair of the problem grounds each action once."""
+        if self._simulator is None:
+            self._simulator = UPSequentialSimulator(self.problem)
+        return self._simulator
 
     def ground(self, subgoal: Subgoal) -> Grounding:
         action = self.actions.get(subgoal.actions)
@@ -116,8 +140,8 @@ def compile_recipe(recipe: Recipe, kitchen: Kitchen, affordances=None,
 
 def compile_world(world: World) -> CompiledProblem:
     v = make_vocabulary()
-    problem = Problem(pddl_name(world.name) or "recipe")
-    for fluent in (v.at, v.within, v.placed, v.sealed, v.on_work_surface, v.heated, v.exists, v.has,
+    problem = RecipeProblem(pddl_name(world.name) or "recipe")
+    for fluent in (v.at, v.lies, v.placed, v.sealed, v.on_work_surface, v.exists, v.has,
                    v.powered, v.closed, v.item, v.product, v.heat_source, v.work_surface,
                    *v.equipped.values(), *v.affords.values()):
         problem.add_fluent(fluent, default_initial_value=False)
@@ -125,7 +149,8 @@ def compile_world(world: World) -> CompiledProblem:
     reserved = {f.name for f in problem.fluents} | {action_name(s) for s in SKILL_SETS}
     objects, names = _objects(world, v, reserved | {t.name for t in problem.user_types} | TYPE_NAMES)
     problem.add_objects(objects.values())
-    actions = {skills: make_action(skills, v, _facts(world, objects)) for skills in SKILL_SETS}
+    facts = _facts(world, objects)
+    actions = {skills: make_action(skills, v, facts) for skills in SKILL_SETS}
     problem.add_actions(actions.values())
     _initial_state(problem, world, v, objects)
     _goals(problem, world, v, objects)
@@ -135,7 +160,7 @@ def compile_world(world: World) -> CompiledProblem:
 def _facts(world: World, objects: dict[str, Object]) -> Facts:
     products = {objects[p]: tuple(objects[c] for c in sorted(cs) if c in objects)
                 for p, cs in sorted(world.products.items())}
-    return Facts(products)
+    return Facts(products, tuple(objects[name] for name in sorted(world.heat_sources)))
 
 
 def _objects(world: World, v: Vocabulary, reserved: set[str]) -> tuple[dict[str, Object], dict[str, str]]:
@@ -151,10 +176,6 @@ def _objects(world: World, v: Vocabulary, reserved: set[str]) -> tuple[dict[str,
         objects[name] = Object(unique, _type_of(world.kinds[name], v))
         names[unique] = name
     return objects, names
-
-
-def _lit(world: World, place: str) -> bool:
-    return place in world.heat_sources and place in world.powered
 
 
 def _type_of(kind: str, v: Vocabulary):
@@ -174,12 +195,11 @@ def _initial_state(problem: Problem, world: World, v: Vocabulary, objects: dict[
                     problem.set_initial_value(fluent(obj), True)
     for name, (relation, place) in world.locations.items():
         obj, where = objects[name], objects[place]
-        problem.set_initial_value(v.at(obj, where, v.relations[relation]), True)
-        problem.set_initial_value(v.within(obj, where), True)
+        problem.set_initial_value(v.at(obj, where), True)
+        problem.set_initial_value(v.lies(obj, v.relations[relation]), True)
         problem.set_initial_value(v.placed(obj), True)
         problem.set_initial_value(v.sealed(obj), place in world.closed)
         problem.set_initial_value(v.on_work_surface(obj), place in world.work_surfaces)
-        problem.set_initial_value(v.heated(obj), _lit(world, place))
     for name, state in world.states:
         if name in objects:
             problem.set_initial_value(v.has(objects[name], v.states[state]), True)
@@ -189,8 +209,6 @@ def _initial_state(problem: Problem, world: World, v: Vocabulary, objects: dict[
                         (v.heat_source, world.heat_sources), (v.work_surface, world.work_surfaces)):
         for name in names:
             problem.set_initial_value(flag(objects[name]), True)
-    for source in world.heat_sources:
-        problem.set_initial_value(v.heated(objects[source]), _lit(world, source))
     for skills in world.tools.values():
         for skill in skills:
             if skill in v.equipped:
@@ -201,7 +219,8 @@ def _goals(problem: Problem, world: World, v: Vocabulary, objects: dict[str, Obj
     if not world.goal_locations and not world.goal_states:
         raise CompileError(f"recipe {world.name!r} leaves nothing to achieve")
     for name, (relation, place) in sorted(world.goal_locations.items()):
-        problem.add_goal(v.at(objects[name], objects[place], v.relations[relation]))
+        problem.add_goal(v.at(objects[name], objects[place]))
+        problem.add_goal(v.lies(objects[name], v.relations[relation]))
         problem.add_goal(v.exists(objects[name]))
     for name, state in sorted(world.goal_states):
         problem.add_goal(v.has(objects[name], v.states[state]))

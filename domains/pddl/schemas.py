@@ -24,14 +24,16 @@ skill (the one that moves or acts first, by `PRIMARY_ORDER`), the tool requireme
 others, and the effects of all.
 
 The formulation is shaped for a classical planner's grounder (Fast Downward's took minutes
-on nested quantifiers over untyped parameters): parameters are typed (food, vessel,
-machine, utensil under body and thing), so a schema grounds only over what it can act on;
-no precondition quantifies: where a thing lies is kept, beside `at`, in fluents that every
-move updates (`within`, `placed`, `sealed`, `on_work_surface`, `heated`), a product's
-components are spelt out per product, and a tool is a nullary fact of the kitchen. Moving
-deletes the old places with effects conditioned on equalities only, which a grounder
-settles statically. The contents of a vessel are still reached by a universal effect
-(heating, mixing, switching, closing).
+on nested quantifiers over untyped parameters) and for unified-planning's simulator, which
+expands a universal effect object by object every time it applies it: parameters are typed
+(food, vessel, machine, utensil under body and thing), so a schema grounds only over what
+it can act on; no precondition quantifies: where a thing lies is `at`, how it lies there
+(in, on) `lies`, beside fluents that every move updates (`placed`, `sealed`,
+`on_work_surface`); a product's components are spelt out per product, a tool is a nullary
+fact of the kitchen, and "over the heat" is a disjunction over the world's one or two heat
+sources (a fluent kept up instead would cost every switch a universal effect). Only three
+effects quantify: a move deletes every place of the thing moved (one plain delete, the
+cheapest to expand), and heating, mixing and closing reach the foods in a vessel.
 """
 
 from __future__ import annotations
@@ -68,12 +70,11 @@ class Vocabulary:
     power: UserType             # power_on, power_off: switch settings
     lid: UserType               # open, closed: lid settings
     state: UserType
-    at: Fluent                 # at(x, p, r): x lies r (in/on) p
-    within: Fluent             # within(x, p): x lies in or on p (at, whatever the relation)
+    at: Fluent                 # at(x, p): x lies in or on p
+    lies: Fluent               # lies(x, r): x lies r (in, on) where it is at
     placed: Fluent             # x lies somewhere (tools and appliances lie nowhere)
     sealed: Fluent             # x lies in a closed container
     on_work_surface: Fluent    # x lies on or in a work surface
-    heated: Fluent             # x is a switched-on heat source, or lies in or on one
     exists: Fluent             # a product has been made; raw things always exist
     has: Fluent                # has(x, s): x is cut, cooked or mixed
     powered: Fluent
@@ -91,10 +92,12 @@ class Vocabulary:
 @dataclass(frozen=True)
 class Facts:
     """What of one world the schemas spell out rather than quantify over: each product with
-    its components. A quantified condition costs the planner's grounder a variable per
-    quantifier; written out over these few constants it costs nothing."""
+    its components, and the heat sources. A quantified condition costs the planner's
+    grounder a variable per quantifier; written out over these few constants it costs
+    nothing."""
 
     products: dict[Object, tuple[Object, ...]]
+    heat_sources: tuple[Object, ...]
 
 
 def make_vocabulary() -> Vocabulary:
@@ -116,10 +119,9 @@ def make_vocabulary() -> Vocabulary:
         thing=thing, body=body, food=UserType("food", body), vessel=UserType("vessel", body),
         machine=UserType("machine", body), utensil=UserType("utensil", thing),
         relation=relation, spatial=spatial, power=power, lid=lid, state=state,
-        at=Fluent("at", boolean, x=thing, p=thing, r=spatial),
-        within=Fluent("within", boolean, x=thing, p=thing),
+        at=Fluent("at", boolean, x=thing, p=thing),
+        lies=Fluent("lies", boolean, x=thing, r=spatial),
         placed=unary("placed"), sealed=unary("sealed"), on_work_surface=unary("on_work_surface"),
-        heated=unary("heated"),
         exists=unary("exists"),
         has=Fluent("has", boolean, x=thing, s=state),
         powered=unary("powered"), closed=unary("closed"), item=unary("item"),
@@ -153,7 +155,7 @@ def make_action(skills: tuple[str, ...], v: Vocabulary, facts: Facts) -> Instant
     x, t, r = action.parameters
     action.add_precondition(_precondition(primary, x, t, r, v, facts))
     if "heat" in skills and primary != "heat":
-        action.add_precondition(_hot(t, v))  # "cook and stir": stirred in, over the heat
+        action.add_precondition(_hot(t, v, facts))  # "cook and stir": stirred in, over the heat
     for skill in skills:
         if skill in v.equipped:
             action.add_precondition(v.equipped[skill]())
@@ -187,8 +189,8 @@ def _precondition(skill: str, x, t, r, v: Vocabulary, facts: Facts):
     if skill == "mix":
         return Or(And(v.exists(x), _lies_somewhere(x, v)), _creatable(x, t, v, facts))
     if skill == "heat":
-        return And(Or(And(v.exists(x), v.within(x, t)), _creatable(x, t, v, facts)),
-                   _hot(t, v))
+        return And(Or(And(v.exists(x), v.at(x, t)), _creatable(x, t, v, facts)),
+                   _hot(t, v, facts))
     raise ValueError(f"no schema for skill {skill!r}")
 
 
@@ -213,7 +215,7 @@ def _creatable(x, t, v: Vocabulary, facts: Facts):
     for product, components in facts.products.items():
         ready = [v.exists(c) for c in components]
         if t is not None:
-            ready += [v.within(c, t) for c in components]
+            ready += [v.at(c, t) for c in components]
         elif len(components) > 1:
             continue  # a mixture is made where its parts lie, never poured into being
         cases.append(And(Equals(x, product), Not(v.exists(product)), *ready))
@@ -230,31 +232,26 @@ def _pours_anyway(skill: str, x, v: Vocabulary) -> tuple:
     return ()
 
 
-def _hot(t, v: Vocabulary):
-    """`t` is a switched-on heat source, or lies in or on one: a fluent that switching and
-    moving keep up, since a disjunction over the heat sources would split every schema
-    that heats into one variant per source in the planner's grounding."""
-    return v.heated(t)
+def _hot(t, v: Vocabulary, facts: Facts):
+    """`t` is a switched-on heat source, or lies in or on one. A world has one or two heat
+    sources, so the planner splits a schema that heats into as few variants; a fluent kept
+    up instead would cost every switch an effect per thing that may lie on the source."""
+    over = [And(v.at(t, source), v.powered(source)) for source in facts.heat_sources]
+    return Or(And(v.heat_source(t), v.powered(t)), *over)
 
 
 def _add_effects(action: InstantaneousAction, skills: tuple[str, ...], primary: str,
                  x, t, r, v: Vocabulary) -> None:
     if primary == "switch":
-        y = Variable("y", v.body)
         for setting, on in (("power_on", True), ("power_off", False)):
-            turn = Equals(r, v.relations[setting])
-            action.add_effect(v.powered(x), on, condition=turn)
-            action.add_effect(v.heated(x), on, condition=And(turn, v.heat_source(x)))
-            action.add_effect(v.heated(y), on, condition=And(turn, v.heat_source(x), v.within(y, x)),
-                              forall=[y])
+            action.add_effect(v.powered(x), on, condition=Equals(r, v.relations[setting]))
         return
     if primary == "open":
         y = Variable("y", v.food)
         for setting, closed in (("closed", True), ("open", False)):
             shut = Equals(r, v.relations[setting])
             action.add_effect(v.closed(x), closed, condition=shut)
-            action.add_effect(v.sealed(y), closed, condition=And(shut, v.within(y, x)),
-                              forall=[y])
+            action.add_effect(v.sealed(y), closed, condition=And(shut, v.at(y, x)), forall=[y])
         return
     _move(action, x, t, r, v)
     action.add_effect(v.exists(x), True)
@@ -266,26 +263,21 @@ def _add_effects(action: InstantaneousAction, skills: tuple[str, ...], primary: 
         if skill in ("heat", "mix"):
             # Heating or stirring a vessel acts on everything in it.
             y = Variable("y", v.food)
-            action.add_effect(v.has(y, v.states[state]), True, condition=v.within(y, t),
-                              forall=[y])
+            action.add_effect(v.has(y, v.states[state]), True, condition=v.at(y, t), forall=[y])
 
 
 def _move(action: InstantaneousAction, x, t, r, v: Vocabulary) -> None:
-    """`x` ends `r` `t` and nowhere else. The deletes are conditioned on equalities only,
-    which a grounder settles statically, never on where `x` lies."""
+    """`x` ends `r` `t` and nowhere else. It leaves every place, unconditionally, and arrives
+    at `t`: an add wins over a delete of the same fact (PDDL's semantics, and the
+    simulator's), and the simulator expands an unconditional delete most cheaply."""
     p = Variable("p", v.thing)
-    elsewhere = Not(Equals(p, t))
+    action.add_effect(v.at(x, p), False, forall=[p])
     for relation in (v.relations["in"], v.relations["on"]):
-        action.add_effect(v.at(x, p, relation), False, condition=elsewhere, forall=[p])
-        action.add_effect(v.at(x, t, relation), False, condition=Not(Equals(r, relation)))
-    action.add_effect(v.within(x, p), False, condition=elsewhere, forall=[p])
-    action.add_effect(v.at(x, t, r), True)
-    action.add_effect(v.within(x, t), True)
+        action.add_effect(v.lies(x, relation), False)
+    action.add_effect(v.at(x, t), True)
+    action.add_effect(v.lies(x, r), True)
     action.add_effect(v.placed(x), True)
     action.add_effect(v.sealed(x), True, condition=v.closed(t))
     action.add_effect(v.sealed(x), False, condition=Not(v.closed(t)))
     action.add_effect(v.on_work_surface(x), True, condition=v.work_surface(t))
     action.add_effect(v.on_work_surface(x), False, condition=Not(v.work_surface(t)))
-    lit = And(v.heat_source(t), v.powered(t))
-    action.add_effect(v.heated(x), True, condition=lit)
-    action.add_effect(v.heated(x), False, condition=Not(lit))

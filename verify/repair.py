@@ -18,7 +18,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from unified_planning.exceptions import UPInvalidActionError
-from unified_planning.shortcuts import SequentialSimulator
 
 from domains.core import Subgoal
 from domains.pddl.compile import CompiledProblem
@@ -57,10 +56,10 @@ class RepairResult:
 class _Walker:
     """The simulator at the end of the plan built so far."""
 
-    def __init__(self, compiled: CompiledProblem, simulator) -> None:
+    def __init__(self, compiled: CompiledProblem) -> None:
         self.compiled = compiled
-        self.simulator = simulator
-        self.state = simulator.get_initial_state()
+        self.simulator = compiled.simulator()  # shared: what it grounded stays grounded
+        self.state = self.simulator.get_initial_state()
 
     def applicable(self, subgoal: Subgoal, state=None) -> bool:
         grounding = self.compiled.ground(subgoal)
@@ -92,33 +91,32 @@ def repair_plan(compiled: CompiledProblem, plan: Sequence[Subgoal], suggestions:
             return f"time budget of {options.time_limit:.0f} s spent"
         return None
 
-    with SequentialSimulator(compiled.problem) as simulator:
-        walker = _Walker(compiled, simulator)
-        for subgoal in plan:
-            stop = budget_left()
-            if stop:
-                return RepairResult(tuple(repaired), tuple(edits), stop)
-            if not walker.applicable(subgoal):
-                inserted = _enabling_step(walker, subgoal, suggestions, repaired)
-                steps = [inserted] if inserted is not None else _planned(
-                    walker, _preconditions(compiled, subgoal), options, deadline)
-                if not steps:
-                    edits.append(Edit("drop", len(repaired), subgoal,
-                                      "not applicable, and no suggested or planned step makes it so"))
-                    continue
-                source = "" if inserted is not None else " (Fast Downward)"
-                for step in steps:
-                    edits.append(Edit("insert", len(repaired), step, f"makes {subgoal} applicable{source}"))
-                    walker.state = walker.after(step)
-                    repaired.append(step)
-            walker.state = walker.after(subgoal)
-            repaired.append(subgoal)
-        stop = _complete(walker, suggestions, repaired, edits, budget_left)
-        if stop is None and not walker.goals_met():
-            for step in _planned(walker, None, options, deadline):
-                edits.append(Edit("complete", len(repaired), step, "towards the unmet goal (Fast Downward)"))
+    walker = _Walker(compiled)
+    for subgoal in plan:
+        stop = budget_left()
+        if stop:
+            return RepairResult(tuple(repaired), tuple(edits), stop)
+        if not walker.applicable(subgoal):
+            inserted = _enabling_step(walker, subgoal, suggestions, repaired)
+            steps = [inserted] if inserted is not None else _planned(
+                walker, _preconditions(compiled, subgoal), options, deadline)
+            if not steps:
+                edits.append(Edit("drop", len(repaired), subgoal,
+                                  "not applicable, and no suggested or planned step makes it so"))
+                continue
+            source = "" if inserted is not None else " (Fast Downward)"
+            for step in steps:
+                edits.append(Edit("insert", len(repaired), step, f"makes {subgoal} applicable{source}"))
                 walker.state = walker.after(step)
                 repaired.append(step)
+        walker.state = walker.after(subgoal)
+        repaired.append(subgoal)
+    stop = _complete(walker, suggestions, repaired, edits, budget_left)
+    if stop is None and not walker.goals_met():
+        for step in _planned(walker, None, options, deadline):
+            edits.append(Edit("complete", len(repaired), step, "towards the unmet goal (Fast Downward)"))
+            walker.state = walker.after(step)
+            repaired.append(step)
     return RepairResult(tuple(repaired), tuple(edits), stop)
 
 

@@ -1,19 +1,20 @@
 """Symbolic validation of a subgoal plan against a compiled recipe problem.
 
-unified-planning's sequential plan validator gives the verdict; for a rejected plan the
-sequential simulator walks the plan to name the first inapplicable step and its unmet
-conditions, and the goals left unmet, as structured data rather than log text.
+unified-planning's sequential simulator decides: the plan is walked once, step by step,
+exactly as its sequential plan validator walks it (the unmet conditions of each step in
+the state before it, then the step applied, then the goals), and the walk itself names the
+first inapplicable step, its unmet conditions and the goals left unmet, as structured data
+rather than log text. The problem's one simulator is shared (`CompiledProblem.simulator`),
+so an action grounded once is never grounded again.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
-from unified_planning.engines import ValidationResultStatus
-from unified_planning.exceptions import UPInvalidActionError
+from unified_planning.exceptions import UPConflictingEffectsException, UPInvalidActionError
 from unified_planning.model.walkers import StateEvaluator
-from unified_planning.plans import SequentialPlan
-from unified_planning.shortcuts import PlanValidator, SequentialSimulator
+from unified_planning.plans import ActionInstance
 
 from domains.core import Subgoal, Verdict
 from domains.pddl.compile import CompiledProblem
@@ -31,27 +32,25 @@ def validate(compiled: CompiledProblem, subgoals: Sequence[Subgoal]) -> Verdict:
         if grounding.action is None:
             return _walk(compiled, instances, failing=(index, str(subgoal), grounding.error))
         instances.append(grounding.action)
-    with PlanValidator(problem_kind=compiled.problem.kind, name="sequential_plan_validator") as validator:
-        result = validator.validate(compiled.problem, SequentialPlan(instances))
-    if result.status == ValidationResultStatus.VALID:
-        return Verdict(True, steps=tuple(str(a) for a in instances))
     return _walk(compiled, instances)
 
 
-def _walk(compiled: CompiledProblem, instances, failing: tuple[int, str, str] | None = None) -> Verdict:
-    """Replay the plan in the simulator to find where and why it fails."""
+def _walk(compiled: CompiledProblem, instances: list[ActionInstance],
+          failing: tuple[int, str, str] | None = None) -> Verdict:
+    """Replay the plan in the simulator: the verdict, and where and why it fails."""
     steps = tuple(str(a) for a in instances)
-    with SequentialSimulator(compiled.problem) as simulator:
-        state = simulator.get_initial_state()
-        for index, instance in enumerate(instances):
-            unmet = _unsatisfied(simulator, compiled, state, instance)
-            if unmet:
-                return Verdict(False, index, str(instance), unmet, steps=steps)
-            state = simulator.apply(state, instance)
-        if failing is not None:
-            index, action, reason = failing
-            return Verdict(False, index, action, (reason,), steps=steps)
-        goals = tuple(str(goal) for goal in simulator.get_unsatisfied_goals(state))
+    simulator = compiled.simulator()
+    state = simulator.get_initial_state()
+    for index, instance in enumerate(instances):
+        unmet = _unsatisfied(simulator, compiled, state, instance)
+        if not unmet:
+            state, unmet = _applied(simulator, state, instance)
+        if unmet:
+            return Verdict(False, index, str(instance), unmet, steps=steps)
+    if failing is not None:
+        index, action, reason = failing
+        return Verdict(False, index, action, (reason,), steps=steps)
+    goals = tuple(str(goal) for goal in simulator.get_unsatisfied_goals(state))
     return Verdict(not goals, unsatisfied_goals=goals, steps=steps)
 
 
@@ -62,6 +61,15 @@ def _unsatisfied(simulator, compiled: CompiledProblem, state, instance) -> tuple
         # The grounded action's static preconditions are false: name them from the schema.
         return _static_failures(compiled, instance, state)
     return tuple(str(c) for c in conditions)
+
+
+def _applied(simulator, state, instance):
+    """The state after `instance`, or, as the validator has it, why it cannot be applied
+    though its conditions hold (conflicting effects)."""
+    try:
+        return simulator.apply_unsafe(state, instance), ()
+    except (UPInvalidActionError, UPConflictingEffectsException) as error:
+        return state, (f"{instance} cannot be applied: {error}",)
 
 
 def _static_failures(compiled: CompiledProblem, instance, state) -> tuple[str, ...]:

@@ -1,6 +1,11 @@
 """Symbolic benchmark: validation time of a 100-step plan, and Fast Downward's planning
 time on every project recipe (its plan validated).
 
+Validation times come in two: the first validation of a freshly compiled problem (it makes
+the problem's simulator and grounds every action: what one plan_and_verify call pays) and
+a repeated one (the simulator and its grounded actions reused: what repair, beams and
+further plans of the same problem pay).
+
 The 100-step plan is a recipe's gold plan padded with switch on / switch off pairs of an
 appliance the goal does not mention, so it stays valid and exercises the simulator.
 
@@ -10,6 +15,7 @@ Run: python tests/benchmarks/bench_validate.py [--time-limit 60] [--recipe NAME 
 from __future__ import annotations
 
 import argparse
+import statistics
 import time
 
 from domains.cooking.kitchen import DEFAULT_KITCHEN
@@ -36,29 +42,38 @@ def padded_plan(compiled: CompiledProblem, gold: tuple[Subgoal, ...], length: in
     return plan
 
 
-def bench_long_plan(name: str = "chicken noodle soup", repeats: int = 3) -> None:
-    compiled = compile_recipe(get_recipe(name), DEFAULT_KITCHEN, extra_places=("stove",))
-    plan = padded_plan(compiled, get_recipe(name).subgoals, LONG_PLAN)
+def timed_validations(compiled: CompiledProblem, plan: list[Subgoal], repeats: int) -> tuple[float, float]:
+    """Seconds of the first validation of a freshly compiled problem (its simulator made,
+    every action grounded) and the median of `repeats` more (the simulator reused)."""
     times = []
-    for _ in range(repeats):
+    for _ in range(1 + repeats):
         start = time.perf_counter()
         verdict = validate(compiled, plan)
         times.append(time.perf_counter() - start)
-    assert verdict.valid, verdict.reason
-    print(f"validate a {len(plan)}-step plan ({name}, padded): best {min(times):.3f} s, "
-          f"{1000 * min(times) / len(plan):.2f} ms a step")
+        assert verdict.valid, verdict.reason
+    return times[0], statistics.median(times[1:])
+
+
+def bench_long_plan(name: str = "chicken noodle soup", repeats: int = 5) -> None:
+    start = time.perf_counter()
+    compiled = compile_recipe(get_recipe(name), DEFAULT_KITCHEN, extra_places=("stove",))
+    compile_seconds = time.perf_counter() - start
+    plan = padded_plan(compiled, get_recipe(name).subgoals, LONG_PLAN)
+    first, again = timed_validations(compiled, plan, repeats)
+    print(f"validate a {len(plan)}-step plan ({name}, padded, {len(compiled.world.kinds)} things; "
+          f"compile {compile_seconds:.3f} s): first {first:.3f} s ({1000 * first / len(plan):.2f} ms a step), "
+          f"again {again:.3f} s ({1000 * again / len(plan):.2f} ms a step)")
 
 
 def bench_gold_plans() -> None:
-    steps, seconds = 0, 0.0
-    for recipe in load_recipes():
+    steps, first, again = 0, 0.0, 0.0
+    recipes = load_recipes()
+    for recipe in recipes:
         compiled = compile_recipe(recipe, DEFAULT_KITCHEN)
-        start = time.perf_counter()
-        assert validate(compiled, recipe.subgoals).valid, recipe.name
-        seconds += time.perf_counter() - start
-        steps += len(recipe.subgoals)
-    print(f"validate 28 gold plans: {steps} steps in {seconds:.2f} s, "
-          f"{1000 * seconds / steps:.2f} ms a step")
+        cold, warm = timed_validations(compiled, list(recipe.subgoals), repeats=1)
+        first, again, steps = first + cold, again + warm, steps + len(recipe.subgoals)
+    print(f"validate {len(recipes)} gold plans, {steps} steps: first {first:.2f} s "
+          f"({1000 * first / steps:.2f} ms a step), again {again:.2f} s ({1000 * again / steps:.2f} ms a step)")
 
 
 def bench_planning(names: list[str], time_limit: float) -> None:

@@ -142,3 +142,23 @@ def test_scooped_food_lands_with_what_lies_on_it_and_the_spoon_clears_both(check
                                        "spoon"))
     assert verdict.feasible, verdict.reason
     assert checker.scene.rests("chives", "on", "bread", 0.02)
+
+
+def test_a_long_lift_goes_straight_up(checker):
+    """Lifts longer than a short move still follow the vertical line (no RRTConnect
+    search for a narrow passage along the table); a long sideways move does not."""
+    from verify.motion.ik import solve_ik
+    from verify.motion.primitives import down, raised
+
+    checker.reset(PLACES)
+    executor = checker._executor
+    low = down(np.array([0.40, -0.15, 0.03]), 0.0)
+    executor.q = solve_ik(checker.robot, low, executor.q)
+    valid = lambda q: checker.scene.world.first_collision(q) is None
+    path = executor._linear(raised(low, 0.45), valid)
+    assert path is not None
+    tcp = np.array([checker.robot.tcp_pose(q).translation for q in path])
+    assert np.abs(tcp[:, :2] - low.translation[:2]).max() < 0.005
+    assert tcp[-1, 2] == pytest.approx(0.48, abs=1e-3)
+    assert executor._linear(down(np.array([0.45, -0.4, 0.3]), 0.0), valid) is None
+

@@ -126,12 +126,15 @@ class Executor:
                          Move("shake", tip, tilt.touch)])
 
     def _linear(self, pose: pin.SE3, valid) -> list[np.ndarray] | None:
-        """A short move as a Cartesian straight line (IK every few cm from the last
-        solution), so approaches and lifts near a surface slide along it instead of
-        leaving RRTConnect a narrow passage; None when the move is long or this fails."""
+        """A short or vertical move as a Cartesian straight line (IK every few cm from the
+        last solution), so approaches and lifts near a surface slide along it instead of
+        leaving RRTConnect a narrow passage (a spoon lifted off the table to above a full
+        blender is a long way straight up); None when the move is long and sideways, or
+        this fails."""
         start = self.robot.tcp_pose(self.q)
-        length = float(np.linalg.norm(pose.translation - start.translation))
-        if length > LINEAR_MOVE:
+        shift = pose.translation - start.translation
+        length = float(np.linalg.norm(shift))
+        if length > LINEAR_MOVE and float(np.linalg.norm(shift[:2])) > LINEAR_STEP:
             return None
         count = max(1, int(np.ceil(length / LINEAR_STEP)))
         configs, q = [self.q], self.q

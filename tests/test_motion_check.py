@@ -162,3 +162,20 @@ def test_a_long_lift_goes_straight_up(checker):
     assert tcp[-1, 2] == pytest.approx(0.48, abs=1e-3)
     assert executor._linear(down(np.array([0.45, -0.4, 0.3]), 0.0), valid) is None
 
+
+def test_a_full_blender_is_switched_at_its_front(checker):
+    """The food piled in the blender covers its top; its switch is low on the front."""
+    fruit = ["strawberry", "banana", "yogurt", "milk", "honey", "ice"]
+    checker.reset({"strawberry": "blender", **dict(zip(fruit[1:], fruit))})
+    verdict = checker.check(MotionStep(("switch",), "blender", None, "blender", "on"))
+    assert verdict.feasible, verdict.reason
+    assert checker.scene.get("blender").state == "on"
+
+
+def test_a_blender_walled_in_at_its_front_cannot_be_switched(checker):
+    checker.reset(PLACES)
+    x, y, _ = DEFAULT_KITCHEN.get("blender").pose
+    checker.add_obstacle("wall", (0.3, 0.02, 0.3), (x, y + 0.06, 0.15))
+    verdict = checker.check(MotionStep(("switch",), "blender", None, "blender", "on"))
+    assert not verdict.feasible and verdict.kind in ("no_ik", "no_path")
+    assert checker.scene.get("blender").state == "off"

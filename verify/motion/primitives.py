@@ -178,17 +178,22 @@ def _turn(angle: float) -> np.ndarray:
     return pin.utils.rotate("z", angle)
 
 
+def pitched(xyz: np.ndarray, heading: np.ndarray, pitch: float) -> pin.SE3:
+    """A TCP pose at xyz, the tool pointing along the horizontal unit vector `heading`
+    and `pitch` below it, fingers closing horizontally across the heading."""
+    axis = np.array([*(np.cos(pitch) * heading), -np.sin(pitch)])
+    fingers = np.array([-heading[1], heading[0], 0.0])
+    return pin.SE3(np.column_stack([fingers, np.cross(axis, fingers), axis]), np.asarray(xyz))
+
+
 def side_grasp(pose: pin.SE3, size: np.ndarray) -> pin.SE3:
     """The tool pitched down toward the body from the base's side, fingers closing
     across it horizontally, below what is piled on it."""
     centre = pose.translation
     radial = centre[:2] / max(float(np.linalg.norm(centre[:2])), 1e-9)
-    axis = np.array([*(np.cos(SIDE_PITCH) * radial), -np.sin(SIDE_PITCH)])
-    fingers = np.array([-radial[1], radial[0], 0.0])
-    rotation = np.column_stack([fingers, np.cross(axis, fingers), axis])
     xy = centre[:2] - SIDE_BACK * radial
     z = max(float(centre[2]), float(centre[2] - size[2] / 2) + SIDE_LIFT)
-    return pin.SE3(rotation, np.array([xy[0], xy[1], z]))
+    return pitched(np.array([xy[0], xy[1], z]), radial, SIDE_PITCH)
 
 
 def grasp_pose(pose: pin.SE3, size: np.ndarray, piled: bool = False) -> pin.SE3:

@@ -14,9 +14,10 @@ import numpy as np
 import pinocchio as pin
 
 from domains.cooking.kitchen import APPLIANCE, TOOL
-from verify.motion.primitives import (APPROACH, POUR_TILTS, SCOOP_TILTS, SHAKE_TILTS, Choice,
-                                      Empty, Move, Op, Planner, SetState, Stir, Take, Tilt, at,
-                                      down, expected_pose, raised)
+from verify.motion.primitives import (APPROACH, POUR_TILTS, SCOOP_TILTS, SHAKE_TILTS, SIDE_PITCH,
+                                      Choice, Empty, Move, Op, Planner, SetState, Stir, Take,
+                                      Tilt, at, backed, down, expected_pose, pitched, raised)
+from verify.motion.robot import FINGERTIP_BELOW_TCP
 from verify.motion.scene import FOOD, Scene
 from verify.motion.step import EFFECT, Failure, MotionStep
 
@@ -24,6 +25,9 @@ Phase = Callable[[], list[Op]]
 TOOL_CATEGORIES = {"cut": ("knife",), "spread": ("knife", "spatula"), "scoop": ("spoon",),
                    "mix": ("whisk", "spoon", "spatula")}
 HEAT_SOURCE_FOR = {"tray": "oven", "pan": "stove", "pot": "stove"}
+FRONT_SWITCH = ("blender",)   # appliance categories with the switch on the front face
+FRONT_SWITCH_HEIGHT = 0.05    # above the appliance's bottom: the tilted fingers clear the table
+PRESS_DEPTH = 0.005           # how far the fingertips push into a front switch
 
 
 def _around(plan: Planner, *names: str) -> frozenset[str]:
@@ -61,11 +65,16 @@ def _is_food(plan: Planner, name: str) -> bool:
     return plan.scene.get(name).role in FOOD
 
 
+def _category(plan: Planner, name: str) -> str:
+    """A kitchen object's category; "" for anything else (a package, food)."""
+    return next((o.category for o in plan.scene.kitchen.objects if o.name == name), "")
+
+
 def _pourable(plan: Planner, container: str) -> bool:
     """A container the gripper can tip: not a work surface (a board, a plate), nor food."""
     body = plan.scene.get(container)
-    category = next((o.category for o in plan.scene.kitchen.objects if o.name == container), "")
-    return body.role in ("container", "package") and category not in ("board", "plate")
+    return body.role in ("container", "package") \
+        and _category(plan, container) not in ("board", "plate")
 
 
 def _container_of(plan: Planner, step: MotionStep) -> str:
@@ -206,26 +215,37 @@ def mix(plan: Planner, step: MotionStep) -> list[Op]:
 
 
 def switch_point(plan: Planner, name: str) -> np.ndarray:
-    """An appliance's switch: on its top, at the edge nearest the robot."""
+    """An appliance's switch: on its top, at the edge nearest the robot; on a blender, low
+    on the face nearest the robot (its jar fills the top, and the food in it with it)."""
     body = plan.scene.get(name)
     centre = body.pose.translation
-    inset = body.size[:2] / 2 - 0.03
+    front = _category(plan, name) in FRONT_SWITCH
+    inset = body.size[:2] / 2 - (0.0 if front else 0.03)
     candidates = [centre[:2] + np.array([sx * inset[0], 0.0]) for sx in (-1, 1)]
     candidates += [centre[:2] + np.array([0.0, sy * inset[1]]) for sy in (-1, 1)]
     xy = min(candidates, key=np.linalg.norm)
-    return np.array([xy[0], xy[1], body.top])
+    return np.array([xy[0], xy[1], body.bottom + FRONT_SWITCH_HEIGHT if front else body.top])
+
+
+def _press_pose(plan: Planner, name: str, point: np.ndarray) -> pin.SE3:
+    """On the top: pointing down, the open fingers lying along the edge. On the front:
+    pitched down into the face, the fingertips pressing it."""
+    inward = plan.scene.get(name).pose.translation[:2] - point[:2]
+    if _category(plan, name) not in FRONT_SWITCH:
+        return down(point + [0.0, 0.0, 0.01], float(np.arctan2(inward[1], inward[0])) + np.pi / 2)
+    inward /= np.linalg.norm(inward)
+    press = pitched(point, inward, SIDE_PITCH)
+    return backed(press, FINGERTIP_BELOW_TCP - PRESS_DEPTH)
 
 
 def switch(plan: Planner, name: str, state: str) -> list[Op]:
-    """Press the switch with the open fingers lying along the edge, clear of what stands
-    on the appliance."""
+    """Press the switch, clear of what stands on the appliance."""
     point = switch_point(plan, name)
-    inward = plan.scene.get(name).pose.translation[:2] - point[:2]
-    press = down(point + [0.0, 0.0, 0.01], float(np.arctan2(inward[1], inward[0])) + np.pi / 2)
+    press = _press_pose(plan, name, point)
     touch = frozenset({name})
-    return [Move("over switch", raised(press, APPROACH)), Move("switch", press, touch),
-            SetState("press", name, state, point), Move("release switch",
-                                                        raised(press, APPROACH), touch)]
+    return [Move("over switch", backed(press, APPROACH)), Move("switch", press, touch),
+            SetState("press", name, state, point),
+            Move("release switch", backed(press, APPROACH), touch)]
 
 
 def open_lid(plan: Planner, step: MotionStep) -> list[Op]:
@@ -247,8 +267,7 @@ def heat_source(plan: Planner, vessel: str) -> str | None:
         return vessel
     if body.support and scene.get(body.support).role == APPLIANCE:
         return body.support
-    category = next((o.category for o in scene.kitchen.objects if o.name == vessel), "")
-    wanted = HEAT_SOURCE_FOR.get(category, "stove")
+    wanted = HEAT_SOURCE_FOR.get(_category(plan, vessel), "stove")
     sources = [o for o in scene.kitchen.objects if o.is_heat_source and o.name in scene.bodies]
     chosen = next((o for o in sources if o.category == wanted), sources[0] if sources else None)
     return chosen.name if chosen else None

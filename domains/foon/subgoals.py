@@ -1,21 +1,37 @@
 """From a recipe's functional units to its ordered subgoal sequence.
 
 Each functional unit becomes one subgoal per object it acts on: (the skills of its motion,
-the object, the relation and the place the object ends in). Which object a unit acts on is
-decided in this order, which follows how FOON annotates a motion:
+the object, the relation and the place the object ends in). FOON annotates what a person
+does, so these rules also normalise what a robot must do differently (see
+`unit_subgoals`). Which object a unit acts on is decided in this order:
 
-1. a switch turns an appliance on or off: the appliance whose power state changes;
-2. an open or close acts on the container whose lid state changes;
+1. a switch turns an appliance on or off: the appliance whose power state changes; a
+   switch FOON puts on a pan works the heat source under it;
+2. an open or close acts on the container whose lid state changes (a setting the output
+   no longer names has become the other one);
 3. a unit that makes something new (an output label no input has, say "batter") acts on
    that product;
 4. otherwise on the ingredients it moves (FOON's flag 1), each to its output place;
-5. otherwise on the vessel it moves (a pan onto the stove);
-6. otherwise on the ingredients whose states change where they lie.
+5. otherwise on the ingredients whose states change where they lie;
+6. otherwise on moving ingredients that an output holds, each into that holder;
+7. otherwise a container it tips out acts on what the container holds;
+8. otherwise a unit whose one change is an appliance's power is a switch;
+9. otherwise heating or stirring a vessel acts on what lies in it;
+10. otherwise on the vessel it moves: placed where the unit leaves it; a package that is
+    cut is opened; a vessel under a skill for food (foil cut, a tray greased) is only
+    placed, where the unit moves it.
+
+The sequence then gets the steps a cook takes without annotating them (`_implicit_steps`):
+an ingredient is first moved where a unit finds it, a closed container opened before
+anything is poured out of it, a vessel put on a heat source and the source switched on
+before heating; a switch to the setting an appliance already has is no step.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import partial
 
 from domains.core import Subgoal
 from domains.foon.model import FunctionalUnit, ObjectNode, Subgraph
@@ -52,6 +68,11 @@ class ObjectRoles:
     def is_vessel(self, label: str) -> bool:
         return label in self.containers and not self.is_item(label)
 
+    def is_equipment(self, label: str) -> bool:
+        """A vessel or a surface (a pan, a sheet of foil): something that holds things or
+        lies somewhere and is not food. Tools and appliances FOON never places are not."""
+        return (label in self.containers or label in self.held) and not self.is_item(label)
+
     def is_item(self, label: str) -> bool:
         """An ingredient or product: something that lies in or on a place at some point
         and is not named as a vessel."""
@@ -72,8 +93,18 @@ def object_roles(subgraph: Subgraph) -> ObjectRoles:
     return ObjectRoles(frozenset(containers), frozenset(held))
 
 
+# Last words that make a label a part of the appliance it is named after (a blender lid, a
+# food processor bowl): a lid or a vessel, never the machine itself.
+PART_WORDS = frozenset("lid cover cup bowl jar pan pot rack tray plate door blade basket dish "
+                       "sheet".split())
+
+
 def is_appliance_label(label: str) -> bool:
-    return any(word in label for word in APPLIANCE_WORDS)
+    """An appliance's name: ends with an appliance word ("hot plate", "toaster oven"), or
+    holds one that no part word follows ("blender lid" is a lid, "waffle iron" a machine)."""
+    if label.endswith(APPLIANCE_WORDS):
+        return True
+    return any(word in label for word in APPLIANCE_WORDS) and label.split()[-1] not in PART_WORDS
 
 
 def _all_nodes(subgraph: Subgraph):
@@ -94,23 +125,123 @@ def derive_subgoals(subgraph: Subgraph) -> list[Subgoal]:
 
 
 def derive_annotated_subgoals(subgraph: Subgraph) -> list[tuple[Subgoal, bool]]:
-    """Like `derive_subgoals`, each subgoal paired with whether it fills a skipped move."""
+    """Like `derive_subgoals`, each subgoal paired with whether it is implicit: a step
+    FOON leaves unsaid that the robot must still take (see `_implicit_steps`)."""
     roles = object_roles(subgraph)
-    where = initial_places(subgraph, roles)
+    scene = initial_scene(subgraph, roles)
     subgoals: list[tuple[Subgoal, bool]] = []
+
+    def add(subgoal: Subgoal, implicit: bool) -> None:
+        subgoals.append((subgoal, implicit))
+        scene.apply(subgoal)
+
     for index, unit in enumerate(subgraph.units):
         skills = skills_for(unit.motion, f"{subgraph.name}, unit {index + 1}")
-        for node in unit.inputs:
-            if roles.is_item(node.label) and node.location is not None \
-                    and where.get(node.label, node.location) != node.location:
-                relation, place = node.location
-                subgoals.append((Subgoal(("pick-and-place",), node.label, relation, place), True))
-                where[node.label] = node.location
-        for subgoal in unit_subgoals(unit, skills, roles):
-            subgoals.append((subgoal, False))
-            if subgoal.relation in ("in", "on"):
-                where[subgoal.object] = (subgoal.relation, subgoal.target)
+        for subgoal in _misplaced_inputs(unit, roles, scene):
+            add(subgoal, True)
+        for subgoal in unit_subgoals(unit, skills, roles, scene.where):
+            if scene.already(subgoal):
+                continue
+            for implicit in _implicit_steps(subgoal, unit, roles, scene):
+                add(implicit, True)
+            add(subgoal, False)
     return subgoals
+
+
+@dataclass
+class Scene:
+    """The kitchen as the subgoals so far leave it, as much of it as the derivation needs
+    to add what FOON leaves unsaid: where things lie, which appliances are on, which
+    containers are closed. It mirrors how the planning world reads the subgraph."""
+
+    where: dict[str, tuple[str, str]]
+    appliances: frozenset[str]
+    heat_sources: frozenset[str]
+    powered: set[str]
+    closed: set[str]
+
+    def apply(self, subgoal: Subgoal) -> None:
+        if "switch" in subgoal.actions:
+            (self.powered.add if subgoal.relation == "on" else self.powered.discard)(subgoal.object)
+        elif "open" in subgoal.actions:
+            (self.closed.add if subgoal.relation == "closed" else self.closed.discard)(subgoal.object)
+        elif subgoal.relation in ("in", "on"):
+            self.where[subgoal.object] = (subgoal.relation, subgoal.target)
+
+    def already(self, subgoal: Subgoal) -> bool:
+        """A switch to the setting the appliance already has (FOON turns the stove on again
+        for the second pan): no step."""
+        return "switch" in subgoal.actions and subgoal.object in self.appliances \
+            and (subgoal.object in self.powered) == (subgoal.relation == "on")
+
+
+def initial_scene(subgraph: Subgraph, roles: ObjectRoles) -> Scene:
+    """Things where `initial_places` puts them; an appliance is on unless its first node
+    says off, a container closed where its first node says so."""
+    first: dict[str, ObjectNode] = {}
+    for node in _all_nodes(subgraph):
+        first.setdefault(node.label, node)
+    switched = {node.label for node in _all_nodes(subgraph) if _settings(node) & (POWER_ON | POWER_OFF)}
+    appliances = frozenset(label for label in first if label in switched
+                           or (is_appliance_label(label) and not roles.is_item(label)))
+    powered = {label for label in appliances if not _settings(first[label]) & POWER_OFF}
+    closed = {label for label, node in first.items() if label not in appliances
+              and not roles.is_item(label) and set(node.state_names()) & LID_CLOSED}
+    heat_sources = frozenset(label for label in appliances if _is_heat_source(label))
+    return Scene(initial_places(subgraph, roles), appliances, heat_sources, powered, closed)
+
+
+def _misplaced_inputs(unit: FunctionalUnit, roles: ObjectRoles, scene: Scene) -> list[Subgoal]:
+    """An ingredient a unit finds somewhere the sequence did not put it (an annotation
+    that skipped a move) is first picked and placed there."""
+    moves = []
+    for node in unit.inputs:
+        if roles.is_item(node.label) and node.location is not None \
+                and scene.where.get(node.label, node.location) != node.location:
+            moves.append(Subgoal(("pick-and-place",), node.label, *node.location))
+            scene.where[node.label] = node.location
+    return moves
+
+
+def _implicit_steps(subgoal: Subgoal, unit: FunctionalUnit, roles: ObjectRoles, scene: Scene) -> list[Subgoal]:
+    """What a cook does before `subgoal` without FOON annotating it: opens the closed
+    container something is poured out of; puts the vessel to be heated on the heat source
+    the unit names and switches that source on."""
+    steps = []
+    if {"pour", "scoop", "sprinkle"} & set(subgoal.actions) and "switch" not in subgoal.actions:
+        container = scene.where.get(subgoal.object, ("", ""))[1]
+        if container in scene.closed:
+            steps.append(Subgoal(("open",), container, "open", container))
+    if "heat" in subgoal.actions:
+        steps += _heat_on(subgoal.target, unit, roles, scene)
+    return steps
+
+
+def _heat_on(vessel: str, unit: FunctionalUnit, roles: ObjectRoles, scene: Scene) -> list[Subgoal]:
+    """A vessel to heat on a heat source that is on: itself (bread in the toaster), the
+    one it lies on, else the one the unit names or, naming none, the recipe's first,
+    which it is first put on."""
+    steps = []
+    source = vessel if vessel in scene.appliances else scene.where.get(vessel, ("", ""))[1]
+    if not _is_heat_source(source):
+        named = [n.label for n in (*unit.inputs, *unit.outputs) if _is_heat_source(n.label)]
+        sources = named or sorted(scene.appliances & scene.heat_sources)
+        if not sources or roles.is_item(vessel):
+            return []
+        source = sources[0]
+        steps.append(Subgoal(("pick-and-place",), vessel, _relation_to(source), source))
+    if source in scene.appliances and source not in scene.powered:
+        steps.append(Subgoal(("switch",), source, "on", source))
+    return steps
+
+
+def _is_heat_source(label: str) -> bool:
+    return is_appliance_label(label) and any(word in label for word in HEAT_SOURCE_WORDS)
+
+
+def _relation_to(source: str) -> str:
+    """Things go into an oven, a microwave or a toaster and onto a stove or a grill."""
+    return "in" if any(word in source for word in ("oven", "microwave", "toaster", "fryer")) else "on"
 
 
 def initial_places(subgraph: Subgraph, roles: ObjectRoles) -> dict[str, tuple[str, str]]:
@@ -130,54 +261,193 @@ def initial_places(subgraph: Subgraph, roles: ObjectRoles) -> dict[str, tuple[st
     return where
 
 
-def unit_subgoals(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRoles) -> list[Subgoal]:
+def unit_subgoals(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRoles,
+                  where: Mapping[str, tuple[str, str]] | None = None) -> list[Subgoal]:
+    """The subgoals of one unit; `where` (what the sequence so far has put where) lets a
+    unit that works a vessel act on what lies in it."""
     if "switch" in skills:
-        return _setting_subgoal(unit, skills, POWER_ON, POWER_OFF, ("on", "off"))
+        return [_under_heat(subgoal, unit) for subgoal in
+                _setting_subgoal(unit, skills, POWER_ON, POWER_OFF, ("on", "off"))]
     if "open" in skills:
         return _setting_subgoal(unit, skills, LID_OPEN, LID_CLOSED, ("open", "closed"))
     for chooser in (_products, _moved_items, _changed_items):
         nodes = chooser(unit, roles)
         if nodes:
             return [_place_subgoal(skills, node, unit) for node in nodes]
-    poured = _poured_contents(unit, skills, roles)
-    if poured:
-        return poured
-    return [_place_subgoal(skills, node, unit) for node in _moved_vessels(unit, roles)]
+    for rule in (_items_into_holders, _poured_contents, _power_changed,
+                 partial(_vessel_contents, where=where or {}), _moved_vessels):
+        subgoals = rule(unit, skills, roles)
+        if subgoals:
+            return subgoals
+    return []
+
+
+def _under_heat(subgoal: Subgoal, unit: FunctionalUnit) -> Subgoal:
+    """A switch FOON puts on a pan ("preheat the pan", "turn on the pan") works the heat
+    source under it: the appliance the pan lies on in the unit, else the one the unit
+    names."""
+    if is_appliance_label(subgoal.object):
+        return subgoal
+    nodes = (*unit.inputs, *unit.outputs)
+    places = [n.location[1] for n in nodes if n.label == subgoal.object and n.location]
+    sources = [p for p in places if is_appliance_label(p)] \
+        + [n.label for n in nodes if is_appliance_label(n.label)]
+    if not sources:
+        return subgoal
+    return Subgoal(subgoal.actions, sources[0], subgoal.relation, sources[0])
+
+
+def _items_into_holders(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRoles) -> list[Subgoal]:
+    """Moving items the outputs name only inside a holder's contents: each goes into that
+    holder (another than the one it came from, where there are two)."""
+    subgoals = []
+    for node in unit.inputs:
+        if not node.moves or not roles.is_item(node.label):
+            continue
+        holders = [o.label for o in unit.outputs if node.label in o.contents]
+        source = node.location[1] if node.location else None
+        holder = next((h for h in holders if h != source), holders[0] if holders else None)
+        if holder is not None:
+            subgoals.append(Subgoal(skills, node.label, "in", holder))
+    return subgoals
 
 
 def _poured_contents(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRoles) -> list[Subgoal]:
-    """A vessel tipped out (FOON flags the bowl, not what is in it): each item it held goes
-    to the output that now holds it."""
+    """A vessel tipped out (FOON flags the bowl, not what is in it) acts on what it holds:
+    each item goes to the output that now holds it; what left it for no output goes into
+    the unit's other vessel (water drained into the sink); a same-named output that holds
+    all it held and more is another vessel of that name (milk poured from a bowl into a
+    bowl)."""
     if not {"pour", "scoop", "sprinkle"} & set(skills):
         return []
     for vessel in (node for node in unit.inputs if node.moves and node.contents):
-        for holder in unit.outputs:
-            moved = [c for c in vessel.contents if c in holder.contents and holder.label != vessel.label]
-            if moved:
-                return [Subgoal(skills, item, "in", holder.label) for item in moved]
+        items = [c for c in vessel.contents if roles.is_item(c)]
+        for chooser in (_into_other_holder, _drained, _into_namesake):
+            placed = chooser(vessel, items, unit)
+            if placed:
+                return [Subgoal(skills, item, "in", holder) for item, holder in placed]
     return []
+
+
+def _into_other_holder(vessel: ObjectNode, items: list[str], unit: FunctionalUnit) -> list[tuple[str, str]]:
+    for holder in unit.outputs:
+        moved = [c for c in items if c in holder.contents and holder.label != vessel.label]
+        if moved:
+            return [(c, holder.label) for c in moved]
+    return []
+
+
+def _drained(vessel: ObjectNode, items: list[str], unit: FunctionalUnit) -> list[tuple[str, str]]:
+    after = next((o for o in unit.outputs if o.label == vessel.label), None)
+    sinks = [n.label for n in unit.inputs if not n.moves and n.label != vessel.label
+             and not n.contents and n.location is None]
+    if after is None or not sinks:
+        return []
+    return [(c, sinks[0]) for c in items if c not in after.contents]
+
+
+def _into_namesake(vessel: ObjectNode, items: list[str], unit: FunctionalUnit) -> list[tuple[str, str]]:
+    for holder in unit.outputs:
+        if holder.label == vessel.label and set(vessel.contents) < set(holder.contents):
+            return [(c, holder.label) for c in items]
+    return []
+
+
+def _power_changed(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRoles) -> list[Subgoal]:
+    """A unit whose one change is an appliance's power ("heat the grill" from off to on)
+    is a switch, whatever the motion."""
+    changed = _changed_setting(unit, POWER_ON, POWER_OFF, ("on", "off"))
+    if changed is None or not is_appliance_label(changed[0]):
+        return []
+    label, relation = changed
+    return [Subgoal(("switch",), label, relation, label)]
+
+
+def _vessel_contents(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRoles,
+                     where: Mapping[str, tuple[str, str]]) -> list[Subgoal]:
+    """Heating or stirring a vessel where it stands ("simmer the saucepan", "stir the pot"
+    with only the spoon flagged) acts on each item it holds, less those the sequence has
+    put elsewhere (FOON names one pan "pan" and "cooking pan"): working them would move
+    them."""
+    if not set(skills) <= {"heat", "mix"}:
+        return []
+    holders = [n for n in unit.inputs if n.contents and roles.is_vessel(n.label)]
+    moving = [n for n in holders if n.moves]
+    chosen = moving[0] if moving else (holders[0] if len(holders) == 1 else None)
+    if chosen is None or _new_place(chosen, unit) is not None:
+        return []
+    return [Subgoal(skills, c, "in", chosen.label) for c in chosen.contents
+            if roles.is_item(c) and where.get(c, ("in", chosen.label))[1] == chosen.label]
+
+
+def _moved_vessels(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRoles) -> list[Subgoal]:
+    """The vessels a motion moves when it acts on nothing else. Placed, each goes where
+    the unit leaves it. A vessel under a skill meant for food is prepared, not worked:
+    cutting a package that holds food opens it; cutting foil to size, greasing a tray or
+    preheating a pan leaves the vessel where the unit says, a pick-and-place where that
+    is a new place and no step otherwise. Tools are never placed: they lie nowhere."""
+    subgoals = []
+    for node in _outputs_for(unit, {n.label for n in unit.inputs if n.moves}):
+        before = next(n for n in unit.inputs if n.label == node.label)
+        if not roles.is_equipment(node.label):
+            continue
+        if "pick-and-place" in skills:
+            subgoals.append(_place_subgoal(skills, node, unit))
+        elif "cut" in skills and before.contents:
+            subgoals.append(Subgoal(("open",), node.label, "open", node.label))
+        elif (place := _new_place(before, unit)) is not None:
+            subgoals.append(Subgoal(("pick-and-place",), node.label, *place))
+    return subgoals
+
+
+def _new_place(before: ObjectNode, unit: FunctionalUnit) -> tuple[str, str] | None:
+    """Where the unit leaves an input that it moves to a place it did not lie, if it does."""
+    after = next((o for o in unit.outputs if o.label == before.label), None)
+    if after is None or after.location is None or after.location == before.location:
+        return None
+    return after.location
 
 
 def _setting_subgoal(unit: FunctionalUnit, skills: tuple[str, ...], on: frozenset[str],
                      off: frozenset[str], relations: tuple[str, str]) -> list[Subgoal]:
     """A switch or a lid: the object whose setting differs between input and output."""
-    inputs = {node.label: node for node in unit.inputs}
-    candidates = sorted(unit.outputs,
-                        key=lambda node: (not is_appliance_label(node.label), not node.moves))
-    for node in candidates:
-        names = set(node.state_names()) - _relational(node)
-        before = set(inputs[node.label].state_names()) if node.label in inputs else set()
-        for states, relation in ((on, relations[0]), (off, relations[1])):
-            if names & states and not before & states:
-                return [Subgoal(skills, node.label, relation, node.label)]
+    changed = _changed_setting(unit, on, off, relations)
+    if changed is not None:
+        return [Subgoal(skills, changed[0], changed[1], changed[0])]
     # Annotated without a visible change: the moving object, towards the setting named.
+    candidates = _setting_candidates(unit)
     node = candidates[0] if candidates else unit.inputs[0]
-    relation = relations[1] if set(node.state_names()) & off else relations[0]
+    relation = relations[1] if _settings(node) & off else relations[0]
     return [Subgoal(skills, node.label, relation, node.label)]
 
 
-def _relational(node: ObjectNode) -> set[str]:
-    return {s.name for s in node.states if s.relative or s.contents}
+def _setting_candidates(unit: FunctionalUnit) -> list[ObjectNode]:
+    return sorted(unit.outputs, key=lambda node: (not is_appliance_label(node.label), not node.moves))
+
+
+def _changed_setting(unit: FunctionalUnit, on: frozenset[str], off: frozenset[str],
+                     relations: tuple[str, str]) -> tuple[str, str] | None:
+    """The label whose setting the unit changes, and the setting it ends in. A setting
+    that the output no longer names has become the other one (the pot that was "covered"
+    is open once the lid is off), as FOON rarely writes "uncovered"."""
+    inputs = {node.label: node for node in unit.inputs}
+    for node in _setting_candidates(unit):
+        after = _settings(node)
+        before = _settings(inputs[node.label]) if node.label in inputs else set()
+        for states, relation in ((on, relations[0]), (off, relations[1])):
+            if after & states and not before & states:
+                return node.label, relation
+        for states, relation in ((on, relations[1]), (off, relations[0])):
+            if before & states and not after & states:
+                return node.label, relation
+    return None
+
+
+def _settings(node: ObjectNode) -> set[str]:
+    """The state names that can be a power or lid setting: all but a place (`on [x]` is
+    where a thing lies, `on` alone is power) and contents; `covered [lid]` counts."""
+    return {s.name for s in node.states
+            if not s.contents and not (s.relative and s.name in ("in", "on"))}
 
 
 def _products(unit: FunctionalUnit, roles: ObjectRoles) -> list[ObjectNode]:
@@ -188,11 +458,6 @@ def _products(unit: FunctionalUnit, roles: ObjectRoles) -> list[ObjectNode]:
 
 def _moved_items(unit: FunctionalUnit, roles: ObjectRoles) -> list[ObjectNode]:
     moved = {node.label for node in unit.inputs if node.moves and roles.is_item(node.label)}
-    return _outputs_for(unit, moved)
-
-
-def _moved_vessels(unit: FunctionalUnit, roles: ObjectRoles) -> list[ObjectNode]:
-    moved = {node.label for node in unit.inputs if node.moves}
     return _outputs_for(unit, moved)
 
 

@@ -1,0 +1,166 @@
+"""The rules that turn FOON units into a robot-complete subgoal sequence
+(`domains.foon.subgoals`), each on a hand-written snippet (not FOON-111 data)."""
+
+from __future__ import annotations
+
+import pytest
+
+from domains.cooking.kitchen import DEFAULT_KITCHEN
+from domains.core import Subgoal
+from domains.foon.format import parse_subgraph
+from domains.foon.subgoals import derive_annotated_subgoals, derive_subgoals, is_appliance_label
+from domains.pddl.compile import compile_recipe
+from domains.pddl.environment import quiet_environment
+from domains.recipe import Recipe
+from verify.symbolic import validate
+
+
+def unit(inputs: list[str], motion: str, outputs: list[str]) -> str:
+    """One functional unit in FOON's text format from compact node specs:
+    "*pot; contains {salt}; on [stove]" is the moving pot, holding salt, on the stove."""
+    return "".join(_node(spec) for spec in inputs) + f"M\t{motion}\t<Assumed>\n" \
+        + "".join(_node(spec) for spec in outputs) + "//\n"
+
+
+def _node(spec: str) -> str:
+    label, *states = [part.strip() for part in spec.split(";")]
+    lines = [f"O\t{label.lstrip('*')}\t{int(label.startswith('*'))}"]
+    for state in states:
+        name, _, argument = state.partition(" ")
+        lines.append(f"S\t{name}\t{argument}" if argument else f"S\t{name}")
+    return "\n".join(lines) + "\n"
+
+
+def derive(*units: str) -> list[Subgoal]:
+    return derive_subgoals(parse_subgraph("".join(units), name="snippet"))
+
+
+def sg(actions: str, obj: str, relation: str, target: str) -> Subgoal:
+    return Subgoal(tuple(actions.split("+")), obj, relation, target)
+
+
+def verdict(*units: str):
+    quiet_environment()
+    subgraph = parse_subgraph("".join(units), name="snippet")
+    recipe = Recipe(subgraph.name, subgraph)
+    return validate(compile_recipe(recipe, DEFAULT_KITCHEN), recipe.subgoals)
+
+
+# ----------------------------------------------------------------------------- labels
+
+
+@pytest.mark.parametrize("label, expected", [
+    ("stove", True), ("food processor", True), ("hot plate", True), ("waffle iron", True),
+    ("toaster oven", True), ("blender lid", False), ("food processor bowl", False),
+    ("blender cup", False), ("grill pan", False), ("onion", False)])
+def test_a_part_named_after_its_appliance_is_not_the_appliance(label, expected):
+    assert is_appliance_label(label) is expected
+
+
+# ----------------------------------------------------------------------------- lids
+
+
+def test_a_lid_state_that_disappears_is_the_other_setting():
+    uncover = unit(["pot; covered; contains {rice}", "*pot lid; on [pot]"], "uncover",
+                   ["pot; contains {rice}", "*pot lid"])
+    assert derive(uncover) == [sg("open", "pot", "open", "pot")]
+
+
+def test_covered_by_a_lid_closes_the_vessel_not_the_lid():
+    cover = unit(["blender cup; contains {milk}", "*blender lid"], "cover",
+                 ["blender cup; covered [blender lid]; contains {milk}", "*blender lid; on [blender cup]"])
+    assert derive(cover) == [sg("open", "blender cup", "closed", "blender cup")]
+
+
+# ----------------------------------------------------------------------------- containers that move
+
+
+def test_a_moving_item_named_only_in_a_holder_goes_into_it():
+    sprinkle = unit(["bowl; contains {egg}", "*shaker; contains {salt}", "*salt; in [shaker]"],
+                    "sprinkle", ["bowl; contains {egg,salt}"])
+    assert derive(sprinkle) == [sg("sprinkle", "salt", "in", "bowl")]
+
+
+def test_a_vessel_poured_into_a_namesake_acts_on_what_it_holds():
+    # Two bowls of one label: the output bowl holds what the tipped one held, and more.
+    pour = unit(["*bowl; contains {milk}", "bowl; contains {egg}"], "pour", ["bowl; contains {egg,milk}"])
+    assert derive(pour) == [sg("pour", "milk", "in", "bowl")]
+
+
+def test_what_a_drained_vessel_loses_goes_into_the_sink():
+    drain = unit(["*pot; contains {water,potato}", "sink; empty"], "drain", ["*pot; contains {potato}"])
+    assert derive(drain) == [sg("pour", "water", "in", "sink")]
+
+
+def test_a_drained_vessel_with_nowhere_to_drain_makes_no_step():
+    drain = unit(["*tin can; contains {water,tuna}"], "drain", ["*tin can; contains {tuna}"])
+    assert derive(drain) == []
+
+
+def test_heating_a_vessel_heats_what_the_sequence_put_in_it():
+    # The pot is first seen nowhere: it is put on the stove before the heat.
+    put = unit(["*onion", "pot; empty"], "pick-and-place", ["*onion; in [pot]", "pot; contains {onion}"])
+    elsewhere = unit(["*leek", "pan; empty"], "pick-and-place", ["*leek; in [pan]", "pan; contains {leek}"])
+    simmer = unit(["*pot; contains {onion,leek}; on [stove]", "stove; on"], "simmer",
+                  ["*pot; contains {onion,leek}; on [stove]"])
+    assert derive(put, elsewhere, simmer)[2:] == [sg("pick-and-place", "pot", "on", "stove"),
+                                                  sg("heat", "onion", "in", "pot")]
+
+
+def test_cutting_a_package_open_opens_it():
+    cut_open = unit(["*packet; sealed; contains {salmon}", "*scissors"], "cut open",
+                    ["packet; opened; contains {salmon}"])
+    assert derive(cut_open) == [sg("open", "packet", "open", "packet")]
+
+
+def test_a_container_under_a_food_skill_is_only_placed():
+    # Foil torn and spread on the counter: placed there. A tool is never placed.
+    spread = unit(["*box; contains {foil}", "*aluminium foil; in [box]"], "spread",
+                  ["*aluminium foil; on [counter]"])
+    stir = unit(["*spoon"], "stir", ["*spoon"])
+    assert derive(spread, stir) == [sg("pick-and-place", "aluminium foil", "on", "counter")]
+
+
+# ----------------------------------------------------------------------------- heat sources
+
+
+def test_heating_the_grill_is_switching_it_on():
+    assert derive(unit(["*grill; off"], "heat", ["grill; on"])) == [sg("switch", "grill", "on", "grill")]
+
+
+def test_preheating_a_pan_switches_the_stove_under_it_once():
+    place = unit(["*frying pan; empty", "stove; off"], "pick-and-place",
+                 ["*frying pan; on [stove]", "stove; off; under [frying pan]"])
+    preheat = unit(["*frying pan; on [stove]"], "preheat", ["*frying pan; hot; on [stove]"])
+    again = unit(["stove; on"], "turn on", ["stove; on"])
+    assert derive(place, preheat, again) == [sg("pick-and-place", "frying pan", "on", "stove"),
+                                             sg("switch", "stove", "on", "stove")]
+
+
+BOIL = [unit(["stove; off"], "pick-and-place", ["stove; off"]),
+        unit(["pot; empty", "*egg; whole"], "pick-and-place", ["pot; contains {egg}", "*egg; in [pot]"]),
+        unit(["pot; contains {egg}", "egg; in [pot]"], "boil", ["egg; boiled; in [pot]"])]
+
+
+def test_heating_puts_the_vessel_on_the_heat_source_and_switches_it_on():
+    annotated = derive_annotated_subgoals(parse_subgraph("".join(BOIL), name="boil"))
+    assert annotated[-3:] == [(sg("pick-and-place", "pot", "on", "stove"), True),
+                              (sg("switch", "stove", "on", "stove"), True),
+                              (sg("heat", "egg", "in", "pot"), False)]
+
+
+def test_heating_with_the_implicit_steps_validates():
+    assert verdict(*BOIL).valid
+
+
+# ----------------------------------------------------------------------------- packages
+
+
+JAR = [unit(["*jar; closed; contains {rice}", "rice; in [jar]", "pot; empty"], "pour",
+            ["pot; contains {rice}", "*rice; in [pot]"])]
+
+
+def test_pouring_out_of_a_closed_container_opens_it_first():
+    annotated = derive_annotated_subgoals(parse_subgraph("".join(JAR), name="jar"))
+    assert annotated == [(sg("open", "jar", "open", "jar"), True), (sg("pour", "rice", "in", "pot"), False)]
+    assert verdict(*JAR).valid

@@ -164,3 +164,30 @@ def test_pouring_out_of_a_closed_container_opens_it_first():
     annotated = derive_annotated_subgoals(parse_subgraph("".join(JAR), name="jar"))
     assert annotated == [(sg("open", "jar", "open", "jar"), True), (sg("pour", "rice", "in", "pot"), False)]
     assert verdict(*JAR).valid
+
+
+# ----------------------------------------------------------------------------- products
+
+
+SAUCE = [unit(["cup; empty", "*bottle; contains {oil}", "*oil; in [bottle]"], "pour",
+              ["cup; contains {oil}", "*oil; in [cup]"]),
+         unit(["bowl; contains {salt,oil}", "*whisk"], "whisk",
+              ["sauce; contains {salt,oil}; in [bowl]", "bowl; contains {sauce}"])]
+
+
+def test_a_component_left_elsewhere_is_gathered_before_the_product_is_made():
+    # The oil goes into a cup; the annotation then lists it in the bowl, never poured there.
+    annotated = derive_annotated_subgoals(parse_subgraph("".join(SAUCE), name="sauce"))
+    assert annotated[1:] == [(sg("pick-and-place", "oil", "in", "bowl"), True),
+                             (sg("mix", "sauce", "in", "bowl"), False)]
+    assert verdict(*SAUCE).valid
+
+
+def test_a_component_already_in_another_product_is_not_gathered():
+    dressing = unit(["jar; contains {vinegar,honey}", "*spoon"], "stir",
+                    ["dressing; contains {vinegar,honey}; in [jar]", "jar; contains {dressing}"])
+    salad = unit(["bowl; contains {dressing,vinegar,lettuce}", "*spoon"], "toss",
+                 ["salad; in [bowl]", "bowl; contains {salad}"])
+    subgoals = derive(dressing, salad)
+    assert sg("pick-and-place", "vinegar", "in", "bowl") not in subgoals
+    assert sg("pick-and-place", "lettuce", "in", "bowl") not in subgoals  # it starts there

@@ -30,7 +30,7 @@ before heating; a switch to the setting an appliance already has is no step.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import partial
 
 from domains.core import Subgoal
@@ -46,6 +46,7 @@ HEAT_SOURCE_WORDS = ("stove", "oven", "microwave", "toaster", "grill", "griddle"
                      "cooker", "fryer", "waffle", "stovetop", "hot plate", "kettle", "broiler")
 APPLIANCE_WORDS = (*HEAT_SOURCE_WORDS, "blender", "mixer", "processor")
 TABLE = "table"  # where something lies that FOON never places
+MOVING_SKILLS = frozenset({"pick-and-place", "pour", "scoop", "sprinkle", "spread"})
 
 
 # Words that make a label a vessel even when it lies somewhere (a pan on the stove);
@@ -159,8 +160,12 @@ class Scene:
     heat_sources: frozenset[str]
     powered: set[str]
     closed: set[str]
+    components: Mapping[str, frozenset[str]]  # each product with what it is made of
+    made: set[str] = field(default_factory=set)
 
     def apply(self, subgoal: Subgoal) -> None:
+        if subgoal.object in self.components:
+            self.made.add(subgoal.object)
         if "switch" in subgoal.actions:
             (self.powered.add if subgoal.relation == "on" else self.powered.discard)(subgoal.object)
         elif "open" in subgoal.actions:
@@ -188,7 +193,33 @@ def initial_scene(subgraph: Subgraph, roles: ObjectRoles) -> Scene:
     closed = {label for label, node in first.items() if label not in appliances
               and not roles.is_item(label) and set(node.state_names()) & LID_CLOSED}
     heat_sources = frozenset(label for label in appliances if _is_heat_source(label))
-    return Scene(initial_places(subgraph, roles), appliances, heat_sources, powered, closed)
+    return Scene(initial_places(subgraph, roles), appliances, heat_sources, powered, closed,
+                 product_components(subgraph, roles))
+
+
+def product_components(subgraph: Subgraph, roles: ObjectRoles) -> dict[str, frozenset[str]]:
+    """Things first seen as an output, each with the items its unit made it of: those
+    that lay, before the unit, where the product lies after it; all the unit's items
+    when the annotation places none there."""
+    seen: set[str] = set()
+    products: dict[str, frozenset[str]] = {}
+    for unit in subgraph.units:
+        seen |= {node.label for node in unit.inputs}
+        for node in unit.outputs:
+            if node.label not in seen and not roles.is_vessel(node.label):
+                products[node.label] = frozenset(_components(unit, node, roles) - {node.label})
+        seen |= {node.label for node in unit.outputs}
+    return products
+
+
+def _components(unit: FunctionalUnit, product: ObjectNode, roles: ObjectRoles) -> set[str]:
+    where = product.location[1] if product.location else None
+    inside = {n.label for n in unit.inputs if roles.is_item(n.label) and n.location
+              and n.location[1] == where}
+    for holder in unit.inputs:
+        if holder.label == where:
+            inside |= set(holder.contents)
+    return inside or {n.label for n in unit.inputs if roles.is_item(n.label)}
 
 
 def _misplaced_inputs(unit: FunctionalUnit, roles: ObjectRoles, scene: Scene) -> list[Subgoal]:
@@ -214,7 +245,22 @@ def _implicit_steps(subgoal: Subgoal, unit: FunctionalUnit, roles: ObjectRoles, 
             steps.append(Subgoal(("open",), container, "open", container))
     if "heat" in subgoal.actions:
         steps += _heat_on(subgoal.target, unit, roles, scene)
-    return steps
+    return _gathered(subgoal, scene) + steps
+
+
+def _gathered(subgoal: Subgoal, scene: Scene) -> list[Subgoal]:
+    """A product mixed, cut or cooked where it lies is made of what lies there: a
+    component the unit's holder lists but the sequence left elsewhere (FOON skipped the
+    pour) is first put there. A component already made into another product cannot be
+    taken out of it, and a product not made yet cannot be moved: those stay."""
+    if subgoal.object not in scene.components or subgoal.object in scene.made \
+            or MOVING_SKILLS & set(subgoal.actions):
+        return []
+    consumed = {c for product in scene.made for c in scene.components[product]}
+    return [Subgoal(("pick-and-place",), c, subgoal.relation, subgoal.target)
+            for c in sorted(scene.components[subgoal.object])
+            if c not in consumed and (c not in scene.components or c in scene.made)
+            and scene.where.get(c, ("", ""))[1] != subgoal.target]
 
 
 def _heat_on(vessel: str, unit: FunctionalUnit, roles: ObjectRoles, scene: Scene) -> list[Subgoal]:

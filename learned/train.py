@@ -62,6 +62,11 @@ def _batches(n: int, size: int, rng: random.Random) -> Iterable[list[int]]:
         yield order[start:start + size]
 
 
+def _budget(options: TrainOptions) -> dict:
+    """What a resumed run must share with the run it continues (it may add epochs)."""
+    return {k: v for k, v in asdict(options).items() if k not in ("epochs", "out", "resume", "progress")}
+
+
 def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor]) -> Path:
     """Train options.model on dataset["train"]; returns the checkpoint path."""
     options.check()
@@ -81,6 +86,9 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
     resume = resume_path(options.out)
     if options.resume and resume.is_file():
         state = torch.load(resume, map_location="cpu", weights_only=False)
+        if state.get("budget") != _budget(options):
+            raise InvalidInputError(f"{resume} was written by a run with other options "
+                                    f"({state.get('budget')}); delete it or train without resume")
         model.load_state_dict(state["model"])
         optimizer.load_state_dict(state["optimizer"])
         start, history, seconds = state["epoch"], state["history"], state["seconds"]
@@ -103,7 +111,8 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
         seconds += time.perf_counter() - began
         history.append({"epoch": epoch + 1, "loss": total / max(1, count), "seconds": seconds})
         atomic_save({"model": model.state_dict(), "optimizer": optimizer.state_dict(),
-                     "epoch": epoch + 1, "history": history, "seconds": seconds}, resume)
+                     "epoch": epoch + 1, "history": history, "seconds": seconds,
+                     "budget": _budget(options)}, resume)
     model.eval()
     meta = {"options": {k: str(v) for k, v in asdict(options).items()}, "history": history,
             "train_samples": len(train), "dataset": asdict(dataset.options), "train_seconds": seconds}

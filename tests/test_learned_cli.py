@@ -16,6 +16,16 @@ def test_bad_options_exit_2_with_one_line(capsys, tmp_path):
     assert "epochs" in err and len(err.strip().splitlines()) == 1
     assert main(["evaluate", "--model", str(tmp_path / "missing.pt")]) == 2
     assert "missing.pt" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exited:  # argparse's own usage error
+        main(["evaluate", "--all-models", "--models", "rnn,lstm"])
+    assert exited.value.code == 2 and "lstm" in capsys.readouterr().err
+
+
+def test_table_row_from_a_checkpoint_of_another_budget_is_refused_before_training(capsys):
+    # The shipped model trained 5 epochs: a 1-epoch comparison cannot borrow its row.
+    assert main(["evaluate", "--all-models", "--models", "rnn", "--epochs", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "epochs" in err and len(err.strip().splitlines()) == 1
 
 
 @pytest.mark.slow

@@ -183,5 +183,7 @@ def test_checkpoint_is_fp16_and_resumes(tmp_path):
     assert all(v.dtype == torch.float16 for v in stored["state_dict"].values() if v.is_floating_point())
     path = fit(TrainOptions(**{**options.__dict__, "epochs": 2, "resume": True}), data, table)
     assert [h["epoch"] for h in load_proposer(path).meta["history"]] == [1, 2]
+    with pytest.raises(InvalidInputError, match="other options"):  # another budget never resumes
+        fit(TrainOptions(**{**options.__dict__, "epochs": 3, "resume": True, "lr": 1e-2}), data, table)
     with pytest.raises(UnknownNameError, match="nowhere"):
         load_proposer(Path("/nowhere/x.pt"))

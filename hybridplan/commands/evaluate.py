@@ -29,6 +29,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print JSON only")
     p.add_argument("--foon-dir", type=Path, default=None, help="also evaluate on the FOON subgraphs here")
     p.add_argument("--all-models", action="store_true", help="train and evaluate RNN, Trnsf, Mem and Ours")
+    p.add_argument("--models", type=_model_list, default=None, metavar="LIST",
+                   help="with --all-models, train only these (comma-separated, e.g. rnn,trnsf,mem); "
+                        "a model left out takes its row from the checkpoint evaluated, which must "
+                        "have been trained under the same budget")
+    p.add_argument("--resume", action="store_true",
+                   help="continue interrupted comparison or ablation training from its last epoch")
     p.add_argument("--ablation", choices=("size", "encoder"), action="append", default=[],
                    help="train and evaluate the paper's ablations")
     p.add_argument("--epochs", type=int, default=None, help="epochs for models trained here")
@@ -52,6 +58,10 @@ def run(args: argparse.Namespace) -> int:
     torch.set_num_threads(args.threads)  # two threads on a shared machine ran many times slower
     ckpt = load_checkpoint(args.model or DEFAULT_CHECKPOINT)
     proposer = Proposer(ckpt)
+    options = _train_options(ckpt.meta, args.epochs, args.train_size, args.resume)
+    borrowed = args.all_models and args.models and ckpt.model.config.kind not in args.models
+    if borrowed:
+        _check_same_budget(ckpt.meta, options)
     recipes, roles, held_out = cooking_knowledge()
     data_options = DatasetOptions(**{k: v for k, v in ckpt.meta.get("dataset", {}).items()
                                      if k in DatasetOptions.__dataclass_fields__})
@@ -62,9 +72,10 @@ def run(args: argparse.Namespace) -> int:
             raise InvalidInputError(f"--foon-dir {args.foon_dir}: no such folder")
         result["foon"] = evaluate_foon(proposer, args.foon_dir, score)
     command = _command(args)
-    options = _train_options(ckpt.meta, args.epochs, args.train_size)
     if args.all_models:
-        result["models"] = compare_models(options, dataset, score)
+        kept = {ckpt.model.config.kind: _checkpoint_row(result, ckpt.meta)} if borrowed else {}
+        trained = args.models or [key for key, _ in ROWS]
+        result["models"] = {**compare_models(options, dataset, score, models=trained), **kept}
         save_results("table1", result["models"], command)
     for kind in args.ablation:
         run_ablation = size_ablation if kind == "size" else encoder_ablation
@@ -81,6 +92,35 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _model_list(text: str) -> list[str]:
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    unknown = [n for n in names if n not in dict(ROWS)]
+    if not names or unknown:
+        raise argparse.ArgumentTypeError(f"{text!r}: choose from {', '.join(k for k, _ in ROWS)}")
+    return names
+
+
+BUDGET = ("epochs", "batch_size", "lr", "seed", "samples_per_recipe", "encoder", "train_size")
+
+
+def _check_same_budget(meta: dict, options: TrainOptions) -> None:
+    """The evaluated checkpoint may stand in Table I for a retrained copy only if it was
+    trained under the comparison's budget."""
+    trained = _train_options(meta, None, None)
+    saved_size = meta.get("options", {}).get("train_size", "None")
+    differ = [k for k in BUDGET if k != "train_size" and getattr(trained, k) != getattr(options, k)]
+    if saved_size != str(options.train_size):
+        differ.append("train_size")
+    if differ:
+        raise InvalidInputError(f"the evaluated checkpoint was trained with other {', '.join(differ)} "
+                                f"than this comparison; add its model to --models")
+
+
+def _checkpoint_row(result: dict, meta: dict) -> dict:
+    row = {k: v for k, v in result.items() if k not in ("models", "foon")}
+    return {**row, "train_seconds": round(float(meta.get("train_seconds", 0.0)), 1), "checkpoint": True}
+
+
 def _command(args: argparse.Namespace) -> str:
     """The command line that reproduces these results, for the results file."""
     words = ["hybridplan", "evaluate"]
@@ -88,11 +128,13 @@ def _command(args: argparse.Namespace) -> str:
                         ("--train-size", args.train_size)):
         if value is not None:
             words += [flag, str(value)]
-    words += ["--all-models"] * args.all_models + ["--save"] * args.save + [w for kind in args.ablation for w in ("--ablation", kind)]
+    if args.models:
+        words += ["--models", ",".join(args.models)]
+    words += ["--all-models"] * args.all_models + ["--resume"] * args.resume + ["--save"] * args.save + [w for kind in args.ablation for w in ("--ablation", kind)]
     return shlex.join(words)
 
 
-def _train_options(meta: dict, epochs: int | None, train_size: int | None) -> TrainOptions:
+def _train_options(meta: dict, epochs: int | None, train_size: int | None, resume: bool = False) -> TrainOptions:
     """The shipped model's training options, so comparisons run under the same budget."""
     saved = meta.get("options", {})
     base = TrainOptions()
@@ -100,4 +142,5 @@ def _train_options(meta: dict, epochs: int | None, train_size: int | None) -> Tr
                         batch_size=int(saved.get("batch_size", base.batch_size)),
                         lr=float(saved.get("lr", base.lr)), seed=int(saved.get("seed", base.seed)),
                         samples_per_recipe=int(saved.get("samples_per_recipe", base.samples_per_recipe)),
-                        encoder=saved.get("encoder", base.encoder), train_size=train_size, progress=False)
+                        encoder=saved.get("encoder", base.encoder), train_size=train_size, progress=False,
+                        resume=resume)

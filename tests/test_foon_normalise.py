@@ -72,6 +72,11 @@ def test_covered_by_a_lid_closes_the_vessel_not_the_lid():
     assert derive(cover) == [sg("open", "blender cup", "closed", "blender cup")]
 
 
+def test_unwrapping_food_is_no_step():
+    unwrap = unit(["*butter; wrapped; on [plate]"], "unwrap", ["*butter; unwrapped; on [plate]"])
+    assert derive(unwrap) == []
+
+
 # ----------------------------------------------------------------------------- containers that move
 
 

@@ -30,7 +30,7 @@ before heating; a switch to the setting an appliance already has is no step.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import partial
 
 from domains.core import Subgoal
@@ -315,7 +315,7 @@ def unit_subgoals(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRo
         return [_under_heat(subgoal, unit) for subgoal in
                 _setting_subgoal(unit, skills, POWER_ON, POWER_OFF, ("on", "off"))]
     if "open" in skills:
-        return _setting_subgoal(unit, skills, LID_OPEN, LID_CLOSED, ("open", "closed"))
+        return _lid_subgoal(unit, skills, roles)
     for chooser in (_products, _moved_items, _changed_items):
         nodes = chooser(unit, roles)
         if nodes:
@@ -465,6 +465,15 @@ def _setting_subgoal(unit: FunctionalUnit, skills: tuple[str, ...], on: frozense
     node = candidates[0] if candidates else unit.inputs[0]
     relation = relations[1] if _settings(node) & off else relations[0]
     return [Subgoal(skills, node.label, relation, node.label)]
+
+
+def _lid_subgoal(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRoles) -> list[Subgoal]:
+    """An open or close of a container. Food that is wrapped or unwrapped (butter out of
+    its paper, bread in foil) has no lid the robot works: the wrapping is no step."""
+    lids = replace(unit, outputs=tuple(n for n in unit.outputs if not roles.is_item(n.label)))
+    if not lids.outputs:
+        return []
+    return _setting_subgoal(lids, skills, LID_OPEN, LID_CLOSED, ("open", "closed"))
 
 
 def _setting_candidates(unit: FunctionalUnit) -> list[ObjectNode]:

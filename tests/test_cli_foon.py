@@ -12,8 +12,9 @@ from hybridplan.cli import main
 
 
 GOLD_LINES = [  # salt as derived; pepper with another motion
-    {"ingredient": "salt", "state": [{"physical_state": "", "location": "shaker"}],
-     "motion": ["sprinkle"], "end_product": None},
+    {"ingredient": "salt", "state": [{"physical_state": "", "location": "shaker"},
+                                     {"physical_state": "", "location": "pot"}],
+     "motion": ["sprinkle", "sprinkle"], "end_product": None},
     {"ingredient": "pepper", "state": [{"physical_state": "", "location": "shaker"}],
      "motion": ["pour"], "end_product": None},
 ]

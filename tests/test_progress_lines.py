@@ -1,4 +1,5 @@
-"""Progress lines: derivation on a hand-written recipe, gold files, agreement with FOON-111."""
+"""Progress lines: each derivation rule on a small hand-written recipe (made up, not FOON
+data), gold files, and agreement with FOON-111 where its data lies beside the checkout."""
 
 from __future__ import annotations
 
@@ -8,94 +9,142 @@ import pytest
 
 from domains.errors import InvalidInputError
 from domains.foon.format import parse_subgraph, read_subgraph
-from domains.foon.progress import (DIVERGENT, END_PRODUCT, GOLD_LONGER, MISSING, MOTIONS,
-                                   PHANTOM, ProgressLine, classify, compare_progress_lines,
-                                   progress_lines, read_gold_progress_lines)
-
-# Made up (not FOON data): peel and slice an apple, pour it with water into a bowl, toss.
-APPLES = """O\tapple\t1
-S\twhole
-S\tunpeeled
-O\tpeeler\t1
-M\tpeel*\t<Assumed>
-O\tapple\t0
-S\twhole
-S\tpeeled
-//
-O\tapple\t0
-S\twhole
-S\tpeeled
-O\tcutting board\t0
-S\tempty
-M\tpick-and-place\t<Assumed>
-O\tapple\t0
-S\twhole
-S\tpeeled
-S\ton\t[cutting board]
-O\tcutting board\t0
-S\tcontains\t{apple}
-//
-O\tapple\t0
-S\twhole
-S\tpeeled
-S\ton\t[cutting board]
-O\tknife\t1
-M\tslice\t<Assumed>
-O\tapple\t0
-S\tsliced
-S\ton\t[cutting board]
-//
-O\tapple\t1
-S\tsliced
-S\ton\t[cutting board]
-O\tspoon\t1
-M\tstir\t<Assumed>
-O\tapple\t1
-S\tsliced
-S\ton\t[cutting board]
-//
-O\tbowl\t0
-S\tcontains\t{water}
-O\twater\t0
-S\tin\t[bowl]
-O\tapple\t1
-S\tsliced
-S\ton\t[cutting board]
-M\tpour\t<Assumed>
-O\tbowl\t1
-S\tcontains\t{apple,water}
-//
-O\tbowl\t1
-S\thot
-S\tcontains\t{apple,water}
-M\ttoss\t<Assumed>
-O\tapple salad\t0\t15
-S\tcontains\t{apple}
-S\tin\t[bowl]
-//
-"""
+from domains.foon.progress import (DIVERGENT, END_PRODUCT, ENDING, MISSING, MOTIONS, PHANTOM,
+                                   ProgressLine, classify, compare_progress_lines,
+                                   food_labels, progress_lines, read_gold_progress_lines,
+                                   recipe_places)
 
 
-def lines(**kw):
-    return {line.ingredient: line for line in progress_lines(parse_subgraph(APPLES), **kw)}
+def unit(inputs: str, motion: str, outputs: str) -> str:
+    """One functional unit; objects as "label|state|state" lines, `[x]` / `{a,b}` args
+    after a colon: "egg|cracked|in:[bowl]"."""
+    def objects(spec: str) -> str:
+        out = []
+        for line in filter(None, spec.split("\n")):
+            label, *states = line.strip().split("|")
+            out.append(f"O\t{label}\t1")
+            out += [f"S\t{s.replace(':', chr(9))}" for s in states]
+        return "\n".join(out)
+    return f"{objects(inputs)}\nM\t{motion}\t<Assumed>\n{objects(outputs)}\n//\n"
 
 
-def test_trace_of_one_ingredient():
-    apple = lines()["apple"]
-    assert apple.states == (("whole,unpeeled", "[]"), ("whole,peeled", "[]"),
-                            ("whole,peeled", "cutting board"), ("sliced", "cutting board"))
-    # peel without its `*`; the repeated sliced-on-board entry keeps the later motion
-    assert apple.motions == ("peel", "pick-and-place", "slice", "pour")
-    assert apple.end_product == "apple salad"
+def lines_of(*units: str) -> dict[str, ProgressLine]:
+    return {line.ingredient: line for line in progress_lines(parse_subgraph("".join(units)))}
 
 
-def test_water_and_utensils_are_skipped():
-    assert set(lines()) == {"apple"}
+def entries(line: ProgressLine) -> list[tuple[str, str, str]]:
+    return [(s, loc, m) for (s, loc), m in zip(line.states, line.motions)]
 
 
-def test_container_rule_is_optional():
-    apple = lines(container_states=True)["apple"]
-    assert apple.states[-1] == ("hot", "bowl") and apple.motions[-1] == "toss"
+# Peel and slice an apple on a board, tip it into a bowl with water, toss it into a salad.
+APPLES = [
+    unit("apple|whole|unpeeled\npeeler", "peel*", "apple|whole|peeled"),
+    unit("apple|whole|peeled\ncutting board|empty", "pick-and-place",
+         "apple|whole|peeled|on:[cutting board]\ncutting board|contains:{apple}"),
+    unit("apple|whole|peeled|on:[cutting board]\nknife", "slice",
+         "apple|sliced|on:[cutting board]"),
+    unit("bowl|contains:{water}\nwater|in:[bowl]\napple|sliced|on:[cutting board]", "pour",
+         "bowl|contains:{apple,water}\napple|sliced|in:[bowl]"),
+    unit("bowl|cold|contains:{apple,water}\nspoon", "toss",
+         "bowl|contains:{apple salad}\napple salad|contains:{apple}|in:[bowl]"),
+]
+
+
+def test_own_node_entries_and_motion_without_star():
+    apple = lines_of(*APPLES)["apple"]
+    assert entries(apple)[:3] == [("whole,unpeeled", "[]", "peel"),
+                                  ("whole,peeled", "[]", "pick-and-place"),
+                                  ("whole,peeled", "cutting board", "slice")]
+
+
+def test_a_container_passes_its_state_to_what_it_holds():
+    # the toss unit names no apple node: the bowl holding it speaks for it
+    assert entries(lines_of(*APPLES)["apple"])[-1] == ("cold", "bowl", "toss")
+
+
+def test_water_and_utensils_get_no_line():
+    assert set(lines_of(*APPLES)) == {"apple"}  # no water, bowl, board, knife, spoon
+
+
+def test_water_passes_nothing_on():
+    held_by_water = unit("water|contains:{sugar}\nsugar|in:[water]\nspoon", "stir",
+                         "water|contains:{sugar}")
+    assert entries(lines_of(held_by_water)["sugar"]) == [("", "water", "stir")]
+    only_water_holds_it = unit("water|contains:{sugar}\nspoon", "stir", "water|contains:{sugar}")
+    assert "sugar" not in lines_of(only_water_holds_it)
+
+
+def test_any_braced_state_holds():
+    greased = [unit("spray can|contains:{oil}\nloaf pan|empty", "spray",
+                    "loaf pan|greased:{oil}"),
+               unit("loaf pan|greased:{oil}\nbowl|contains:{batter}\nbatter|in:[bowl]",
+                    "pour", "loaf pan|contains:{batter}|greased:{oil}")]
+    assert entries(lines_of(*greased)["oil"]) == [("", "spray can", "spray"),
+                                                  ("", "loaf pan", "pour")]
+
+
+def test_a_product_does_not_pass_its_state_to_its_parts():
+    serve = unit("bowl|contains:{salad}\nsalad|mixed|contains:{apple,nut}|in:[bowl]\nplate|empty",
+                 "pour", "plate|contains:{salad}\nsalad|mixed|contains:{apple,nut}|on:[plate]")
+    lines = lines_of(serve)
+    assert entries(lines["salad"]) == [("mixed", "bowl", "pour")]
+    assert "apple" not in lines  # the salad is made of it, it does not lie in the salad
+
+
+def test_an_own_node_with_a_state_speaks_alone():
+    # the annotation has the bowl hold the pepper that lies in a jar: the pepper's node wins
+    scoop = unit("bowl|contains:{pepper}\npepper|ground|in:[jar]\nspoon", "scoop",
+                 "spoon|contains:{pepper}")
+    assert entries(lines_of(scoop)["pepper"]) == [("ground", "jar", "scoop")]
+
+
+def test_an_own_node_without_a_state_keeps_its_containers():
+    spray = unit("cooking spray|contains:{oil}\noil|in:[spray can]\npan|empty", "spray",
+                 "pan|contains:{oil}")
+    assert entries(lines_of(spray)["oil"]) == [("", "cooking spray", "spray"),
+                                               ("", "spray can", "spray")]
+
+
+def test_one_stay_when_place_agrees_and_a_state_is_unstated():
+    stays = [unit("bowl|contains:{egg}\negg|cracked|in:[bowl]", "pour", "bowl|contains:{egg}"),
+             unit("bowl|contains:{egg}\nfork", "mix", "bowl|contains:{egg}"),
+             unit("bowl|contains:{egg}\nfork", "beat", "bowl|contains:{egg}"),
+             unit("egg|beaten|in:[bowl]\nfork", "whisk", "egg|frothy|in:[bowl]"),
+             unit("egg|frothy|in:[bowl]\npan|empty", "pour", "egg|frothy|in:[pan]")]
+    # cracked -> unstated -> unstated -> beaten in the bowl is one stay, the later kept;
+    # beaten and frothy are two states, so two entries
+    assert entries(lines_of(*stays)["egg"]) == [("beaten", "bowl", "whisk"),
+                                                ("frothy", "bowl", "pour")]
+
+
+def test_the_last_place_is_where_it_lies():
+    wrap = unit("dough|risen\nfoil|sheet", "wrap", "loaf|in:[foil]")
+    bake = unit("loaf|in:[foil]|in:[oven]\noven|on", "bake",
+                "loaf|baked|in:[foil]|in:[oven]")
+    assert entries(lines_of(wrap, bake)["loaf"]) == [("", "oven", "bake")]
+
+
+def test_a_vessel_held_by_an_appliance_traces_the_appliance():
+    oven = [unit("tray|empty\nbun|raw", "pick-and-place", "tray|contains:{bun}\nbun|raw|on:[tray]"),
+            unit("tray|contains:{bun}\noven|on", "put inside",
+                 "oven|on|contains:{tray}\ntray|contains:{bun}|in:[oven]"),
+            unit("oven|on|contains:{tray}\ntray|contains:{bun}|in:[oven]", "turn off",
+                 "oven|off|contains:{tray}")]
+    lines = lines_of(*oven)
+    assert "tray" not in food_labels(parse_subgraph("".join(oven)))  # it was empty once
+    assert entries(lines["tray"]) == [("on", "oven", "turn off")]
+    assert entries(lines["bun"]) == [("raw", "[]", "pick-and-place"), ("", "tray", "turn off")]
+
+
+def test_end_product_is_the_last_thing_made_of_it():
+    lines = lines_of(*APPLES)
+    assert lines["apple"].end_product == "apple salad"
+    assert lines_of(*APPLES, unit("apple salad|contains:{apple}|in:[bowl]", "serve",
+                                  "apple salad|ready|in:[bowl]"))["apple salad"].end_product is None
+
+
+def test_places_include_relatives():
+    assert recipe_places(parse_subgraph("".join(APPLES))) >= {"bowl", "cutting board", "peeler"}
 
 
 def test_line_needs_as_many_states_as_motions():
@@ -108,13 +157,16 @@ def gold_line(states, motions, end="dish"):
 
 
 def test_mismatch_classes():
-    base = gold_line([("whole", "bowl"), ("beaten", "bowl")], ["crack", "beat"])
+    base = gold_line([("whole", "bowl"), ("beaten", "bowl"), ("cooked", "pan")],
+                     ["crack", "beat", "fry"])
     assert classify(base, base) is None
     assert classify(None, base) == MISSING
-    assert classify(gold_line(base.states, ["crack", "mix"]), base) == MOTIONS
-    assert classify(gold_line(base.states[:1], ["crack"]), base) == GOLD_LONGER
+    assert classify(gold_line(base.states, ["crack", "mix", "fry"]), base) == MOTIONS
     assert classify(gold_line(base.states, base.motions, None), base) == END_PRODUCT
-    other = gold_line([("raw", "pan")], ["fry"])
+    assert classify(gold_line(base.states[:2], base.motions[:2]), base) == ENDING
+    last_differs = gold_line([*base.states[:2], ("burnt", "pan")], base.motions)
+    assert classify(last_differs, base) == ENDING
+    other = gold_line([("raw", "pan"), ("raw", "pot")], ["fry", "boil"])
     assert classify(other, base) == DIVERGENT
     assert classify(other, base, frozenset({"pan"})) == PHANTOM  # gold names a bowl
 
@@ -141,23 +193,23 @@ def test_read_gold_file(tmp_path):
         read_gold_progress_lines(path)
 
 
-def foon111_agreement(foon_dir, **kw):
+def foon111_agreement(foon_dir):
     total = None
     for path in sorted((foon_dir / "subgraphs").glob("*.txt")):
         sub = read_subgraph(path)
-        labels = frozenset(n.label for u in sub.units for n in u.inputs + u.outputs)
         gold = read_gold_progress_lines(foon_dir / "progress_lines" / f"{path.stem}.json")
-        agreement = compare_progress_lines(progress_lines(sub, **kw), gold, labels)
+        agreement = compare_progress_lines(progress_lines(sub), gold, recipe_places(sub))
         total = agreement if total is None else total + agreement
     return total
 
 
 def test_agreement_with_foon111_gold(foon_dir):
-    """The brief asked for 0.90; the gold files do not allow it (see the report: 152 gold
-    lines name locations absent from their recipe). This pins what the derivation reaches,
-    so a regression shows, and checks the container rule stays the worse choice."""
+    """The brief asks for 0.90; the gold files do not allow it: 79 gold lines name a place
+    that no object of their recipe is (nearly all a final mix in a "mixing bowl") and 24
+    trace objects the recipe never holds or makes (kettle, sink). This pins what the
+    derivation reaches (649 of 795), so a regression shows."""
     agreement = foon111_agreement(foon_dir)
     assert agreement.total == 795
-    assert agreement.rate >= 0.25
+    assert agreement.identical >= 649
     assert sum(agreement.counts().values()) == agreement.total - agreement.identical
-    assert foon111_agreement(foon_dir, container_states=True).rate < agreement.rate
+    assert agreement.counts()[PHANTOM] <= 79

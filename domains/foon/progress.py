@@ -2,14 +2,26 @@
 (physical state, location) and the motion applied to it, derived from a recipe's units,
 and compared with FOON-111's gold lines.
 
-Conventions, matched to the gold files: an ingredient is any food of the recipe (raw or
-intermediate, `graph.object_roles`), water skipped; its physical state is the names of its
-states that carry no argument, in the order written, joined by "," (so `in [bowl]`,
-`contains {..}` and `coated [flour]` are not physical); its location is the object of its
-`in [x]` / `on [x]` state, or "[]" when it has none; the motion is written without `*`.
-Consecutive entries with the same (state, location) merge into one that keeps the later
-motion. The end product is the dish's label for ingredients the goal node contains, None
-for the others (intermediates, the dish itself).
+The walk follows REFERENCE's definition: units in file order; an ingredient's own input node
+gives (its physical states joined, its place) and the unit's motion; a container holding
+ingredients gives each of them (the container's physical state, the container). What the
+definition leaves open was settled by measuring agreement with the 81 gold files
+(`tests/test_progress_lines.py` pins the figure):
+
+- Food is what some object holds in a `{...}` list (`contains`, but also `greased {oil}`,
+  `seasoned {salt}`) or what a unit makes, less vessels: objects ever `empty`, and holders
+  that nothing holds or places. Water is skipped, as food and as a holder.
+- Only a non-food node passes its state on: a product's `contains {...}` lists what it is
+  made of, not what lies in it. Anything held gets a line, so a baking tray in an oven
+  traces the oven's states.
+- A place is the last `in [x]` / `on [x]` state (`in [foil]`, then `in [oven]` once baked);
+  "[]" when there is none. Physical states are the states with no argument, in file order.
+- In one unit an ingredient's own node that names a physical state speaks for it; only
+  when it names none do the containers that hold it add their entries.
+- Two consecutive entries are one stay, the later kept, when they share the place and their
+  physical states agree or one of them is empty (a container says nothing about state).
+- The end product is the last food object made that lists the ingredient in a `{...}`
+  state; None when none does (the dish itself, leftovers).
 """
 
 from __future__ import annotations
@@ -20,11 +32,14 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from domains.errors import InvalidInputError
-from domains.foon.graph import goal_nodes, object_roles
-from domains.foon.model import ObjectNode, Subgraph
+from domains.foon.graph import object_roles
+from domains.foon.model import FunctionalUnit, ObjectNode, Subgraph
 
 NO_LOCATION = "[]"
 SKIPPED = frozenset({"water"})
+PLACES = ("in", "on")
+
+Entry = tuple[tuple[str, str], str]  # ((physical_state, location), motion)
 
 
 @dataclass(frozen=True)
@@ -41,51 +56,85 @@ class ProgressLine:
 
 
 def physical_state(node: ObjectNode) -> str:
-    return ",".join(s.name for s in node.states
-                    if s.relative is None and not s.contents and s.name != "contains")
+    return ",".join(s.name for s in node.states if s.relative is None and not s.contents)
 
 
 def location(node: ObjectNode) -> str:
-    return node.location[1] if node.location else NO_LOCATION
+    places = [s.relative for s in node.states if s.name in PLACES and s.relative]
+    return places[-1] if places else NO_LOCATION
 
 
-def _append(trace: list[tuple[tuple[str, str], str]], state: tuple[str, str],
-            motion: str) -> None:
-    if trace and trace[-1][0] == state:
-        trace[-1] = (state, motion)
+def held(node: ObjectNode) -> tuple[str, ...]:
+    """Everything the node names in a `{...}` list, whatever the state is called."""
+    return tuple(label for s in node.states for label in s.contents)
+
+
+def _nodes(subgraph: Subgraph) -> list[ObjectNode]:
+    return [node for unit in subgraph.units for node in (*unit.inputs, *unit.outputs)]
+
+
+def food_labels(subgraph: Subgraph) -> frozenset[str]:
+    """Labels whose own nodes give entries: what is held or made, less vessels and water."""
+    nodes = _nodes(subgraph)
+    inside = {label for node in nodes for label in held(node)}
+    placed = {node.label for node in nodes if location(node) != NO_LOCATION}
+    holders = {node.label for node in nodes if held(node)}
+    vessels = {node.label for node in nodes if node.state("empty")} | (holders - inside - placed)
+    return frozenset((inside | object_roles(subgraph).produced) - vessels - SKIPPED)
+
+
+def _unit_entries(unit: FunctionalUnit, food: frozenset[str]) -> dict[str, list[Entry]]:
+    """The entries one unit gives each ingredient, in node order: its own node's, and those
+    of the non-food nodes that hold it. An own node naming a physical state speaks alone."""
+    found: dict[str, list[tuple[Entry, bool]]] = {}
+    for node in unit.inputs:
+        if node.label in food:
+            entry = ((physical_state(node), location(node)), unit.motion_name)
+            found.setdefault(node.label, []).append((entry, True))
+        elif node.label not in SKIPPED:
+            for label in held(node):
+                if label not in SKIPPED and label != node.label:
+                    entry = ((physical_state(node), node.label), unit.motion_name)
+                    found.setdefault(label, []).append((entry, False))
+    return {label: _settle(entries) for label, entries in found.items()}
+
+
+def _settle(entries: list[tuple[Entry, bool]]) -> list[Entry]:
+    if any(is_own and entry[0][0] for entry, is_own in entries):
+        return [entry for entry, is_own in entries if is_own]
+    return [entry for entry, _ in entries]
+
+
+def _same_stay(before: tuple[str, str], after: tuple[str, str]) -> bool:
+    """Same place, and states that agree or are unstated on one side."""
+    (state_a, place_a), (state_b, place_b) = before, after
+    return place_a == place_b and (state_a == state_b or not state_a or not state_b)
+
+
+def _append(trace: list[Entry], entry: Entry) -> None:
+    if trace and _same_stay(trace[-1][0], entry[0]):
+        trace[-1] = entry
     else:
-        trace.append((state, motion))
+        trace.append(entry)
 
 
-def progress_lines(subgraph: Subgraph, container_states: bool = False) -> list[ProgressLine]:
-    """One line per ingredient, in first-appearance order.
+def end_product(subgraph: Subgraph, ingredient: str, food: frozenset[str]) -> str | None:
+    made = [node.label for unit in subgraph.units for node in unit.outputs
+            if node.label in food and node.label != ingredient and ingredient in held(node)]
+    return made[-1] if made else None
 
-    `container_states` adds REFERENCE's container rule: an input container that holds an
-    ingredient which is not itself an input of the unit gives it the entry (container's
-    physical state, container label). Off by default: over FOON-111 it lowers agreement
-    with the gold lines (see the module docstring and tests)."""
-    food = object_roles(subgraph).food - SKIPPED
-    traces: dict[str, list[tuple[tuple[str, str], str]]] = {}
+
+def progress_lines(subgraph: Subgraph) -> list[ProgressLine]:
+    """One line per traced object (food, and anything held), in first-appearance order."""
+    food = food_labels(subgraph)
+    traces: dict[str, list[Entry]] = {}
     for unit in subgraph.units:
-        motion = unit.motion_name
-        direct = {node.label for node in unit.inputs}
-        done: set[str] = set()
-        for node in unit.inputs:
-            if node.label in food and node.label not in done:
-                done.add(node.label)
-                _append(traces.setdefault(node.label, []),
-                        (physical_state(node), location(node)), motion)
-        if not container_states:
-            continue
-        for node in unit.inputs:
-            for held in node.contents:
-                if held in food and held not in direct | done and held != node.label:
-                    done.add(held)
-                    _append(traces.setdefault(held, []),
-                            (physical_state(node), node.label), motion)
-    goal = goal_nodes(subgraph)[-1]
+        for label, entries in _unit_entries(unit, food).items():
+            trace = traces.setdefault(label, [])
+            for entry in entries:
+                _append(trace, entry)
     return [ProgressLine(label, tuple(s for s, _ in trace), tuple(m for _, m in trace),
-                         goal.label if label in goal.contents else None)
+                         end_product(subgraph, label, food))
             for label, trace in traces.items()]
 
 
@@ -122,12 +171,11 @@ def read_gold_progress_lines(path: Path | str) -> list[ProgressLine]:
 # ----------------------------------------------------------------------------- agreement
 
 MISSING = "missing"              # gold has the ingredient, the derivation does not
-MOTIONS = "motions"              # same states, some motion differs
-GOLD_LONGER = "gold_longer"      # the derived line is a proper prefix of the gold one
-DERIVED_LONGER = "derived_longer"  # the gold line is a proper prefix of the derived one
-PHANTOM = "phantom_location"     # gold names a location that no object of the recipe is
-DIVERGENT = "divergent"          # anything else: the traces part somewhere in the middle
 END_PRODUCT = "end_product"      # trace identical, end product differs
+MOTIONS = "motions"              # same states, some motion differs
+PHANTOM = "phantom_location"     # gold names a place that no object or place of the recipe is
+ENDING = "ending"                # the traces part only at the last entry of the shorter one
+DIVERGENT = "divergent"          # anything else: the traces part earlier
 
 
 @dataclass(frozen=True)
@@ -162,10 +210,16 @@ def _entries(line: ProgressLine) -> list[tuple[str, str, str]]:
     return [(p, loc, m) for (p, loc), m in zip(line.states, line.motions)]
 
 
+def recipe_places(subgraph: Subgraph) -> frozenset[str]:
+    """Every name a location could take in this recipe: its objects and their `[x]`s."""
+    return frozenset({node.label for node in _nodes(subgraph)}
+                     | {s.relative for node in _nodes(subgraph) for s in node.states if s.relative})
+
+
 def classify(derived: ProgressLine | None, gold: ProgressLine,
-             known_labels: frozenset[str] = frozenset()) -> str | None:
+             known_places: frozenset[str] = frozenset()) -> str | None:
     """The mismatch class of one ingredient, None when the lines are identical.
-    `known_labels` (the recipe's object labels) lets a phantom location be recognised."""
+    `known_places` (`recipe_places`) lets a phantom location be recognised."""
     if derived is None:
         return MISSING
     mine, theirs = _entries(derived), _entries(gold)
@@ -173,23 +227,20 @@ def classify(derived: ProgressLine | None, gold: ProgressLine,
         return None if derived.end_product == gold.end_product else END_PRODUCT
     if derived.states == gold.states:
         return MOTIONS
-    if known_labels and any(loc not in known_labels | {NO_LOCATION}
-                            for _, loc in gold.states):
+    if known_places and any(loc not in known_places | {NO_LOCATION} for _, loc in gold.states):
         return PHANTOM
-    if theirs[:len(mine)] == mine:
-        return GOLD_LONGER
-    if mine[:len(theirs)] == theirs:
-        return DERIVED_LONGER
-    return DIVERGENT
+    shorter = min(len(mine), len(theirs))
+    parted = next((i for i, (a, b) in enumerate(zip(mine, theirs)) if a != b), shorter)
+    return ENDING if parted >= shorter - 1 else DIVERGENT
 
 
 def compare_progress_lines(derived: list[ProgressLine], gold: list[ProgressLine],
-                           known_labels: frozenset[str] = frozenset()) -> Agreement:
+                           known_places: frozenset[str] = frozenset()) -> Agreement:
     """Agreement of derived lines with gold ones, matched by ingredient name."""
     by_name = {line.ingredient: line for line in derived}
     mismatches = []
     for line in gold:
-        kind = classify(by_name.get(line.ingredient), line, known_labels)
+        kind = classify(by_name.get(line.ingredient), line, known_places)
         if kind is not None:
             mismatches.append(Mismatch(line.ingredient, kind))
     gold_names = {line.ingredient for line in gold}

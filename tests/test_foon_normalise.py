@@ -126,6 +126,24 @@ def test_a_container_under_a_food_skill_is_only_placed():
     assert derive(spread, stir) == [sg("pick-and-place", "aluminium foil", "on", "counter")]
 
 
+def test_a_tool_is_never_placed():
+    # A grater set over a bowl is held while it works, not a step of its own.
+    place = unit(["bowl; empty", "*grater"], "pick-and-place", ["bowl; under [grater]", "*grater; on [bowl]"])
+    assert derive(place) == []
+
+
+LETTUCE = [unit(["*packet; contains {lettuce}", "*lettuce; in [packet]"], "remove", ["*lettuce; whole"]),
+           unit(["cutting board; empty", "*lettuce; whole"], "tear apart",
+                ["cutting board; contains {lettuce}", "*lettuce; leaf; on [cutting board]"])]
+
+
+def test_a_thing_is_put_where_it_is_cut_first():
+    annotated = derive_annotated_subgoals(parse_subgraph("".join(LETTUCE), name="lettuce"))
+    assert annotated[1:] == [(sg("pick-and-place", "lettuce", "on", "cutting board"), True),
+                             (sg("cut", "lettuce", "on", "cutting board"), False)]
+    assert verdict(*LETTUCE).valid
+
+
 # ----------------------------------------------------------------------------- heat sources
 
 

@@ -45,6 +45,8 @@ LID_CLOSED = frozenset({"closed", "covered", "wrapped", "sealed"})
 HEAT_SOURCE_WORDS = ("stove", "oven", "microwave", "toaster", "grill", "griddle", "burner",
                      "cooker", "fryer", "waffle", "stovetop", "hot plate", "kettle", "broiler")
 APPLIANCE_WORDS = (*HEAT_SOURCE_WORDS, "blender", "mixer", "processor")
+TOOL_WORDS = frozenset("knife cleaver grater peeler zester slicer scissors grinder spoon ladle "
+                       "scoop whisk fork spatula masher chopsticks tongs brush".split())
 TABLE = "table"  # where something lies that FOON never places
 MOVING_SKILLS = frozenset({"pick-and-place", "pour", "scoop", "sprinkle", "spread"})
 
@@ -71,13 +73,16 @@ class ObjectRoles:
 
     def is_equipment(self, label: str) -> bool:
         """A vessel or a surface (a pan, a sheet of foil): something that holds things or
-        lies somewhere and is not food. Tools and appliances FOON never places are not."""
-        return (label in self.containers or label in self.held) and not self.is_item(label)
+        lies somewhere and is neither food nor a tool."""
+        return (label in self.containers or label in self.held) and not self.is_item(label) \
+            and not is_tool_label(label)
 
     def is_item(self, label: str) -> bool:
         """An ingredient or product: something that lies in or on a place at some point
-        and is not named as a vessel."""
-        return label in self.held and not VESSEL_WORDS & set(label.split())
+        and is not named as a vessel or a tool (a grater set over a bowl is still a
+        tool)."""
+        return label in self.held and not VESSEL_WORDS & set(label.split()) \
+            and not is_tool_label(label)
 
 
 def object_roles(subgraph: Subgraph) -> ObjectRoles:
@@ -106,6 +111,12 @@ def is_appliance_label(label: str) -> bool:
     if label.endswith(APPLIANCE_WORDS):
         return True
     return any(word in label for word in APPLIANCE_WORDS) and label.split()[-1] not in PART_WORDS
+
+
+def is_tool_label(label: str) -> bool:
+    """A utensil the robot holds while it works and never sets down as a step: a grater
+    placed over a bowl, a spoon dipped in oil."""
+    return bool(TOOL_WORDS & set(label.split())) and not is_appliance_label(label)
 
 
 def _all_nodes(subgraph: Subgraph):
@@ -245,7 +256,18 @@ def _implicit_steps(subgoal: Subgoal, unit: FunctionalUnit, roles: ObjectRoles, 
             steps.append(Subgoal(("open",), container, "open", container))
     if "heat" in subgoal.actions:
         steps += _heat_on(subgoal.target, unit, roles, scene)
-    return _gathered(subgoal, scene) + steps
+    return _gathered(subgoal, scene) + _to_the_board(subgoal, scene) + steps
+
+
+def _to_the_board(subgoal: Subgoal, scene: Scene) -> list[Subgoal]:
+    """A thing is cut where the unit leaves it ("tear the lettuce apart onto the board"):
+    it is put there first, since a knife works only what lies on a work surface."""
+    if "cut" not in subgoal.actions or MOVING_SKILLS & set(subgoal.actions) \
+            or subgoal.object in scene.components and subgoal.object not in scene.made \
+            or subgoal.object not in scene.where \
+            or scene.where[subgoal.object] == (subgoal.relation, subgoal.target):
+        return []
+    return [Subgoal(("pick-and-place",), subgoal.object, subgoal.relation, subgoal.target)]
 
 
 def _gathered(subgoal: Subgoal, scene: Scene) -> list[Subgoal]:

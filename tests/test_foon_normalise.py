@@ -172,6 +172,14 @@ def test_heating_puts_the_vessel_on_the_heat_source_and_switches_it_on():
                               (sg("heat", "egg", "in", "pot"), False)]
 
 
+def test_the_heat_source_is_the_one_the_unit_shows_something_on():
+    # The recipe has a kettle too; the unit shows the other pan on the stove.
+    kettle = unit(["*kettle; off"], "turn on", ["*kettle; on"])
+    fry = unit(["pan; contains {egg}; on [stove]", "wok; contains {leek}", "*leek; in [wok]"],
+               "cook and stir", ["*leek; cooked; in [wok]"])
+    assert derive(kettle, fry)[1] == sg("pick-and-place", "wok", "on", "stove")
+
+
 def test_heating_with_the_implicit_steps_validates():
     assert verdict(*BOIL).valid
 

@@ -287,13 +287,16 @@ def _gathered(subgoal: Subgoal, scene: Scene) -> list[Subgoal]:
 
 def _heat_on(vessel: str, unit: FunctionalUnit, roles: ObjectRoles, scene: Scene) -> list[Subgoal]:
     """A vessel to heat on a heat source that is on: itself (bread in the toaster), the
-    one it lies on, else the one the unit names or, naming none, the recipe's first,
-    which it is first put on."""
+    one it lies on, else the one the unit names, as an object or as where something lies
+    ("the pan on the stove"), or, naming none, the recipe's first; it is first put
+    there."""
     steps = []
     source = vessel if vessel in scene.appliances else scene.where.get(vessel, ("", ""))[1]
     if not _is_heat_source(source):
-        named = [n.label for n in (*unit.inputs, *unit.outputs) if _is_heat_source(n.label)]
-        sources = named or sorted(scene.appliances & scene.heat_sources)
+        nodes = (*unit.inputs, *unit.outputs)
+        named = [n.label for n in nodes] + [n.location[1] for n in nodes if n.location]
+        sources = [label for label in named if _is_heat_source(label)] \
+            or sorted(scene.appliances & scene.heat_sources)
         if not sources or roles.is_item(vessel):
             return []
         source = sources[0]

@@ -222,3 +222,17 @@ def test_a_component_already_in_another_product_is_not_gathered():
     subgoals = derive(dressing, salad)
     assert sg("pick-and-place", "vinegar", "in", "bowl") not in subgoals
     assert sg("pick-and-place", "lettuce", "in", "bowl") not in subgoals  # it starts there
+
+
+COCKTAIL = [unit(["glass; empty", "*jigger; contains {vodka}", "*vodka; in [jigger]"], "pour",
+                 ["glass; contains {vodka}", "*vodka; in [glass]"]),
+            unit(["glass; contains {vodka}", "ice; in [glass]", "*jar; contains {tomato juice}",
+                  "*tomato juice; in [jar]"], "pour",
+                 ["glass; contains {vodka,ice,tomato juice}", "*tomato juice; in [glass]",
+                  "cocktail; contains {vodka,ice,tomato juice}; in [glass]"])]
+
+
+def test_a_pour_that_names_a_mixture_pours_then_mixes():
+    assert derive(*COCKTAIL)[1:] == [sg("pour", "tomato juice", "in", "glass"),
+                                     sg("mix", "cocktail", "in", "glass")]
+    assert verdict(*COCKTAIL).valid

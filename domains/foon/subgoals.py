@@ -341,6 +341,9 @@ def unit_subgoals(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRo
                 _setting_subgoal(unit, skills, POWER_ON, POWER_OFF, ("on", "off"))]
     if "open" in skills:
         return _lid_subgoal(unit, skills, roles)
+    poured_mixtures = _poured_mixtures(unit, skills, roles)
+    if poured_mixtures:
+        return poured_mixtures
     for chooser in (_products, _moved_items, _changed_items):
         nodes = chooser(unit, roles)
         if nodes:
@@ -351,6 +354,21 @@ def unit_subgoals(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRo
         if subgoals:
             return subgoals
     return []
+
+
+def _poured_mixtures(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRoles) -> list[Subgoal]:
+    """A pour that names a new mixture (the cocktail once the tomato juice is in the
+    glass): the moving ingredients go in, then the mixture is mixed where its components
+    lie. A mixture comes into being only where its parts are worked together; pouring
+    moves one thing."""
+    if not set(skills) <= MOVING_SKILLS:
+        return []
+    mixtures = [node for node in _products(unit, roles) if len(_components(unit, node, roles) - {node.label}) > 1]
+    if not mixtures:
+        return []
+    moved = [_place_subgoal(skills, node, unit) for node in _moved_items(unit, roles)] \
+        or _items_into_holders(unit, skills, roles)
+    return moved + [Subgoal(("mix",), node.label, *place_of(node, unit)) for node in mixtures]
 
 
 def _under_heat(subgoal: Subgoal, unit: FunctionalUnit) -> Subgoal:

@@ -236,3 +236,9 @@ def test_a_pour_that_names_a_mixture_pours_then_mixes():
     assert derive(*COCKTAIL)[1:] == [sg("pour", "tomato juice", "in", "glass"),
                                      sg("mix", "cocktail", "in", "glass")]
     assert verdict(*COCKTAIL).valid
+
+
+def test_what_goes_onto_a_poured_mixture_goes_once_it_is_made():
+    salad = unit(["bowl; contains {tomato,olive}", "*spoon; contains {feta}", "*feta; in [spoon]"],
+                 "pour", ["feta; in [salad]", "salad; contains {tomato,olive}; in [bowl]"])
+    assert derive(salad) == [sg("mix", "salad", "in", "bowl"), sg("pour", "feta", "in", "salad")]

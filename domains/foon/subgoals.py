@@ -281,7 +281,7 @@ def _gathered(subgoal: Subgoal, scene: Scene) -> list[Subgoal]:
     consumed = {c for product in scene.made for c in scene.components[product]}
     return [Subgoal(("pick-and-place",), c, subgoal.relation, subgoal.target)
             for c in sorted(scene.components[subgoal.object])
-            if c not in consumed and (c not in scene.components or c in scene.made)
+            if c != subgoal.target and c not in consumed and (c not in scene.components or c in scene.made)
             and scene.where.get(c, ("", ""))[1] != subgoal.target]
 
 
@@ -368,7 +368,10 @@ def _poured_mixtures(unit: FunctionalUnit, skills: tuple[str, ...], roles: Objec
         return []
     moved = [_place_subgoal(skills, node, unit) for node in _moved_items(unit, roles)] \
         or _items_into_holders(unit, skills, roles)
-    return moved + [Subgoal(("mix",), node.label, *place_of(node, unit)) for node in mixtures]
+    mixed = [Subgoal(("mix",), node.label, *place_of(node, unit)) for node in mixtures]
+    # What goes onto the mixture itself (feta on the salad) goes once it is made.
+    onto = [s for s in moved if s.target in {node.label for node in mixtures}]
+    return [s for s in moved if s not in onto] + mixed + onto
 
 
 def _under_heat(subgoal: Subgoal, unit: FunctionalUnit) -> Subgoal:

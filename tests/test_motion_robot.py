@@ -80,3 +80,20 @@ def test_collision_world_sees_a_box_and_path_goes_round_a_wall(robot):
     assert path is not None and np.allclose(path[0], a) and np.allclose(path[-1], b)
     assert all(valid(q) for q in path)
     assert world.first_collision(HOME, frozenset({"wall"})) is None
+
+
+def test_ik_prefers_a_solution_clear_of_the_joint_limits(robot):
+    """From HOME, the first solution for the pitched approach to the blender's front has
+    a wrist at its limit (the press that follows could not slide on from it); the default
+    margin makes IK try its other seeds and return one clear of every limit."""
+    from dataclasses import replace
+
+    from verify.motion.primitives import pitched
+
+    target = pitched(np.array([0.422, -0.24, 0.124]), np.array([1.0, 0.0]), 0.7)
+    first = solve_ik(robot, target, HOME, options=replace(IKOptions(), limit_margin=0.0))
+    q = solve_ik(robot, target, HOME)
+    margin = IKOptions().limit_margin
+    assert np.min(np.minimum(first - robot.lower, robot.upper - first)) < margin
+    assert np.min(np.minimum(q - robot.lower, robot.upper - q)) >= margin
+    assert np.linalg.norm(pin.log6(robot.tcp_pose(q).actInv(target)).vector) < 1e-3

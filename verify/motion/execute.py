@@ -138,9 +138,10 @@ class Executor:
             return None
         count = max(1, int(np.ceil(length / LINEAR_STEP)))
         configs, q = [self.q], self.q
+        along = replace(self.ik, limit_margin=0.0)   # continuity first along the line
         for t in np.linspace(0.0, 1.0, count + 1)[1:]:
             q = solve_ik(self.robot, pin.SE3.Interpolate(start, pose, float(t)), q, None,
-                         self.ik)
+                         along)
             if q is None or np.linalg.norm(q - configs[-1]) > 0.5:
                 return None
             configs.append(q)

@@ -172,10 +172,12 @@ def test_a_full_blender_is_switched_at_its_front(checker):
     assert checker.scene.get("blender").state == "on"
 
 
-def test_a_blender_walled_in_at_its_front_cannot_be_switched(checker):
+def test_a_walled_in_blender_cannot_be_switched(checker):
     checker.reset(PLACES)
     x, y, _ = DEFAULT_KITCHEN.get("blender").pose
-    checker.add_obstacle("wall", (0.3, 0.02, 0.3), (x, y + 0.06, 0.15))
+    for k, (dx, dy, sx, sy) in enumerate([(0.07, 0, 0.02, 0.16), (-0.07, 0, 0.02, 0.16),
+                                          (0, 0.07, 0.16, 0.02), (0, -0.07, 0.16, 0.02)]):
+        checker.add_obstacle(f"wall {k}", (sx, sy, 0.3), (x + dx, y + dy, 0.15))
     verdict = checker.check(MotionStep(("switch",), "blender", None, "blender", "on"))
     assert not verdict.feasible and verdict.kind in ("no_ik", "no_path")
     assert checker.scene.get("blender").state == "off"

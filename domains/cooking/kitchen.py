@@ -68,9 +68,11 @@ def _obj(name: str, kind: str, category: str, x: float, y: float, size: Vec3) ->
 # flat tools near the base, the pantry in two arcs behind the arm. The stove has room for
 # two pans side by side and the oven for the baking pan, with the switch (the edge nearest
 # the base) clear of both; a rim grasp's fingers clear the neighbouring bowls. The blender
-# stands in the open between the toaster and the serving plate, its front (toward the base)
-# free: its switch is low on that face, and the open fingers lying across it need 8 cm
-# either side (between the oven and the microwave they clipped the oven).
+# stands in front, beyond the plate, its front (toward the base) free: its switch is low on
+# that face, the open fingers lying across it need 8 cm either side (between the oven and
+# the microwave they clipped the oven), and nearer the base the arm must fold so tightly to
+# press it that the wrist runs into its joint limit. The mug it displaced stands behind the
+# arm, in the open by the pantry: between the oven and the microwave no pan tips over it.
 DEFAULT_KITCHEN = Kitchen(
     objects=(
         _obj("cutting board", CONTAINER, "board", 0.45, 0.00, (0.26, 0.18, 0.02)),
@@ -80,7 +82,7 @@ DEFAULT_KITCHEN = Kitchen(
         _obj("salad bowl", CONTAINER, "bowl", 0.60, 0.42, (0.20, 0.20, 0.10)),
         _obj("measuring cup", CONTAINER, "cup", 0.66, 0.22, (0.09, 0.09, 0.10)),
         _obj("glass", CONTAINER, "cup", 0.66, -0.14, (0.07, 0.07, 0.12)),
-        _obj("mug", CONTAINER, "cup", 0.55, -0.24, (0.08, 0.08, 0.10)),
+        _obj("mug", CONTAINER, "cup", -0.20, -0.25, (0.08, 0.08, 0.10)),
         _obj("plate", CONTAINER, "plate", 0.38, -0.30, (0.22, 0.22, 0.02)),
         _obj("serving plate", CONTAINER, "plate", 0.12, -0.40, (0.24, 0.24, 0.02)),
         _obj("frying pan", CONTAINER, "pan", 0.17, 0.66, (0.22, 0.22, 0.05)),
@@ -92,7 +94,7 @@ DEFAULT_KITCHEN = Kitchen(
         _obj("oven", APPLIANCE, "oven", -0.10, -0.70, (0.34, 0.34, 0.20)),
         _obj("toaster", APPLIANCE, "toaster", -0.30, -0.45, (0.20, 0.12, 0.16)),
         _obj("microwave", APPLIANCE, "microwave", 0.24, -0.68, (0.16, 0.16, 0.05)),
-        _obj("blender", APPLIANCE, "blender", -0.10, -0.425, (0.08, 0.08, 0.16)),
+        _obj("blender", APPLIANCE, "blender", 0.55, -0.24, (0.08, 0.08, 0.16)),
         _obj("knife", TOOL, "knife", 0.27, 0.14, (0.22, 0.03, 0.02)),
         _obj("bread knife", TOOL, "knife", 0.30, -0.12, (0.24, 0.03, 0.02)),
         _obj("spoon", TOOL, "spoon", 0.28, 0.225, (0.16, 0.04, 0.02)),

@@ -22,8 +22,9 @@ GRIPPER_SPAN = 0.075       # widest body the open 2F-85 closes across, with marg
 APPROACH = 0.10            # pre-grasp and retreat distance from the grasp, along the tool
 CLEARANCE = 0.05           # transit margin above the highest body
 # Side grasp: the tool pitched this far below horizontal, pointing away from the base, so
-# the palm stays beside the pile and the wrist above the neighbouring flat tools (measured:
-# 0.3 to 0.5 rad hit the table or the peeler and fork, 0.8 and more the layer above).
+# the palm stays beside the pile and the wrist above the neighbouring flat tools (measured
+# on the club sandwich's bread: 0.3 to 0.5 rad put the gripper against the table or the
+# peeler and fork; 0.8 and more put the knuckles of a centred grasp into the layer above).
 SIDE_PITCH = 0.7
 SIDE_BACK = 0.01           # the pads close on the body's near half: knuckles clear the pile
 SIDE_LIFT = 0.025          # TCP above the body's bottom: the tilted fingertips clear its support
@@ -246,7 +247,7 @@ class Planner:
         lift = self.transit(hang, held)
         touch = frozenset({*held, body.support or TABLE})
         ops: list[Op] = [Move("pre-grasp", backed(grasp, APPROACH)),
-                         Move(f"grasp", grasp, frozenset(held)),
+                         Move("grasp", grasp, frozenset(held)),
                          Grasp(label, name),
                          Move("lift", raised(grasp, lift - grasp.translation[2]), touch)]
         return ops, Hold(grasp, hang, expected.translation[:2].copy(),

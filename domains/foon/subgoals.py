@@ -126,13 +126,11 @@ def _all_nodes(subgraph: Subgraph):
 
 
 def derive_subgoals(subgraph: Subgraph) -> list[Subgoal]:
-    """The recipe's gold subgoal sequence. Raises UnsupportedMotionError for a motion that
-    no skill covers, naming the recipe.
-
-    Where a unit finds an ingredient somewhere the earlier subgoals did not put it (an
-    annotation that skipped a move), a pick-and-place to that place comes first, so the
-    sequence reaches every state the subgraph shows. The project's own recipes need none.
-    """
+    """The recipe's gold subgoal sequence: each unit's subgoals, with the implicit steps
+    a cook takes unannotated before them (see the module's docstring), so that the
+    sequence reaches every state the subgraph shows. The project's own recipes need no
+    implicit step. Raises UnsupportedMotionError for a motion that no skill covers,
+    naming the recipe."""
     return [subgoal for subgoal, _ in derive_annotated_subgoals(subgraph)]
 
 
@@ -211,7 +209,8 @@ def initial_scene(subgraph: Subgraph, roles: ObjectRoles) -> Scene:
 def product_components(subgraph: Subgraph, roles: ObjectRoles) -> dict[str, frozenset[str]]:
     """Things first seen as an output, each with the items its unit made it of: those
     that lay, before the unit, where the product lies after it; all the unit's items
-    when the annotation places none there."""
+    when the annotation places none there. The planning world reads products the same
+    way (`domains.pddl.world`), so a component gathered here is one the world demands."""
     seen: set[str] = set()
     products: dict[str, frozenset[str]] = {}
     for unit in subgraph.units:
@@ -245,18 +244,25 @@ def _misplaced_inputs(unit: FunctionalUnit, roles: ObjectRoles, scene: Scene) ->
     return moves
 
 
-def _implicit_steps(subgoal: Subgoal, unit: FunctionalUnit, roles: ObjectRoles, scene: Scene) -> list[Subgoal]:
-    """What a cook does before `subgoal` without FOON annotating it: opens the closed
-    container something is poured out of; puts the vessel to be heated on the heat source
-    the unit names and switches that source on."""
-    steps = []
-    if {"pour", "scoop", "sprinkle"} & set(subgoal.actions) and "switch" not in subgoal.actions:
-        container = scene.where.get(subgoal.object, ("", ""))[1]
-        if container in scene.closed:
-            steps.append(Subgoal(("open",), container, "open", container))
-    if "heat" in subgoal.actions:
-        steps += _heat_on(subgoal.target, unit, roles, scene)
-    return _gathered(subgoal, scene) + _to_the_board(subgoal, scene) + steps
+def _implicit_steps(subgoal: Subgoal, unit: FunctionalUnit, roles: ObjectRoles,
+                    scene: Scene) -> list[Subgoal]:
+    """What a cook does before `subgoal` without FOON annotating it: gathers a product's
+    components where it is made, puts a thing where it is cut, opens the closed container
+    something is poured out of, puts the vessel to be heated on a heat source and
+    switches the source on."""
+    return [*_gathered(subgoal, scene), *_to_the_board(subgoal, scene),
+            *_opened(subgoal, scene), *_heated(subgoal, unit, roles, scene)]
+
+
+def _opened(subgoal: Subgoal, scene: Scene) -> list[Subgoal]:
+    if not {"pour", "scoop", "sprinkle"} & set(subgoal.actions) or "switch" in subgoal.actions:
+        return []
+    container = scene.where.get(subgoal.object, ("", ""))[1]
+    return [Subgoal(("open",), container, "open", container)] if container in scene.closed else []
+
+
+def _heated(subgoal: Subgoal, unit: FunctionalUnit, roles: ObjectRoles, scene: Scene) -> list[Subgoal]:
+    return _heat_on(subgoal.target, unit, roles, scene) if "heat" in subgoal.actions else []
 
 
 def _to_the_board(subgoal: Subgoal, scene: Scene) -> list[Subgoal]:
@@ -279,10 +285,10 @@ def _gathered(subgoal: Subgoal, scene: Scene) -> list[Subgoal]:
             or MOVING_SKILLS & set(subgoal.actions):
         return []
     consumed = {c for product in scene.made for c in scene.components[product]}
-    return [Subgoal(("pick-and-place",), c, subgoal.relation, subgoal.target)
-            for c in sorted(scene.components[subgoal.object])
-            if c != subgoal.target and c not in consumed and (c not in scene.components or c in scene.made)
-            and scene.where.get(c, ("", ""))[1] != subgoal.target]
+    movable = [c for c in sorted(scene.components[subgoal.object]) if c != subgoal.target
+               and c not in consumed and (c not in scene.components or c in scene.made)]
+    return [Subgoal(("pick-and-place",), c, subgoal.relation, subgoal.target) for c in movable
+            if scene.where.get(c, ("", ""))[1] != subgoal.target]
 
 
 def _heat_on(vessel: str, unit: FunctionalUnit, roles: ObjectRoles, scene: Scene) -> list[Subgoal]:
@@ -363,7 +369,8 @@ def _poured_mixtures(unit: FunctionalUnit, skills: tuple[str, ...], roles: Objec
     moves one thing."""
     if not set(skills) <= MOVING_SKILLS:
         return []
-    mixtures = [node for node in _products(unit, roles) if len(_components(unit, node, roles) - {node.label}) > 1]
+    mixtures = [node for node in _products(unit, roles)
+                if len(_components(unit, node, roles) - {node.label}) > 1]
     if not mixtures:
         return []
     moved = [_place_subgoal(skills, node, unit) for node in _moved_items(unit, roles)] \

@@ -63,6 +63,18 @@ def test_fast_downward_plan_validates(compiled):
     assert any(s.actions == ("cut",) and s.object == "tomato" for s in result.subgoals)
 
 
+def test_planners_started_together_from_one_folder_do_not_collide(compiled, tmp_path, monkeypatch):
+    """Fast Downward writes output.sas where it runs; each planner gets a folder of its own,
+    so concurrent calls never read each other's translation, and none is left behind."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    monkeypatch.chdir(tmp_path)
+    with ThreadPoolExecutor(3) as pool:
+        results = list(pool.map(lambda _: plan_symbolic(compiled, SymbolicOptions(time_limit=30)), range(3)))
+    assert [r.status for r in results] == ["solved"] * 3, [r.reason for r in results]
+    assert not list(tmp_path.iterdir())
+
+
 def test_plans_from_a_mid_plan_state_to_other_goals(compiled):
     v, obj = compiled.vocabulary, compiled.objects
     first = Subgoal(("pick-and-place",), "tomato", "on", "cutting board")

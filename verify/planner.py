@@ -13,6 +13,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import signal
+import tempfile
 import time
 from pathlib import Path
 from collections.abc import Iterable, Mapping
@@ -127,23 +128,29 @@ def _values(problem: Problem, state) -> dict[FNode, object]:
 
 
 def _run_in_child(problem: Problem, options: SymbolicOptions) -> tuple[str, RawPlan, str | None]:
+    """Plan in a child process that is killed, with its planner, at the time limit. It
+    runs in a folder of its own: Fast Downward's driver writes its translation to
+    output.sas in the working folder, so two planners started from one folder (parallel
+    tests, a study beside a check) read each other's half-written files and fail."""
     context = multiprocessing.get_context("fork")
     receiver, sender = context.Pipe(duplex=False)
-    child = context.Process(target=_child, args=(problem, options, sender), daemon=True)
-    child.start()
-    sender.close()
-    try:
-        if receiver.poll(options.time_limit + _GRACE):
-            return receiver.recv()
-        return TIMEOUT, [], f"no plan within {options.time_limit:g} s"
-    except EOFError:
-        return ERROR, [], f"the {options.planner} process died (exit code {child.exitcode})"
-    finally:
-        _kill_tree(child)
-        receiver.close()
+    with tempfile.TemporaryDirectory(prefix="hybridplan-planner-") as folder:
+        child = context.Process(target=_child, args=(problem, options, sender, folder), daemon=True)
+        child.start()
+        sender.close()
+        try:
+            if receiver.poll(options.time_limit + _GRACE):
+                return receiver.recv()
+            return TIMEOUT, [], f"no plan within {options.time_limit:g} s"
+        except EOFError:
+            return ERROR, [], f"the {options.planner} process died (exit code {child.exitcode})"
+        finally:
+            _kill_tree(child)
+            receiver.close()
 
 
-def _child(problem: Problem, options: SymbolicOptions, sender) -> None:
+def _child(problem: Problem, options: SymbolicOptions, sender, folder: str) -> None:
+    os.chdir(folder)
     try:
         sender.send(_solve(problem, options))
     except Exception as error:  # reported to the parent, which has no other way to see it

@@ -19,6 +19,9 @@ def test_bad_options_exit_2_with_one_line(capsys, tmp_path):
     with pytest.raises(SystemExit) as exited:  # argparse's own usage error
         main(["evaluate", "--all-models", "--models", "rnn,lstm"])
     assert exited.value.code == 2 and "lstm" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exited:
+        main(["evaluate", "--ablation", "size", "--sizes", "2000,0"])
+    assert exited.value.code == 2 and "2000,0" in capsys.readouterr().err
 
 
 def test_table_row_from_a_checkpoint_of_another_budget_is_refused_before_training(capsys):

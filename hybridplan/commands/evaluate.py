@@ -37,6 +37,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="continue interrupted comparison or ablation training from its last epoch")
     p.add_argument("--ablation", choices=("size", "encoder"), action="append", default=[],
                    help="train and evaluate the paper's ablations")
+    p.add_argument("--sizes", type=_size_list, default=None, metavar="LIST",
+                   help="training-set sizes of the size ablation (default 2000,6000,10000,18000)")
     p.add_argument("--epochs", type=int, default=None, help="epochs for models trained here")
     p.add_argument("--train-size", type=int, default=None,
                    help="training samples for models trained here (a smaller budget, the same for all)")
@@ -78,8 +80,11 @@ def run(args: argparse.Namespace) -> int:
         result["models"] = {**compare_models(options, dataset, score, models=trained), **kept}
         save_results("table1", result["models"], command)
     for kind in args.ablation:
-        run_ablation = size_ablation if kind == "size" else encoder_ablation
-        result[f"ablation_{kind}"] = run_ablation(options, dataset, score)
+        if kind == "size":
+            sizes = {"sizes": args.sizes} if args.sizes else {}
+            result["ablation_size"] = size_ablation(options, dataset, score, **sizes)
+        else:
+            result["ablation_encoder"] = encoder_ablation(options, dataset, score)
         save_results(f"ablation_{kind}", result[f"ablation_{kind}"], command)
     if args.save:
         save_results("evaluate", result, command)
@@ -98,6 +103,16 @@ def _model_list(text: str) -> list[str]:
     if not names or unknown:
         raise argparse.ArgumentTypeError(f"{text!r}: choose from {', '.join(k for k, _ in ROWS)}")
     return names
+
+
+def _size_list(text: str) -> list[int]:
+    try:
+        sizes = [int(n) for n in text.split(",") if n.strip()]
+    except ValueError:
+        sizes = []
+    if not sizes or min(sizes) < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: give positive sample counts, e.g. 2000,6000")
+    return sizes
 
 
 BUDGET = ("epochs", "batch_size", "lr", "seed", "samples_per_recipe", "encoder", "train_size")
@@ -130,6 +145,8 @@ def _command(args: argparse.Namespace) -> str:
             words += [flag, str(value)]
     if args.models:
         words += ["--models", ",".join(args.models)]
+    if args.sizes:
+        words += ["--sizes", ",".join(map(str, args.sizes))]
     words += ["--all-models"] * args.all_models + ["--resume"] * args.resume + ["--save"] * args.save + [w for kind in args.ablation for w in ("--ablation", kind)]
     return shlex.join(words)
 

@@ -10,6 +10,7 @@ from domains.core import Subgoal
 from domains.foon.format import parse_subgraph
 from domains.foon.subgoals import derive_annotated_subgoals, derive_subgoals, is_appliance_label
 from domains.pddl.compile import compile_recipe
+from domains.pddl.world import build_world
 from domains.pddl.environment import quiet_environment
 from domains.recipe import Recipe
 from verify.symbolic import validate
@@ -242,3 +243,116 @@ def test_what_goes_onto_a_poured_mixture_goes_once_it_is_made():
     salad = unit(["bowl; contains {tomato,olive}", "*spoon; contains {feta}", "*feta; in [spoon]"],
                  "pour", ["feta; in [salad]", "salad; contains {tomato,olive}; in [bowl]"])
     assert derive(salad) == [sg("mix", "salad", "in", "bowl"), sg("pour", "feta", "in", "salad")]
+
+
+# ----------------------------------------------------------------------------- the world's goal and products
+
+
+def world_of(*units: str):
+    return build_world(parse_subgraph("".join(units), name="snippet"), DEFAULT_KITCHEN)
+
+
+BEANS = [unit(["pot; empty", "*water; in [jug]"], "pour", ["pot; contains {water}", "*water; in [pot]"]),
+         unit(["bowl; empty", "*cilantro; chopped; on [cutting board]"], "pick-and-place",
+              ["bowl; contains {cilantro}", "*cilantro; chopped; in [bowl]"]),
+         unit(["pot; contains {water}", "*bean; in [can]"], "pour",
+              ["pot; contains {water,bean}", "*bean; in [pot]"]),
+         unit(["*bowl; contains {cilantro}", "pot; contains {water,bean}"], "pour",
+              ["pot; contains {water,bean,cilantro}"])]
+
+
+def test_an_item_a_later_unit_shows_in_another_holder_leaves_the_goal():
+    # The cilantro's last node leaves it in the bowl; the bowl is then poured into the pot.
+    world = world_of(*BEANS)
+    assert "cilantro" not in world.goal_locations
+    assert ("cilantro", "cut") not in world.goal_states
+    # The water, listed among the pot's contents after its last node, stays in the goal.
+    assert world.goal_locations["water"] == ("in", "pot")
+    assert world.goal_locations["bean"] == ("in", "pot")
+    assert verdict(*BEANS).valid
+
+
+def test_what_a_drain_leaves_out_of_its_vessel_leaves_the_goal():
+    boil = [unit(["pot; empty", "*water; in [jug]"], "pour", ["pot; contains {water}", "*water; in [pot]"]),
+            unit(["pot; contains {water}", "*potato; on [cutting board]"], "pick-and-place",
+                 ["pot; contains {water,potato}", "*potato; in [pot]"]),
+            unit(["*pot; contains {water,potato}", "sink; empty"], "drain", ["*pot; contains {potato}"])]
+    world = world_of(*boil)
+    assert world.goal_locations["potato"] == ("in", "pot")
+    assert "water" not in world.goal_locations
+
+
+def test_the_finished_dish_stays_in_the_goal():
+    # The annotation makes the pasta a component of the lemon juice squeezed over it;
+    # the dish is still the pasta on the plate.
+    squeeze = unit(["pan; contains {pasta}", "*pasta; in [pan]", "*lemon; in [pan]"], "squeeze",
+                   ["lemon juice; in [pan]", "pan; contains {pasta,lemon juice}"])
+    serve = unit(["*pan; contains {pasta,lemon juice}", "*pasta; in [pan]", "plate; empty"], "pour",
+                 ["*pasta; on [plate]", "plate; contains {pasta}"])
+    world = world_of(squeeze, serve)
+    assert "pasta" in world.products["lemon juice"]
+    assert world.goal_locations["pasta"] == ("on", "plate")
+
+
+DRESSING = unit(["jar; contains {vinegar,honey}", "*spoon"], "stir",
+                ["dressing; contains {vinegar,honey}; in [jar]", "jar; contains {dressing}"])
+
+
+def test_a_component_already_in_an_earlier_product_is_none_of_a_later_one():
+    pour = unit(["*jar; contains {dressing}", "*dressing; in [jar]", "bowl; contains {lettuce}"], "pour",
+                ["*dressing; in [bowl]", "bowl; contains {lettuce,dressing}"])
+    salad = unit(["bowl; contains {dressing,vinegar,lettuce}", "*spoon"], "toss",
+                 ["salad; in [bowl]", "bowl; contains {salad}"])
+    world = world_of(DRESSING, pour, salad)
+    assert world.products["dressing"] == {"vinegar", "honey"}
+    assert world.products["salad"] == {"dressing", "lettuce"}
+    assert verdict(DRESSING, pour, salad).valid
+
+
+def test_a_product_of_nothing_but_earlier_products_is_made_of_them():
+    # Everything the annotation lists in the glaze went into the dressing first.
+    glaze = unit(["jar; contains {dressing,vinegar,honey}", "*spoon"], "whisk",
+                 ["glaze; in [jar]", "jar; contains {glaze}"])
+    assert world_of(DRESSING, glaze).products["glaze"] == {"dressing"}
+
+
+# ----------------------------------------------------------------------------- the world's kinds
+
+
+def test_a_stove_named_only_as_a_place_is_the_kitchens_appliance():
+    boil = [unit(["pot; empty", "*egg; whole"], "pick-and-place", ["pot; contains {egg}", "*egg; in [pot]"]),
+            unit(["pot; contains {egg}; on [stove]", "egg; in [pot]"], "boil", ["egg; boiled; in [pot]"])]
+    world = world_of(*boil)
+    assert world.kinds["stove"] == "appliance" and "stove" in world.heat_sources
+    assert "stove" in world.powered  # on, as an appliance is unless its first node says off
+    assert verdict(*boil).valid
+
+
+def test_a_kettle_that_holds_its_water_is_an_appliance():
+    kettle = [unit(["*kettle; empty", "*water; in [jug]"], "pour",
+                   ["*kettle; contains {water}", "*water; in [kettle]"]),
+              unit(["*kettle; contains {water}", "water; in [kettle]"], "boil",
+                   ["*kettle; contains {water}", "water; boiled; in [kettle]"])]
+    assert world_of(*kettle).kinds["kettle"] == "appliance"
+    assert verdict(*kettle).valid
+    # A Dutch oven on the stove is a pot.
+    stew = unit(["*dutch oven; contains {beef}; on [stove]", "beef; in [dutch oven]"], "simmer",
+                ["beef; cooked; in [dutch oven]"])
+    assert world_of(stew).kinds["dutch oven"] == "container"
+
+
+def test_on_with_contents_is_no_power_state():
+    top = unit(["*onion; sliced; on [cutting board]", "dough; on [tray]"], "sprinkle",
+               ["*onion; sliced; on {dough}; on [dough]"])
+    world = world_of(top)
+    assert world.kinds["onion"] == "item" and "onion" not in world.powered
+
+
+def test_a_part_named_after_its_machine_is_no_tool():
+    cover = unit(["blender cup; contains {milk}", "*blender lid"], "cover",
+                 ["blender cup; covered [blender lid]; contains {milk}", "*blender lid; on [blender cup]"])
+    pour = unit(["blender cup; empty", "*milk; in [carton]"], "pour",
+                ["blender cup; contains {milk}", "*milk; in [blender cup]"])
+    world = world_of(pour, cover)
+    assert world.kinds["blender lid"] != "tool" and "blender lid" not in world.tools
+    assert verdict(pour, cover).valid

@@ -13,10 +13,11 @@ from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 
 from domains.cooking.kitchen import APPLIANCE, CONTAINER, TOOL, Kitchen
+from domains.foon.graph import goal_nodes
 from domains.foon.model import ObjectNode, Subgraph
-from domains.foon.subgoals import (HEAT_SOURCE_WORDS, LID_CLOSED, POWER_OFF, POWER_ON, TABLE,
-                                   ObjectRoles, derive_subgoals, initial_places,
-                                   is_appliance_label, object_roles)
+from domains.foon.subgoals import (HEAT_SOURCE_WORDS, LID_CLOSED, PART_WORDS, POWER_OFF,
+                                   POWER_ON, TABLE, ObjectRoles, derive_subgoals, initial_places,
+                                   is_appliance_label, object_roles, product_components)
 
 ITEM = "item"
 
@@ -103,7 +104,7 @@ def build_world(subgraph: Subgraph, kitchen: Kitchen,
                 relation, place(where, label))
     kinds = _split_instances(kinds, instances)
     for label in _place_labels(subgraph):
-        kinds.setdefault(place(label, label), CONTAINER)
+        kinds.setdefault(place(label, label), _place_kind(label, kitchen))
     # The kitchen's tools (a cut needs a knife even where FOON names none) and whatever
     # else the caller may name; other kitchen objects stay out to keep the problem small.
     for obj in kitchen.objects:
@@ -113,7 +114,8 @@ def build_world(subgraph: Subgraph, kitchen: Kitchen,
     heat_sources = frozenset(n for n in kinds if _is_heat_source(n, kitchen))
     _place_unplaced(locations, kinds, products, subgoals, heat_sources)
 
-    goal_locations, goal_states = _goal(last, products, kinds, place)
+    goal_locations, goal_states = _goal(last, products, kinds, place,
+                                        _merged_later(subgraph), _dish(subgraph))
     for _, target in goal_locations.values():
         kinds.setdefault(target, CONTAINER)
     appliances = {n for n, k in kinds.items() if k == APPLIANCE}
@@ -173,6 +175,14 @@ def _cut_places(subgraph: Subgraph, roles: ObjectRoles, subgoals, place) -> set[
     return surfaces
 
 
+def _place_kind(label: str, kitchen: Kitchen) -> str:
+    """What a label FOON names only as a place is: what the kitchen says it is (the stove
+    things are put on is the kitchen's appliance), else a container; a tool is no place."""
+    if label in kitchen and kitchen.get(label).kind != TOOL:
+        return kitchen.get(label).kind
+    return CONTAINER
+
+
 def _place_labels(subgraph: Subgraph) -> set[str]:
     """Every label named as a place, `[x]`, anywhere in the subgraph."""
     return {state.relative for unit in subgraph.units for node in (*unit.inputs, *unit.outputs)
@@ -198,29 +208,23 @@ def _place_unplaced(locations: dict[str, Place], kinds: Mapping[str, str],
 
 
 def _products(subgraph: Subgraph, roles: ObjectRoles) -> dict[str, set[str]]:
-    """Things first seen as an output, with the items their unit consumed to make them."""
-    seen: set[str] = set()
+    """Things first seen as an output, with the items their unit made them of
+    (`subgoals.product_components`, which the subgoals gather). An item an earlier
+    product already took in is no component of a later one: FOON lists the mayonnaise
+    among the salad's contents though it went into the dressing, and it stays behind
+    where the dressing was made. A product whose every component went into earlier ones
+    is made of those products (it never comes from nothing)."""
+    components = product_components(subgraph, roles)
     products: dict[str, set[str]] = {}
+    taken: dict[str, str] = {}  # component -> the earlier product it went into
     for unit in subgraph.units:
-        inputs = {node.label for node in unit.inputs}
-        seen |= inputs
-        for node in unit.outputs:
-            if node.label not in seen and not roles.is_vessel(node.label):
-                products[node.label] = _components(unit, node, roles) - {node.label}
-        seen |= {node.label for node in unit.outputs}
+        made = [n.label for n in unit.outputs if n.label in components and n.label not in products]
+        for label in made:
+            products[label] = {c for c in components[label] if c not in taken} \
+                or {taken[c] for c in components[label]} - {label} or set(components[label])
+        for label in made:
+            taken.update({c: label for c in products[label] if c not in taken})
     return products
-
-
-def _components(unit, product: ObjectNode, roles: ObjectRoles) -> set[str]:
-    """What a product is made of: the items that lay, before the unit, where the product
-    lies after it; all the unit's items when the annotation places none there."""
-    where = product.location[1] if product.location else None
-    inside = {n.label for n in unit.inputs if roles.is_item(n.label) and n.location
-              and n.location[1] == where}
-    for holder in unit.inputs:
-        if holder.label == where:
-            inside |= {c for c in holder.contents}
-    return inside or {n.label for n in unit.inputs if roles.is_item(n.label)}
 
 
 def _kinds(subgraph: Subgraph, first: Mapping[str, ObjectNode], roles: ObjectRoles,
@@ -235,7 +239,7 @@ def _kinds(subgraph: Subgraph, first: Mapping[str, ObjectNode], roles: ObjectRol
             kinds[label] = APPLIANCE
         elif label in products or roles.is_item(label):
             kinds[label] = ITEM
-        elif roles.is_vessel(label):
+        elif roles.is_vessel(label) and not _holding_heat_source(label, roles):
             kinds[label] = CONTAINER
         elif is_appliance_label(label):
             kinds[label] = APPLIANCE
@@ -295,12 +299,44 @@ def _split_instances(kinds: dict[str, str], instances: Mapping[tuple[str, str | 
     return split
 
 
+def _merged_later(subgraph: Subgraph) -> set[str]:
+    """Items whose last own node no longer says where the recipe leaves them: a unit
+    after it shows them among the contents of another holder (the cilantro left in a
+    bowl, then poured with the bowl's contents into the pot), or shows the place that node
+    left them in holding other things and not them (the water drained from the pot).
+    Water boiled in a pot that a later unit lists among the pot's contents stays where
+    its node left it."""
+    last: dict[str, tuple[int, str | None]] = {}
+    moved: set[str] = set()
+    for index, unit in enumerate(subgraph.units):
+        for node in unit.outputs:
+            last[node.label] = (index, node.location[1] if node.location else None)
+            moved.discard(node.label)
+        for node in (*unit.inputs, *unit.outputs):
+            if not node.contents:
+                continue
+            for label, (at, where) in last.items():
+                if at < index and label != node.label and \
+                        (label in node.contents) != (node.label == where):
+                    moved.add(label)
+    return moved
+
+
+def _dish(subgraph: Subgraph) -> set[str]:
+    """The finished dish's labels (`graph.goal_nodes`), which stay in the goal whatever
+    else the recipe did with them."""
+    return {node.label for node in goal_nodes(subgraph)}
+
+
 def _goal(last: Mapping[str, ObjectNode], products: Mapping[str, set[str]],
-          kinds: Mapping[str, str], place: Callable[[str, str], str]
+          kinds: Mapping[str, str], place: Callable[[str, str], str],
+          merged: set[str] = frozenset(), dish: set[str] = frozenset()
           ) -> tuple[dict[str, Place], frozenset[tuple[str, str]]]:
-    """The finished dish: every item that did not go into a product, where the recipe
-    leaves it and in the states it leaves it in."""
+    """The finished dish: every item that did not go into a product, nor into a holder's
+    contents after its last own node (`_merged_later`), where the recipe leaves it and in
+    the states it leaves it in."""
     consumed = set().union(*products.values()) if products else set()
+    consumed = (consumed | merged) - dish
     locations: dict[str, Place] = {}
     states: set[tuple[str, str]] = set()
     for label, node in last.items():
@@ -313,12 +349,24 @@ def _goal(last: Mapping[str, ObjectNode], products: Mapping[str, set[str]],
     return locations, frozenset(states)
 
 
+def _holding_heat_source(label: str, roles: ObjectRoles) -> bool:
+    """A heat source that holds what it heats and lies on nothing (water in a kettle) is
+    an appliance, as bread in a toaster is; a Dutch oven on the stove is a pot, a grill
+    spatula a utensil."""
+    return label.endswith(HEAT_SOURCE_WORDS) and label not in roles.held
+
+
+def _is_power(state) -> bool:
+    """A power setting: not a place (`on [x]`) nor what a thing lies on (`on {dough}`)."""
+    return not state.relative and not state.contents
+
+
 def _has_power_state(node: ObjectNode) -> bool:
-    return any(s.name in POWER_ON | POWER_OFF and not s.relative for s in node.states)
+    return any(s.name in POWER_ON | POWER_OFF and _is_power(s) for s in node.states)
 
 
 def _powered_off(node: ObjectNode | None) -> bool:
-    return node is not None and any(s.name in POWER_OFF and not s.relative for s in node.states)
+    return node is not None and any(s.name in POWER_OFF and _is_power(s) for s in node.states)
 
 
 def _is_heat_source(name: str, kitchen: Kitchen) -> bool:
@@ -336,7 +384,11 @@ def _is_work_surface(name: str, kitchen: Kitchen) -> bool:
 
 
 def _tool_skills(name: str) -> set[str]:
+    """The skills a tool serves, by the words of its name; none for a part named after its
+    machine (a blender lid, a mixer bowl)."""
     label = _label_of(name)
+    if label.split()[-1] in PART_WORDS:
+        return set()
     return {skill for word, skills in TOOL_SKILLS.items() if word in label.split() for skill in skills}
 
 

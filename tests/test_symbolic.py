@@ -77,3 +77,14 @@ def test_a_step_after_the_goal_still_counts():
     verdict = validate(compiled, [*recipe.subgoals, undo])
     assert not verdict.valid and verdict.failing_step is None
     assert verdict.unsatisfied_goals
+
+
+def test_a_lid_opens_on_a_container_or_an_appliance_never_on_food():
+    from domains.core import Subgoal
+
+    compiled = compile_recipe(get_recipe("banana bread"), DEFAULT_KITCHEN)
+    close_oven = Subgoal(("open",), "oven", "closed", "oven")
+    open_banana = Subgoal(("open",), "banana", "open", "banana")
+    assert validate(compiled, [close_oven]).failing_step is None  # applicable; only goals unmet
+    verdict = validate(compiled, [close_oven, open_banana])
+    assert verdict.failing_step == 1 and any("item(banana)" in c for c in verdict.unsatisfied)

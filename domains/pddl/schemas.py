@@ -16,8 +16,8 @@ The physics the schemas enforce:
   source (or in the switched-on source itself, as bread in a toaster);
 - a product (batter) comes into being only once all its components exist, and, for the
   skills that do not move things (mix, cut, heat), only where its components lie;
-- an appliance is switched on only when off, and off only when on; only a container or a
-  lid is opened or closed.
+- an appliance is switched on only when off, and off only when on; only a container or an
+  appliance with a lid (a grill) is opened or closed, never food.
 
 A compound skill ("cook and stir" is heat + mix) takes the preconditions of its primary
 skill (the one that moves or acts first, by `PRIMARY_ORDER`), the tool requirements of the
@@ -148,7 +148,8 @@ def make_action(skills: tuple[str, ...], v: Vocabulary, facts: Facts) -> Instant
     relation = {"switch": v.power, "open": v.lid}.get(primary, v.spatial)
     # Food may be put into a tool ("scoop the sugar into the spoon"); it is mixed, cut or
     # heated only in or on a body.
-    kinds = {"switch": (v.machine, v.machine), "open": (v.vessel, v.vessel),
+    # A lid is opened on a container or on an appliance that has one (a grill, a blender).
+    kinds = {"switch": (v.machine, v.machine), "open": (v.body, v.body),
              "pick-and-place": (v.body, v.thing), "mix": (v.food, v.body),
              "cut": (v.food, v.body), "heat": (v.food, v.body)}.get(primary, (v.food, v.thing))
     action = InstantaneousAction(action_name(skills), x=kinds[0], t=kinds[1], r=relation)
@@ -173,7 +174,7 @@ def _precondition(skill: str, x, t, r, v: Vocabulary, facts: Facts):
                    Or(And(Equals(r, v.relations["power_on"]), Not(v.powered(x))),
                       And(Equals(r, v.relations["power_off"]), v.powered(x))))
     if skill == "open":
-        return Equals(x, t)
+        return And(Equals(x, t), Not(v.item(x)))
     if skill == "pick-and-place":
         return And(target_ready,
                    Or(And(v.exists(x), _lies_somewhere(x, v)), _creatable(x, None, v, facts)))

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import json
 import re
-import time
 from dataclasses import replace
 from pathlib import Path
 from typing import Callable, Iterable, Sequence
@@ -97,10 +96,11 @@ def compare_models(options: TrainOptions, dataset: Dataset, scorer: Scorer,
     out_dir = Path(out_dir or CHECKPOINTS)
     results = {}
     for name in models:
-        began = time.perf_counter()
         path = fit(replace(options, model=name, out=out_dir / f"{name}.pt"), dataset, table)
-        results[name] = evaluate(load_proposer(path), dataset, scorer, name)
-        results[name]["train_seconds"] = round(time.perf_counter() - began, 1)
+        proposer = load_proposer(path)
+        results[name] = evaluate(proposer, dataset, scorer, name)
+        # the checkpoint's own count, which a resumed run adds up across its sessions
+        results[name]["train_seconds"] = round(float(proposer.meta["train_seconds"]), 1)
     return results
 
 

@@ -36,6 +36,11 @@ def derive(*units: str) -> list[Subgoal]:
     return derive_subgoals(parse_subgraph("".join(units), name="snippet"))
 
 
+def annotate(*units: str) -> list[tuple[Subgoal, bool]]:
+    """The derived subgoals, each with whether it is an implicit step."""
+    return derive_annotated_subgoals(parse_subgraph("".join(units), name="snippet"))
+
+
 def sg(actions: str, obj: str, relation: str, target: str) -> Subgoal:
     return Subgoal(tuple(actions.split("+")), obj, relation, target)
 
@@ -139,7 +144,7 @@ LETTUCE = [unit(["*packet; contains {lettuce}", "*lettuce; in [packet]"], "remov
 
 
 def test_a_thing_is_put_where_it_is_cut_first():
-    annotated = derive_annotated_subgoals(parse_subgraph("".join(LETTUCE), name="lettuce"))
+    annotated = annotate(*LETTUCE)
     assert annotated[1:] == [(sg("pick-and-place", "lettuce", "on", "cutting board"), True),
                              (sg("cut", "lettuce", "on", "cutting board"), False)]
     assert verdict(*LETTUCE).valid
@@ -167,7 +172,7 @@ BOIL = [unit(["stove; off"], "pick-and-place", ["stove; off"]),
 
 
 def test_heating_puts_the_vessel_on_the_heat_source_and_switches_it_on():
-    annotated = derive_annotated_subgoals(parse_subgraph("".join(BOIL), name="boil"))
+    annotated = annotate(*BOIL)
     assert annotated[-3:] == [(sg("pick-and-place", "pot", "on", "stove"), True),
                               (sg("switch", "stove", "on", "stove"), True),
                               (sg("heat", "egg", "in", "pot"), False)]
@@ -193,7 +198,7 @@ JAR = [unit(["*jar; closed; contains {rice}", "rice; in [jar]", "pot; empty"], "
 
 
 def test_pouring_out_of_a_closed_container_opens_it_first():
-    annotated = derive_annotated_subgoals(parse_subgraph("".join(JAR), name="jar"))
+    annotated = annotate(*JAR)
     assert annotated == [(sg("open", "jar", "open", "jar"), True), (sg("pour", "rice", "in", "pot"), False)]
     assert verdict(*JAR).valid
 
@@ -209,7 +214,7 @@ SAUCE = [unit(["cup; empty", "*bottle; contains {oil}", "*oil; in [bottle]"], "p
 
 def test_a_component_left_elsewhere_is_gathered_before_the_product_is_made():
     # The oil goes into a cup; the annotation then lists it in the bowl, never poured there.
-    annotated = derive_annotated_subgoals(parse_subgraph("".join(SAUCE), name="sauce"))
+    annotated = annotate(*SAUCE)
     assert annotated[1:] == [(sg("pick-and-place", "oil", "in", "bowl"), True),
                              (sg("mix", "sauce", "in", "bowl"), False)]
     assert verdict(*SAUCE).valid

@@ -250,6 +250,64 @@ def test_what_goes_onto_a_poured_mixture_goes_once_it_is_made():
     assert derive(salad) == [sg("mix", "salad", "in", "bowl"), sg("pour", "feta", "in", "salad")]
 
 
+SOUP = [unit(["pot; contains {onion}; on [stove]", "*broth; in [jug]"], "pour",
+             ["pot; contains {onion,broth}; on [stove]", "broth; in [pot]"]),
+        unit(["pot; contains {onion,broth}; on [stove]", "*flour; in [spoon]", "*whisk"], "pour and mix",
+             ["pot; contains {onion,broth,flour}; on [stove]", "soup; contains {onion,broth,flour}; in [pot]"])]
+
+
+def test_a_pour_and_mix_that_names_a_mixture_pours_then_mixes():
+    # The flour has no output node: it goes into the pot that now holds it; then the soup
+    # is mixed there. Pouring the soup itself would pour what no unit has made.
+    assert derive(*SOUP)[1:] == [sg("mix+pour", "flour", "in", "pot"), sg("mix", "soup", "in", "pot")]
+    assert verdict(*SOUP).valid
+
+
+BURGER = [unit(["*patty; on [grill]", "plate; contains {bun}", "bun; on [plate]"], "pick-and-place",
+               ["hamburger; contains {patty}; on [plate]", "patty; on [bun]"])]
+
+
+def test_a_move_that_names_a_product_of_what_it_moves_moves_it_first():
+    assert derive(*BURGER) == [sg("pick-and-place", "patty", "on", "bun"),
+                               sg("pick-and-place", "hamburger", "on", "plate")]
+    assert verdict(*BURGER).valid
+
+
+def test_an_unflagged_item_that_changes_place_is_the_one_moved():
+    # FOON flags the pancake, which stays on the plate; the sugar is what moves.
+    sugar = unit(["*pancake; on [plate]", "cup; contains {sugar}", "sugar; powder; in [cup]"], "sprinkle",
+                 ["pancake; contains {sugar}; on [plate]", "sugar; powder; on [pancake]"])
+    assert derive(sugar) == [sg("sprinkle", "sugar", "on", "pancake")]
+
+
+def test_a_place_no_object_has_is_the_vessel_that_holds_what_lies_there():
+    beans = [unit(["foil; on [counter]", "*bean; on [plate]"], "pick-and-place",
+                  ["foil; contains {bean}; on [counter]", "*bean; on [sheet]"]),
+             unit(["grill; off"], "turn on", ["grill; on"]),
+             unit(["*foil; contains {bean}; on [counter]", "bean; on [sheet]", "grill; on"], "pick-and-place",
+                  ["foil; contains {bean}; on [grill]", "bean; on [sheet]"]),
+             unit(["grill; on", "foil; contains {bean}; on [grill]", "bean; on [sheet]"], "cook",
+                  ["foil; contains {bean}; on [grill]", "bean; cooked; in [foil]"])]
+    subgoals = derive(*beans)
+    assert subgoals[0] == sg("pick-and-place", "bean", "on", "foil")
+    assert "sheet" not in {g.target for g in subgoals}
+    assert verdict(*beans).valid
+
+
+def test_food_a_unit_moves_but_never_places_is_what_its_product_is_made_of():
+    # The egg is cracked over the dough: the egg, not the dough, becomes the yolk.
+    crack = unit(["*egg; whole", "dough; contains {bacon}; on [paper]"], "crack",
+                 ["dough; contains {bacon,yolk}; on [paper]", "*yolk; on {dough}"])
+    assert world_of(crack).products["yolk"] == {"egg"}
+
+
+def test_an_appliance_a_unit_names_only_once_it_is_off_is_no_product():
+    # Taking the tray out of the oven: the oven appears only as an output, now off.
+    out = [unit(["oven; off"], "turn on", ["oven; on"]),
+           unit(["*tray; in [oven]", "oven; on"], "remove", ["oven; off"])]
+    assert derive(*out)[-1] == sg("switch", "oven", "off", "oven")
+
+
 # ----------------------------------------------------------------------------- the world's goal and products
 
 

@@ -35,6 +35,7 @@ from functools import partial
 
 from domains.core import Subgoal
 from domains.foon.model import FunctionalUnit, ObjectNode, Subgraph
+from domains.foon.places import resolve_places
 from domains.skills import skills_for
 
 # States that say whether an appliance is switched on; "on" with no [x] is power, not place.
@@ -137,6 +138,7 @@ def derive_subgoals(subgraph: Subgraph) -> list[Subgoal]:
 def derive_annotated_subgoals(subgraph: Subgraph) -> list[tuple[Subgoal, bool]]:
     """Like `derive_subgoals`, each subgoal paired with whether it is implicit: a step
     FOON leaves unsaid that the robot must still take (see `_implicit_steps`)."""
+    subgraph = resolve_places(subgraph, object_roles(subgraph).is_vessel)
     roles = object_roles(subgraph)
     scene = initial_scene(subgraph, roles)
     subgoals: list[tuple[Subgoal, bool]] = []
@@ -229,7 +231,12 @@ def _components(unit: FunctionalUnit, product: ObjectNode, roles: ObjectRoles) -
     for holder in unit.inputs:
         if holder.label == where:
             inside |= set(holder.contents)
-    return inside or {n.label for n in unit.inputs if roles.is_item(n.label)}
+    # Else what the unit works: food it moves that no annotation ever places (the egg
+    # cracked over the dough), or all its items.
+    unplaced = {n.label for n in unit.inputs if n.moves and n.label not in roles.held
+                and n.label not in roles.containers and not is_tool_label(n.label)
+                and not is_appliance_label(n.label)}
+    return inside or unplaced or {n.label for n in unit.inputs if roles.is_item(n.label)}
 
 
 def _misplaced_inputs(unit: FunctionalUnit, roles: ObjectRoles, scene: Scene) -> list[Subgoal]:
@@ -347,9 +354,10 @@ def unit_subgoals(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRo
                 _setting_subgoal(unit, skills, POWER_ON, POWER_OFF, ("on", "off"))]
     if "open" in skills:
         return _lid_subgoal(unit, skills, roles)
-    poured_mixtures = _poured_mixtures(unit, skills, roles)
-    if poured_mixtures:
-        return poured_mixtures
+    for rule in (_poured_mixtures, _placed_into_product):
+        subgoals = rule(unit, skills, roles)
+        if subgoals:
+            return subgoals
     for chooser in (_products, _moved_items, _changed_items):
         nodes = chooser(unit, roles)
         if nodes:
@@ -364,10 +372,10 @@ def unit_subgoals(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRo
 
 def _poured_mixtures(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRoles) -> list[Subgoal]:
     """A pour that names a new mixture (the cocktail once the tomato juice is in the
-    glass): the moving ingredients go in, then the mixture is mixed where its components
-    lie. A mixture comes into being only where its parts are worked together; pouring
-    moves one thing."""
-    if not set(skills) <= MOVING_SKILLS:
+    glass; the soup once the flour is poured in and whisked): the moving ingredients go
+    in, then the mixture is mixed where its components lie. A mixture comes into being
+    only where its parts are worked together; pouring moves one thing."""
+    if not set(skills) & MOVING_SKILLS or not set(skills) <= MOVING_SKILLS | {"mix"}:
         return []
     mixtures = [node for node in _products(unit, roles)
                 if len(_components(unit, node, roles) - {node.label}) > 1]
@@ -379,6 +387,20 @@ def _poured_mixtures(unit: FunctionalUnit, skills: tuple[str, ...], roles: Objec
     # What goes onto the mixture itself (feta on the salad) goes once it is made.
     onto = [s for s in moved if s.target in {node.label for node in mixtures}]
     return [s for s in moved if s not in onto] + mixed + onto
+
+
+def _placed_into_product(unit: FunctionalUnit, skills: tuple[str, ...], roles: ObjectRoles) -> list[Subgoal]:
+    """A move that names a product holding what it moves (the patty laid on the bun is a
+    hamburger): the moving ingredient goes where the unit puts it, then the product is
+    placed into being."""
+    if not set(skills) <= MOVING_SKILLS:
+        return []
+    products = _products(unit, roles)
+    moved = [node for node in _moved_items(unit, roles) if node.location is not None
+             and any(node.label in p.contents for p in products)]
+    if not moved:
+        return []
+    return [_place_subgoal(skills, node, unit) for node in (*moved, *products)]
 
 
 def _under_heat(subgoal: Subgoal, unit: FunctionalUnit) -> Subgoal:
@@ -559,13 +581,27 @@ def _settings(node: ObjectNode) -> set[str]:
 
 
 def _products(unit: FunctionalUnit, roles: ObjectRoles) -> list[ObjectNode]:
+    """Outputs no input names, less vessels and appliances (an oven that a unit names
+    only once it is off was there all along)."""
     inputs = {node.label for node in unit.inputs}
-    return [node for node in unit.outputs
-            if node.label not in inputs and not roles.is_vessel(node.label)]
+    return [node for node in unit.outputs if node.label not in inputs
+            and not roles.is_vessel(node.label) and not _names_an_appliance(node.label)]
+
+
+def _names_an_appliance(label: str) -> bool:
+    """The label's last words are an appliance's ("oven", "toaster oven"; not "grilled
+    shrimp", which only holds the word)."""
+    return any(label == word or label.endswith(" " + word) for word in APPLIANCE_WORDS)
 
 
 def _moved_items(unit: FunctionalUnit, roles: ObjectRoles) -> list[ObjectNode]:
+    """The ingredients FOON flags as moving; but where none of them changes place and an
+    unflagged one does (the pancake flagged, the sugar sprinkled onto it), that one."""
     moved = {node.label for node in unit.inputs if node.moves and roles.is_item(node.label)}
+    relocated = {node.label for node in unit.inputs if roles.is_item(node.label)
+                 and _new_place(node, unit) is not None}
+    if moved and not moved & relocated and relocated:
+        return _outputs_for(unit, relocated)
     return _outputs_for(unit, moved)
 
 

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from domains.cooking.kitchen import APPLIANCE, CONTAINER, TOOL, Kitchen
 from domains.foon.graph import goal_nodes
 from domains.foon.model import ObjectNode, Subgraph
+from domains.foon.places import resolve_places
 from domains.foon.subgoals import (HEAT_SOURCE_WORDS, LID_CLOSED, PART_WORDS, POWER_OFF,
                                    POWER_ON, TABLE, ObjectRoles, derive_subgoals, initial_places,
                                    is_appliance_label, object_roles, product_components)
@@ -84,6 +85,7 @@ def build_world(subgraph: Subgraph, kitchen: Kitchen,
     the recipe does not name (they start on the table); `extra_places` are kitchen objects
     to include though the recipe does not use them (a proposal may)."""
     extra_places = set(extra_places)
+    subgraph = resolve_places(subgraph, object_roles(subgraph).is_vessel)
     roles = object_roles(subgraph)
     first, last = _first_and_last_nodes(subgraph)
     subgoals = derive_subgoals(subgraph)

@@ -308,6 +308,18 @@ def test_an_appliance_a_unit_names_only_once_it_is_off_is_no_product():
     assert derive(*out)[-1] == sg("switch", "oven", "off", "oven")
 
 
+def test_food_on_a_spoon_stirred_into_a_pot_goes_into_the_pot():
+    salt = unit(["pot; contains {water}; on [stove]", "*spoon; contains {salt}", "*salt; in [spoon]"], "stir",
+                ["pot; contains {saltwater}; on [stove]"])
+    assert derive(salt) == [sg("mix", "salt", "in", "pot")]
+
+
+def test_a_squeezer_is_a_vessel_not_food():
+    juice = unit(["squeezer; empty", "*lemon; halved; on [board]"], "squeeze",
+                 ["squeezer; contains {lemon juice}; on [surface]", "lemon juice; in [squeezer]"])
+    assert world_of(juice).products["lemon juice"] == {"lemon"}
+
+
 # ----------------------------------------------------------------------------- the world's goal and products
 
 
@@ -359,6 +371,14 @@ def test_the_finished_dish_stays_in_the_goal():
 
 DRESSING = unit(["jar; contains {vinegar,honey}", "*spoon"], "stir",
                 ["dressing; contains {vinegar,honey}; in [jar]", "jar; contains {dressing}"])
+
+
+def test_what_a_unit_moves_and_no_output_names_leaves_the_goal():
+    # Stirred in, the salt is now part of the pot's "saltwater": it lies on no spoon.
+    salt = [unit(["*spoon; empty", "*salt; in [jar]"], "scoop", ["spoon; contains {salt}", "salt; in [spoon]"]),
+            unit(["pot; contains {water}; on [stove]", "*spoon; contains {salt}", "*salt; in [spoon]"], "stir",
+                 ["pot; contains {saltwater}; on [stove]"])]
+    assert "salt" not in world_of(*salt).goal_locations
 
 
 def test_a_component_already_in_an_earlier_product_is_none_of_a_later_one():

@@ -59,7 +59,7 @@ VESSEL_WORDS = frozenset(
     "container packet package shaker sheet wok saucepan colander strainer jug pitcher ramekin "
     "mold mould tin basket lid foil paper wrap spoon ladle cooker blender processor oven stove "
     "microwave toaster grill griddle sink tub kettle measuring hand surface table counter "
-    "rack steamer sieve casserole platter tumbler cutter mat bin".split())
+    "rack steamer sieve casserole platter tumbler cutter mat bin squeezer juicer".split())
 
 
 @dataclass(frozen=True)
@@ -493,6 +493,12 @@ def _vessel_contents(unit: FunctionalUnit, skills: tuple[str, ...], roles: Objec
     if not set(skills) <= {"heat", "mix"}:
         return []
     holders = [n for n in unit.inputs if n.contents and roles.is_vessel(n.label)]
+    # A tool that holds food (salt on the spoon) is stirred into the one vessel there.
+    tools = [n for n in holders if is_tool_label(n.label)]
+    vessels = [n for n in holders if not is_tool_label(n.label)]
+    if tools and len(vessels) == 1 and _new_place(vessels[0], unit) is None:
+        return [Subgoal(skills, c, "in", vessels[0].label) for tool in tools for c in tool.contents
+                if roles.is_item(c)]
     moving = [n for n in holders if n.moves]
     chosen = moving[0] if moving else (holders[0] if len(holders) == 1 else None)
     if chosen is None or _new_place(chosen, unit) is not None:

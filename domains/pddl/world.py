@@ -305,12 +305,15 @@ def _merged_later(subgraph: Subgraph) -> set[str]:
     """Items whose last own node no longer says where the recipe leaves them: a unit
     after it shows them among the contents of another holder (the cilantro left in a
     bowl, then poured with the bowl's contents into the pot), or shows the place that node
-    left them in holding other things and not them (the water drained from the pot).
-    Water boiled in a pot that a later unit lists among the pot's contents stays where
-    its node left it."""
+    left them in holding other things and not them (the water drained from the pot), or
+    move them and name them in no output (the salt stirred in, the pot now holding
+    "saltwater"). Water boiled in a pot that a later unit lists among the pot's contents
+    stays where its node left it."""
     last: dict[str, tuple[int, str | None]] = {}
     moved: set[str] = set()
     for index, unit in enumerate(subgraph.units):
+        named = {label for node in unit.outputs for label in (node.label, *node.contents)}
+        moved |= {node.label for node in unit.inputs if node.moves and node.label not in named}
         for node in unit.outputs:
             last[node.label] = (index, node.location[1] if node.location else None)
             moved.discard(node.label)

@@ -13,7 +13,8 @@ from torch import nn
 
 from domains.errors import UnknownNameError
 from learned.batch import Targets
-from learned.model import Context, IncrementalAttention, MemoryProposer, ModelConfig, Proposal, State
+from learned.model import (Context, IncrementalAttention, MemoryProposer, ModelConfig, Proposal, State,
+                           at_step, step_positions)
 
 
 class RNNProposer(Proposal):
@@ -74,12 +75,14 @@ class UngatedMemoryProposer(Proposal):
         self.attend = IncrementalAttention(c.hidden, c.heads)
         self.attend_norm = nn.LayerNorm(c.hidden)
         self.ff = nn.Sequential(nn.Linear(c.hidden, c.ff), nn.GELU(), nn.Linear(c.ff, c.hidden))
+        self.position = step_positions(c)
 
     def start(self, ctx: Context) -> State:
         batch = ctx.e_tgt.shape[0]
         return self.attend.append(self.attend.empty(batch, ctx.e_tgt), self.memory0.expand(batch, -1))
 
     def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
+        query = at_step(self.position, query, t)
         h = self.attend_norm(query + self.attend(query, state))
         m = h + self.ff(h)
         return m, self.attend.append(state, m)

@@ -13,7 +13,9 @@ key also carries its object-encoder output (its role in this recipe, by eliminat
 the others), and training disguises ingredient embeddings (swapped with another
 ingredient's, jittered), so the model learns to find a role's ingredient when its name is
 unfamiliar. On the unseen-ingredient split after one epoch: 58% without them, 65% with the
-jitter and linear keys alone, 88% with both.
+jitter and linear keys alone, 88% with both. A third: the query carries a learned
+embedding of the step index (`step_positions`; 94% after one epoch), as the transformer
+baseline's does; the Mem baseline has it too, so the two differ only in the gate.
 
 Every decoder shares one step interface: `start(ctx) -> state`, `step(ctx, state, query)
 -> (m_t, state)`, with states as tuples of batch-first tensors, so greedy and beam search
@@ -48,6 +50,7 @@ class ModelConfig:
     max_steps: int = 128
     name_noise: float = 0.5    # training only: noise norm relative to an ingredient embedding's norm
     name_swap: float = 0.2     # training only: chance an ingredient's embedding is another's
+    step_positions: bool = True  # the memory decoders' queries carry the step's index
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -326,6 +329,20 @@ def _losses(lg: StepLogits, t: Targets) -> tuple[torch.Tensor, dict[str, float]]
     return total, parts
 
 
+def step_positions(c: ModelConfig) -> nn.Embedding | None:
+    """A learned embedding of the step index for a memory decoder's queries: attention over
+    the memory is blind to order, and without it the decoder must tell "pour the milk"
+    early from "pour the milk" late by what the memory holds alone (one epoch on the
+    shipped data: 87.7% on unseen ingredients without, 94.0% with)."""
+    return nn.Embedding(c.max_steps + 1, c.hidden) if c.step_positions else None
+
+
+def at_step(position: nn.Embedding | None, query: torch.Tensor, t: int) -> torch.Tensor:
+    if position is None:
+        return query
+    return query + position.weight[min(t, position.num_embeddings - 1)]
+
+
 class MemoryProposer(Proposal):
     """Ours: the GRU-gated external memory."""
 
@@ -335,6 +352,7 @@ class MemoryProposer(Proposal):
         self.attend = IncrementalAttention(c.hidden, c.heads)
         self.attend_norm = nn.LayerNorm(c.hidden)
         self.gru = nn.GRUCell(c.hidden, c.hidden)
+        self.position = step_positions(c)
 
     def start(self, ctx: Context) -> State:
         """(keys, values) of M_0 = [m_0], and the GRU's input gates, which depend on e_tgt
@@ -353,6 +371,7 @@ class MemoryProposer(Proposal):
 
     def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
         keys, values, gates_in = state
+        query = at_step(self.position, query, t)
         h = self.attend_norm(query + self.attend(query, (keys, values)))
         m = self._gru(gates_in, h)
         return m, (*self.attend.append((keys, values), m), gates_in)

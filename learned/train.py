@@ -89,7 +89,11 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
         if state.get("budget") != _budget(options):
             raise InvalidInputError(f"{resume} was written by a run with other options "
                                     f"({state.get('budget')}); delete it or train without resume")
-        model.load_state_dict(state["model"])
+        try:
+            model.load_state_dict(state["model"])
+        except RuntimeError as error:  # the model's architecture changed since
+            raise InvalidInputError(f"{resume} holds a {options.model} model of another shape; "
+                                    f"delete it or train without resume") from error
         optimizer.load_state_dict(state["optimizer"])
         start, history, seconds = state["epoch"], state["history"], state["seconds"]
     for epoch in range(start, options.epochs):

@@ -3,6 +3,7 @@ that must overfit a handful of synthetic samples, for ours and every baseline.""
 
 from __future__ import annotations
 
+from functools import partial
 from pathlib import Path
 
 import pytest
@@ -187,3 +188,14 @@ def test_checkpoint_is_fp16_and_resumes(tmp_path):
         fit(TrainOptions(**{**options.__dict__, "epochs": 3, "resume": True, "lr": 1e-2}), data, table)
     with pytest.raises(UnknownNameError, match="nowhere"):
         load_proposer(Path("/nowhere/x.pt"))
+
+
+def test_a_resume_file_of_another_architecture_is_refused(tmp_path, monkeypatch):
+    data = small_dataset(4)
+    table = embedding_table(data, "hash", _cache())
+    options = TrainOptions(epochs=1, batch_size=8, hidden=32, progress=False, encoder="hash", out=tmp_path / "m.pt")
+    fit(options, data, table)
+    import learned.train
+    monkeypatch.setattr(learned.train, "ModelConfig", partial(ModelConfig, step_positions=False))
+    with pytest.raises(InvalidInputError, match="another shape"):
+        fit(TrainOptions(**{**options.__dict__, "epochs": 2, "resume": True}), data, table)

@@ -118,11 +118,16 @@ def size_ablation(options: TrainOptions, dataset: Dataset, scorer: Scorer,
 
 
 def encoder_ablation(options: TrainOptions, dataset: Dataset, scorer: Scorer,
-                     encoders: Sequence[str] = ("minilm", "minilm-mean"), out_dir: Path | None = None) -> dict:
-    """Success against the frozen text encoder (CLS against mean pooling by default)."""
+                     encoders: Sequence[str] = ("minilm", "minilm-mean"), out_dir: Path | None = None,
+                     known: dict[str, dict] | None = None) -> dict:
+    """Success against the frozen text encoder (CLS against mean pooling by default).
+    `known` holds rows already measured under this budget (the shipped checkpoint's own
+    encoder), which are taken rather than trained again."""
     out_dir = Path(out_dir or CHECKPOINTS)
-    results = {}
+    results = dict(known or {})
     for encoder in encoders:
+        if encoder in results:
+            continue
         table = embedding_table(dataset, encoder)
         safe = re.sub(r"[^A-Za-z0-9_.-]+", "_", encoder)
         path = fit(replace(options, encoder=encoder, out=out_dir / f"{options.model}-{safe}.pt"), dataset, table)

@@ -65,3 +65,15 @@ def test_compare_and_size_ablation_train_every_model_under_one_budget(tmp_path):
     assert all(0.0 <= r["unseen_ingredients"] <= 1.0 for r in table1.values())
     sizes = size_ablation(options, data, score, sizes=(4, 8), out_dir=tmp_path, table=table)
     assert list(sizes) == ["4", "8"]
+
+
+def test_encoder_ablation_takes_a_row_already_measured_under_its_budget(tmp_path):
+    from learned.evaluate import encoder_ablation
+    from learned.train import TrainOptions
+
+    shipped = {"model": "ours", "unseen_ingredients": 0.5, "checkpoint": True}
+    options = TrainOptions(epochs=1, batch_size=16, hidden=32, progress=False, encoder="hash")
+    rows = encoder_ablation(options, small_dataset(6), score, encoders=("hash",), out_dir=tmp_path,
+                            known={"hash": shipped})
+    assert rows == {"hash": shipped}
+    assert not list(tmp_path.iterdir())  # nothing trained

@@ -84,7 +84,8 @@ def run(args: argparse.Namespace) -> int:
             sizes = {"sizes": args.sizes} if args.sizes else {}
             result["ablation_size"] = size_ablation(options, dataset, score, **sizes)
         else:
-            result["ablation_encoder"] = encoder_ablation(options, dataset, score)
+            result["ablation_encoder"] = encoder_ablation(options, dataset, score,
+                                                          known=_own_encoder_row(result, ckpt, options))
         save_results(f"ablation_{kind}", result[f"ablation_{kind}"], command)
     if args.save:
         save_results("evaluate", result, command)
@@ -129,6 +130,18 @@ def _check_same_budget(meta: dict, options: TrainOptions) -> None:
     if differ:
         raise InvalidInputError(f"the evaluated checkpoint was trained with other {', '.join(differ)} "
                                 f"than this comparison; add its model to --models")
+
+
+def _own_encoder_row(result: dict, ckpt, options: TrainOptions) -> dict[str, dict]:
+    """The evaluated checkpoint's row for its own encoder, when it is an ours model trained
+    under this ablation's budget (the shipped model is MiniLM's CLS row); else nothing."""
+    if ckpt.model.config.kind != options.model:
+        return {}
+    try:
+        _check_same_budget(ckpt.meta, options)
+    except InvalidInputError:
+        return {}
+    return {ckpt.encoder: _checkpoint_row(result, ckpt.meta)}
 
 
 def _checkpoint_row(result: dict, meta: dict) -> dict:

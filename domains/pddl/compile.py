@@ -76,7 +76,8 @@ class CompiledProblem:
         objects (the same effects: the objects are fixed), which it grounds once rather
         than expanding at every step; `simulated` maps an action instance onto the copy."""
         if self._simulator is None:
-            actions = [_expanded(action, self.problem) for action in self.actions.values()]
+            facts = _facts(self.world, self.objects, spelled=True)
+            actions = [make_action(skills, self.vocabulary, facts) for skills in self.actions]
             self._simulated = {action.name: action for action in actions}
             copy = _problem(self.world, self.vocabulary, self.objects, actions)
             self._simulator = UPSequentialSimulator(copy)
@@ -122,19 +123,6 @@ class CompiledProblem:
         x, t, r = (p.object() for p in instance.actual_parameters)
         relation = r.name.removeprefix("rel_").removeprefix("power_")
         return Subgoal(skills, self.names[x.name], relation, self.names[t.name])
-
-
-def _expanded(action: InstantaneousAction, problem: Problem) -> InstantaneousAction:
-    """`action` with each universal effect replaced by its instances over the problem's
-    objects (unified-planning's own expansion, which its simulator would otherwise redo
-    at every application)."""
-    copy = InstantaneousAction(action.name, {p.name: p.type for p in action.parameters})
-    for condition in action.preconditions:
-        copy.add_precondition(condition)
-    for effect in action.effects:
-        for instance in effect.expand_effect(problem):
-            copy.add_effect(instance.fluent, instance.value, instance.condition)
-    return copy
 
 
 def _is_a(kind, wanted) -> bool:
@@ -192,10 +180,15 @@ def _problem(world: World, v: Vocabulary, objects: dict[str, Object],
     return problem
 
 
-def _facts(world: World, objects: dict[str, Object]) -> Facts:
+def _facts(world: World, objects: dict[str, Object], spelled: bool = False) -> Facts:
     products = {objects[p]: tuple(objects[c] for c in sorted(cs) if c in objects)
                 for p, cs in sorted(world.products.items())}
-    return Facts(products, tuple(objects[name] for name in sorted(world.heat_sources)))
+    heat_sources = tuple(objects[name] for name in sorted(world.heat_sources))
+    if not spelled:
+        return Facts(products, heat_sources)
+    every = tuple(objects[name] for name in sorted(objects))
+    foods = tuple(objects[name] for name, kind in sorted(world.kinds.items()) if kind == ITEM)
+    return Facts(products, heat_sources, {"thing": every, "food": foods})
 
 
 def _objects(world: World, v: Vocabulary, reserved: set[str]) -> tuple[dict[str, Object], dict[str, str]]:

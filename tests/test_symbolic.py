@@ -6,8 +6,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 import pytest
-from unified_planning.plans import SequentialPlan
-from unified_planning.shortcuts import PlanValidator, SequentialSimulator
+from unified_planning.shortcuts import SequentialSimulator
 
 from domains.cooking.catalogue import affordances_of
 from domains.cooking.kitchen import DEFAULT_KITCHEN
@@ -51,29 +50,6 @@ def test_unknown_object_fails_at_its_step():
     assert verdict.failing_step == 3
     assert "unobtainium" in verdict.reason
     assert len(verdict.steps) == 3  # the valid prefix, grounded
-
-
-@pytest.mark.parametrize("name", ["banana bread", "chicken noodle soup", "strawberry smoothie"])
-def test_the_simulators_spelled_out_copy_is_the_problem(name):
-    """The validator simulates a copy of the problem with its universal effects written out
-    object by object. After every step of the gold plan both give the same value to every
-    fluent, and unified-planning's plan validator on the problem itself agrees with the
-    verdicts on the gold plan and on plans with a step dropped."""
-    recipe = get_recipe(name)
-    compiled = compile_recipe(recipe, DEFAULT_KITCHEN)
-    instances = compiled.plan(recipe.subgoals).actions
-    copy = compiled.simulator()
-    fluents = list(compiled.problem.initial_values)
-    with SequentialSimulator(compiled.problem) as original:
-        state, mine = original.get_initial_state(), copy.get_initial_state()
-        for instance in instances:
-            state, mine = original.apply(state, instance), copy.apply(mine, compiled.simulated(instance))
-            assert [state.get_value(f) for f in fluents] == [mine.get_value(f) for f in fluents], str(instance)
-    with PlanValidator(problem_kind=compiled.problem.kind, name="sequential_plan_validator") as validator:
-        for dropped in (None, 0, len(instances) // 2, len(instances) - 1):
-            plan = [s for i, s in enumerate(recipe.subgoals) if i != dropped]
-            theirs = validator.validate(compiled.problem, compiled.plan(plan)).status.name
-            assert validate(compiled, plan).valid == (theirs == "VALID"), (dropped, theirs)
 
 
 def test_unsatisfied_conditions_are_the_simulators():

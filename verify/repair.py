@@ -66,12 +66,12 @@ class _Walker:
         if grounding.action is None:
             return False
         try:
-            return self.simulator.is_applicable(state or self.state, self.compiled.simulated(grounding.action))
+            return self.simulator.is_applicable(state or self.state, grounding.action)
         except UPInvalidActionError:
             return False
 
     def after(self, subgoal: Subgoal, state=None):
-        return self.simulator.apply(state or self.state, self.compiled.simulated(self.compiled.ground(subgoal).action))
+        return self.simulator.apply(state or self.state, self.compiled.ground(subgoal).action)
 
     def goals_met(self) -> bool:
         return not self.simulator.get_unsatisfied_goals(self.state)

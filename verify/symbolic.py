@@ -5,9 +5,7 @@ exactly as its sequential plan validator walks it (the unmet conditions of each 
 the state before it, then the step applied, then the goals), and the walk itself names the
 first inapplicable step, its unmet conditions and the goals left unmet, as structured data
 rather than log text. The problem's one simulator is shared (`CompiledProblem.simulator`),
-so an action grounded once is never grounded again; it simulates the problem with its
-universal effects written out object by object, which `tests/test_symbolic.py` checks
-against unified-planning's own plan validator on the problem as written.
+so an action grounded once is never grounded again.
 """
 
 from __future__ import annotations
@@ -44,7 +42,6 @@ def _walk(compiled: CompiledProblem, instances: list[ActionInstance],
     simulator = compiled.simulator()
     state = simulator.get_initial_state()
     for index, instance in enumerate(instances):
-        instance = compiled.simulated(instance)
         unmet = _unsatisfied(simulator, compiled, state, instance)
         if not unmet:
             state, unmet = _applied(simulator, state, instance)

@@ -64,29 +64,14 @@ class CompiledProblem:
     actions: dict[tuple[str, ...], InstantaneousAction]
     names: dict[str, str] = field(default_factory=dict)  # object name -> instance name
     _simulator: UPSequentialSimulator | None = field(default=None, init=False, repr=False, compare=False)
-    _simulated: dict[str, InstantaneousAction] = field(default_factory=dict, init=False, repr=False,
-                                                       compare=False)
 
     def simulator(self) -> UPSequentialSimulator:
         """unified-planning's sequential simulator of this problem, made once and shared:
         it grounds an action (milliseconds) the first time it meets it and keeps it, so
-        every validation and repair of the problem grounds each action once.
-
-        It simulates the problem's copy with every universal effect spelled out over the
-        objects (the same effects: the objects are fixed), which it grounds once rather
-        than expanding at every step; `simulated` maps an action instance onto the copy."""
+        every validation and repair of the problem grounds each action once."""
         if self._simulator is None:
-            facts = _facts(self.world, self.objects, spelled=True)
-            actions = [make_action(skills, self.vocabulary, facts) for skills in self.actions]
-            self._simulated = {action.name: action for action in actions}
-            copy = _problem(self.world, self.vocabulary, self.objects, actions)
-            self._simulator = UPSequentialSimulator(copy)
+            self._simulator = UPSequentialSimulator(self.problem)
         return self._simulator
-
-    def simulated(self, instance: ActionInstance) -> ActionInstance:
-        """`instance` as an instance of the simulator's copy of its action."""
-        self.simulator()
-        return ActionInstance(self._simulated[instance.action.name], instance.actual_parameters)
 
     def ground(self, subgoal: Subgoal) -> Grounding:
         action = self.actions.get(subgoal.actions)
@@ -155,40 +140,27 @@ def compile_recipe(recipe: Recipe, kitchen: Kitchen, affordances=None,
 
 def compile_world(world: World) -> CompiledProblem:
     v = make_vocabulary()
-    reserved = {f.name for f in _fluents(v)} | {action_name(s) for s in SKILL_SETS} | TYPE_NAMES
-    objects, names = _objects(world, v, reserved)
+    problem = RecipeProblem(pddl_name(world.name) or "recipe")
+    for fluent in (v.at, v.lies, v.placed, v.sealed, v.on_work_surface, v.exists, v.has,
+                   v.powered, v.closed, v.item, v.product, v.heat_source, v.work_surface,
+                   *v.equipped.values(), *v.affords.values()):
+        problem.add_fluent(fluent, default_initial_value=False)
+    problem.add_objects([*v.relations.values(), *v.states.values()])
+    reserved = {f.name for f in problem.fluents} | {action_name(s) for s in SKILL_SETS}
+    objects, names = _objects(world, v, reserved | {t.name for t in problem.user_types} | TYPE_NAMES)
+    problem.add_objects(objects.values())
     facts = _facts(world, objects)
     actions = {skills: make_action(skills, v, facts) for skills in SKILL_SETS}
-    return CompiledProblem(world, _problem(world, v, objects, actions.values()), v, objects, actions, names)
-
-
-def _fluents(v: Vocabulary) -> tuple:
-    return (v.at, v.lies, v.placed, v.sealed, v.on_work_surface, v.exists, v.has, v.powered,
-            v.closed, v.item, v.product, v.heat_source, v.work_surface, *v.equipped.values(),
-            *v.affords.values())
-
-
-def _problem(world: World, v: Vocabulary, objects: dict[str, Object],
-             actions: Iterable[InstantaneousAction]) -> RecipeProblem:
-    problem = RecipeProblem(pddl_name(world.name) or "recipe")
-    for fluent in _fluents(v):
-        problem.add_fluent(fluent, default_initial_value=False)
-    problem.add_objects([*v.relations.values(), *v.states.values(), *objects.values()])
-    problem.add_actions(actions)
+    problem.add_actions(actions.values())
     _initial_state(problem, world, v, objects)
     _goals(problem, world, v, objects)
-    return problem
+    return CompiledProblem(world, problem, v, objects, actions, names)
 
 
-def _facts(world: World, objects: dict[str, Object], spelled: bool = False) -> Facts:
+def _facts(world: World, objects: dict[str, Object]) -> Facts:
     products = {objects[p]: tuple(objects[c] for c in sorted(cs) if c in objects)
                 for p, cs in sorted(world.products.items())}
-    heat_sources = tuple(objects[name] for name in sorted(world.heat_sources))
-    if not spelled:
-        return Facts(products, heat_sources)
-    every = tuple(objects[name] for name in sorted(objects))
-    foods = tuple(objects[name] for name, kind in sorted(world.kinds.items()) if kind == ITEM)
-    return Facts(products, heat_sources, {"thing": every, "food": foods})
+    return Facts(products, tuple(objects[name] for name in sorted(world.heat_sources)))
 
 
 def _objects(world: World, v: Vocabulary, reserved: set[str]) -> tuple[dict[str, Object], dict[str, str]]:

@@ -32,21 +32,16 @@ it can act on; no precondition quantifies: where a thing lies is `at`, how it li
 `on_work_surface`); a product's components are spelt out per product, a tool is a nullary
 fact of the kitchen, and "over the heat" is a disjunction over the world's one or two heat
 sources (a fluent kept up instead would cost every switch a universal effect). Only three
-effects quantify: a move deletes every place of the thing moved, and heating, mixing and
-closing reach the foods in a vessel.
-
-The simulator gets a copy of the schemas in which those three are spelled out over the
-world's objects (`Facts.spelled`): the same effects, which it then substitutes once, when
-it grounds an action, rather than expanding a universal effect at every application.
+effects quantify: a move deletes every place of the thing moved (one plain delete, the
+cheapest to expand), and heating, mixing and closing reach the foods in a vessel.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
-from unified_planning.model import FNode, Fluent, InstantaneousAction, Object, Variable
-from unified_planning.shortcuts import (FALSE, TRUE, And, BoolType, Equals, Implies, Not, Or,
+from unified_planning.model import Fluent, InstantaneousAction, Object, Variable
+from unified_planning.shortcuts import (FALSE, And, BoolType, Equals, Implies, Not, Or,
                                         UserType)
 
 PRIMARY_ORDER = ("switch", "open", "pour", "scoop", "sprinkle", "pick-and-place", "spread",
@@ -103,9 +98,6 @@ class Facts:
 
     products: dict[Object, tuple[Object, ...]]
     heat_sources: tuple[Object, ...]
-    # The simulator's copy: the objects of each type (by name) a universal effect ranges
-    # over, written out; None for the planner's schemas, which keep the quantifier.
-    spelled: dict[str, tuple[Object, ...]] | None = None
 
 
 def make_vocabulary() -> Vocabulary:
@@ -171,7 +163,7 @@ def make_action(skills: tuple[str, ...], v: Vocabulary, facts: Facts) -> Instant
         if skill in AFFORDANCE_OF:
             action.add_precondition(Or(v.product(x), v.affords[AFFORDANCE_OF[skill]](x),
                                        *_pours_anyway(skill, x, v)))
-    _add_effects(action, skills, primary, x, t, r, v, facts)
+    _add_effects(action, skills, primary, x, t, r, v)
     return action
 
 
@@ -249,20 +241,8 @@ def _hot(t, v: Vocabulary, facts: Facts):
     return Or(And(v.heat_source(t), v.powered(t)), *over)
 
 
-def _for_every(action: InstantaneousAction, variable: Variable, facts: Facts,
-               effect: Callable[[FNode], FNode], value: bool,
-               condition: Callable[[FNode], FNode] = lambda y: TRUE()) -> None:
-    """`effect(y) := value` when `condition(y)`, for every y of the variable's type: one
-    universal effect, or one effect per object when the facts spell them out."""
-    if facts.spelled is None:
-        action.add_effect(effect(variable), value, condition=condition(variable), forall=[variable])
-        return
-    for y in facts.spelled[variable.type.name]:
-        action.add_effect(effect(y), value, condition=condition(y))
-
-
 def _add_effects(action: InstantaneousAction, skills: tuple[str, ...], primary: str,
-                 x, t, r, v: Vocabulary, facts: Facts) -> None:
+                 x, t, r, v: Vocabulary) -> None:
     if primary == "switch":
         for setting, on in (("power_on", True), ("power_off", False)):
             action.add_effect(v.powered(x), on, condition=Equals(r, v.relations[setting]))
@@ -272,9 +252,9 @@ def _add_effects(action: InstantaneousAction, skills: tuple[str, ...], primary: 
         for setting, closed in (("closed", True), ("open", False)):
             shut = Equals(r, v.relations[setting])
             action.add_effect(v.closed(x), closed, condition=shut)
-            _for_every(action, y, facts, v.sealed, closed, lambda y, shut=shut: And(shut, v.at(y, x)))
+            action.add_effect(v.sealed(y), closed, condition=And(shut, v.at(y, x)), forall=[y])
         return
-    _move(action, x, t, r, v, facts)
+    _move(action, x, t, r, v)
     action.add_effect(v.exists(x), True)
     for skill in skills:
         state = SKILL_STATE.get(skill)
@@ -284,15 +264,15 @@ def _add_effects(action: InstantaneousAction, skills: tuple[str, ...], primary: 
         if skill in ("heat", "mix"):
             # Heating or stirring a vessel acts on everything in it.
             y = Variable("y", v.food)
-            _for_every(action, y, facts, lambda y, state=state: v.has(y, v.states[state]), True,
-                       lambda y: v.at(y, t))
+            action.add_effect(v.has(y, v.states[state]), True, condition=v.at(y, t), forall=[y])
 
 
-def _move(action: InstantaneousAction, x, t, r, v: Vocabulary, facts: Facts) -> None:
+def _move(action: InstantaneousAction, x, t, r, v: Vocabulary) -> None:
     """`x` ends `r` `t` and nowhere else. It leaves every place, unconditionally, and arrives
     at `t`: an add wins over a delete of the same fact (PDDL's semantics, and the
-    simulator's)."""
-    _for_every(action, Variable("p", v.thing), facts, lambda p: v.at(x, p), False)
+    simulator's), and the simulator expands an unconditional delete most cheaply."""
+    p = Variable("p", v.thing)
+    action.add_effect(v.at(x, p), False, forall=[p])
     for relation in (v.relations["in"], v.relations["on"]):
         action.add_effect(v.lies(x, relation), False)
     action.add_effect(v.at(x, t), True)

@@ -13,12 +13,13 @@ vessel ever accounts for stays as it is: the kitchen may have it (a stove, a cou
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import replace
 
 from domains.foon.model import FunctionalUnit, ObjectNode, State, Subgraph
 
 
-def place_aliases(subgraph: Subgraph, is_vessel) -> dict[str, str]:
+def place_aliases(subgraph: Subgraph, is_vessel: Callable[[str], bool]) -> dict[str, str]:
     """Each place label that no object node has -> the vessel label it stands for.
     `is_vessel(label)` says which labels may hold things (the derivation's roles)."""
     labels = {node.label for unit in subgraph.units for node in (*unit.inputs, *unit.outputs)}
@@ -35,7 +36,7 @@ def place_aliases(subgraph: Subgraph, is_vessel) -> dict[str, str]:
     return {place: counts.most_common(1)[0][0] for place, counts in votes.items()}
 
 
-def resolve_places(subgraph: Subgraph, is_vessel) -> Subgraph:
+def resolve_places(subgraph: Subgraph, is_vessel: Callable[[str], bool]) -> Subgraph:
     """The subgraph with every aliased place (`place_aliases`) written as its vessel."""
     aliases = place_aliases(subgraph, is_vessel)
     if not aliases:

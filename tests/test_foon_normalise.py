@@ -58,7 +58,8 @@ def verdict(*units: str):
 @pytest.mark.parametrize("label, expected", [
     ("stove", True), ("food processor", True), ("hot plate", True), ("waffle iron", True),
     ("toaster oven", True), ("blender lid", False), ("food processor bowl", False),
-    ("blender cup", False), ("grill pan", False), ("onion", False)])
+    ("blender cup", False), ("grill pan", False), ("onion", False),
+    ("grilled shrimp", False), ("grilled cheese sandwich", False)])
 def test_a_part_named_after_its_appliance_is_not_the_appliance(label, expected):
     assert is_appliance_label(label) is expected
 

@@ -109,9 +109,14 @@ PART_WORDS = frozenset("lid cover cup bowl jar pan pot rack tray plate door blad
 def is_appliance_label(label: str) -> bool:
     """An appliance's name: ends with an appliance word ("hot plate", "toaster oven"), or
     holds one that no part word follows ("blender lid" is a lid, "waffle iron" a machine)."""
-    if label.endswith(APPLIANCE_WORDS):
+    if any(label == word or label.endswith(" " + word) for word in APPLIANCE_WORDS):
         return True
-    return any(word in label for word in APPLIANCE_WORDS) and label.split()[-1] not in PART_WORDS
+    return any(_holds_word(label, word) for word in APPLIANCE_WORDS) and label.split()[-1] not in PART_WORDS
+
+
+def _holds_word(label: str, word: str) -> bool:
+    """`word` is whole words of `label` ("grill" is in "grill pan", not "grilled shrimp")."""
+    return f" {word} " in f" {label} "
 
 
 def is_tool_label(label: str) -> bool:
@@ -591,13 +596,7 @@ def _products(unit: FunctionalUnit, roles: ObjectRoles) -> list[ObjectNode]:
     only once it is off was there all along)."""
     inputs = {node.label for node in unit.inputs}
     return [node for node in unit.outputs if node.label not in inputs
-            and not roles.is_vessel(node.label) and not _names_an_appliance(node.label)]
-
-
-def _names_an_appliance(label: str) -> bool:
-    """The label's last words are an appliance's ("oven", "toaster oven"; not "grilled
-    shrimp", which only holds the word)."""
-    return any(label == word or label.endswith(" " + word) for word in APPLIANCE_WORDS)
+            and not roles.is_vessel(node.label) and not is_appliance_label(node.label)]
 
 
 def _moved_items(unit: FunctionalUnit, roles: ObjectRoles) -> list[ObjectNode]:

@@ -306,8 +306,8 @@ def _merged_later(subgraph: Subgraph) -> set[str]:
     after it shows them among the contents of another holder (the cilantro left in a
     bowl, then poured with the bowl's contents into the pot), or shows the place that node
     left them in holding other things and not them (the water drained from the pot), or
-    move them and name them in no output (the salt stirred in, the pot now holding
-    "saltwater"). Water boiled in a pot that a later unit lists among the pot's contents
+    a unit moves them and names them in no output (the salt stirred in, the pot now
+    holding "saltwater"). Water boiled in a pot that a later unit lists among the pot's contents
     stays where its node left it."""
     last: dict[str, tuple[int, str | None]] = {}
     moved: set[str] = set()
@@ -337,9 +337,9 @@ def _goal(last: Mapping[str, ObjectNode], products: Mapping[str, set[str]],
           kinds: Mapping[str, str], place: Callable[[str, str], str],
           merged: set[str] = frozenset(), dish: set[str] = frozenset()
           ) -> tuple[dict[str, Place], frozenset[tuple[str, str]]]:
-    """The finished dish: every item that did not go into a product, nor into a holder's
-    contents after its last own node (`_merged_later`), where the recipe leaves it and in
-    the states it leaves it in."""
+    """The finished dish: every item that did not go into a product, nor leave its last
+    own node's place for good (`_merged_later`), where the recipe leaves it and in the
+    states it leaves it in."""
     consumed = set().union(*products.values()) if products else set()
     consumed = (consumed | merged) - dish
     locations: dict[str, Place] = {}

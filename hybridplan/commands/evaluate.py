@@ -11,7 +11,7 @@ from pathlib import Path
 import torch
 
 from domains.errors import InvalidInputError
-from learned.checkpoint import DEFAULT_CHECKPOINT, load_checkpoint
+from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, load_checkpoint
 from learned.dataset import DatasetOptions, build_dataset
 from learned.decode import Proposer
 from learned.evaluate import (compare_models, encoder_ablation, evaluate, evaluate_foon, save_results,
@@ -132,7 +132,7 @@ def _check_same_budget(meta: dict, options: TrainOptions) -> None:
                                 f"than this comparison; add its model to --models")
 
 
-def _own_encoder_row(result: dict, ckpt, options: TrainOptions) -> dict[str, dict]:
+def _own_encoder_row(result: dict, ckpt: Checkpoint, options: TrainOptions) -> dict[str, dict]:
     """The evaluated checkpoint's row for its own encoder, when it is an ours model trained
     under this ablation's budget (the shipped model is MiniLM's CLS row); else nothing."""
     if ckpt.model.config.kind != options.model:

@@ -11,7 +11,6 @@ import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
-from unified_planning.engines.sequential_simulator import UPSequentialSimulator
 from unified_planning.model import InstantaneousAction, Object, Problem, ProblemKind
 from unified_planning.plans import ActionInstance, SequentialPlan
 
@@ -19,6 +18,7 @@ from domains.cooking.kitchen import APPLIANCE, CONTAINER, TOOL, Kitchen
 from domains.core import Subgoal
 from domains.errors import CompileError
 from domains.pddl.schemas import Facts, Vocabulary, action_name, make_action, make_vocabulary
+from domains.pddl.simulator import ExpandingSimulator
 from domains.pddl.world import ITEM, World, build_world
 from domains.recipe import Recipe
 from domains.skills import MOTION_SKILLS, SKILLS, skills_for
@@ -63,14 +63,15 @@ class CompiledProblem:
     objects: dict[str, Object]                       # instance name -> object
     actions: dict[tuple[str, ...], InstantaneousAction]
     names: dict[str, str] = field(default_factory=dict)  # object name -> instance name
-    _simulator: UPSequentialSimulator | None = field(default=None, init=False, repr=False, compare=False)
+    _simulator: ExpandingSimulator | None = field(default=None, init=False, repr=False, compare=False)
 
-    def simulator(self) -> UPSequentialSimulator:
+    def simulator(self) -> ExpandingSimulator:
         """unified-planning's sequential simulator of this problem, made once and shared:
-        it grounds an action (milliseconds) the first time it meets it and keeps it, so
-        every validation and repair of the problem grounds each action once."""
+        it grounds an action (milliseconds) the first time it meets it and keeps it, with
+        its universal effects expanded, so every validation and repair of the problem
+        grounds and expands each action once."""
         if self._simulator is None:
-            self._simulator = UPSequentialSimulator(self.problem)
+            self._simulator = ExpandingSimulator(self.problem)
         return self._simulator
 
     def ground(self, subgoal: Subgoal) -> Grounding:

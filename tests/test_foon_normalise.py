@@ -295,6 +295,34 @@ def test_a_place_no_object_has_is_the_vessel_that_holds_what_lies_there():
     assert verdict(*beans).valid
 
 
+def test_a_place_named_as_a_holders_contents_named_it_is_that_thing_until_one_is_made():
+    # The tray "contains {kofta}" as the "lentil kofta" goes in; paprika goes "on [kofta]"
+    # before any unit makes a kofta (the last one does, with the pickle).
+    kofta = [unit(["*lentil kofta; on [board]", "tray; empty"], "pick-and-place",
+                  ["tray; contains {kofta}", "*lentil kofta; in [tray]"]),
+             unit(["bowl; contains {paprika}", "*paprika; in [bowl]", "lentil kofta; in [tray]"], "sprinkle",
+                  ["lentil kofta; contains {paprika}; in [tray]", "*paprika; on [kofta]"]),
+             unit(["*pickle; in [jar]", "lentil kofta; contains {paprika}; in [tray]"], "pick-and-place",
+                  ["kofta; contains {lentil kofta,pickle}; in [tray]", "*pickle; in [tray]"])]
+    subgoals = derive(*kofta)
+    assert sg("sprinkle", "paprika", "on", "lentil kofta") in subgoals
+    assert "kofta" not in {g.target for g in subgoals}
+    assert verdict(*kofta).valid
+    # once a kofta exists, "[kofta]" is that kofta
+    later = unit(["*olive; in [jar]", "kofta; in [tray]"], "pick-and-place", ["*olive; on [kofta]"])
+    assert derive(*kofta, later)[-1] == sg("pick-and-place", "olive", "on", "kofta")
+
+
+def test_nothing_goes_into_the_holder_a_unit_sprinkles_out_of():
+    # The seeds leave their bowl for the salad; the salad said to end "in [bowl]" stays put.
+    salad = [unit(["salad; in [mixing bowl]", "bowl; contains {seed}", "*seed; in [bowl]"], "sprinkle",
+                  ["mixing bowl; contains {salad}", "salad; contains {seed}; in [bowl]",
+                   "*seed; on [salad]"])]
+    subgoals = derive(*salad)
+    assert subgoals == [sg("sprinkle", "seed", "on", "salad")]
+    assert verdict(*salad).valid
+
+
 def test_food_a_unit_moves_but_never_places_is_what_its_product_is_made_of():
     # The egg is cracked over the dough: the egg, not the dough, becomes the yolk.
     crack = unit(["*egg; whole", "dough; contains {bacon}; on [paper]"], "crack",

@@ -8,6 +8,15 @@ second object, so the beans placed on the sheet are never in the foil that is he
 A place that is no object of the recipe stands for the vessel that holds what lies there
 in the same units, the one that does so most often (ties: the first met). A place no
 vessel ever accounts for stays as it is: the kitchen may have it (a stove, a counter).
+
+A holder's contents may name a thing by a shorter word, too: the "lentil kofta" goes "in
+[glass tray]" while the tray "contains {kofta}", and the paprika is then sprinkled "on
+[kofta]". Until a unit makes an object of that name (the last one makes "kofta" with
+pickles), a place so named is the thing the holder's contents named.
+
+And a holder something is poured or sprinkled out of receives nothing in that unit: when
+ACT-0087's sesame seeds leave their bowl for the salad, the salad said to lie "in [bowl]"
+lies where it lay before.
 """
 
 from __future__ import annotations
@@ -36,12 +45,58 @@ def place_aliases(subgraph: Subgraph, is_vessel: Callable[[str], bool]) -> dict[
     return {place: counts.most_common(1)[0][0] for place, counts in votes.items()}
 
 
+def content_aliases(subgraph: Subgraph) -> dict[str, tuple[str, int]]:
+    """Each word a holder's contents use, before any object has that label, for the one
+    thing a unit puts in it under another label -> (that thing's label, the index of the
+    first unit with an object of the word, or the number of units when none has)."""
+    first_seen: dict[str, int] = {}
+    for index, unit in enumerate(subgraph.units):
+        for node in (*unit.inputs, *unit.outputs):
+            first_seen.setdefault(node.label, index)
+    never = len(subgraph.units)
+    aliases: dict[str, tuple[str, int]] = {}
+    for index, unit in enumerate(subgraph.units):
+        for holder in unit.outputs:
+            words = [w for w in holder.contents if first_seen.get(w, never) > index]
+            unnamed = [n.label for n in unit.outputs if n.location is not None
+                       and n.location[1] == holder.label and n.label not in holder.contents]
+            if len(words) == 1 and len(unnamed) == 1:
+                aliases.setdefault(words[0], (unnamed[0], first_seen.get(words[0], never)))
+    return aliases
+
+
+def _emptied_holders(unit: FunctionalUnit) -> set[str]:
+    """The places the unit's flagged objects leave."""
+    after = {node.label: node.location for node in unit.outputs}
+    return {node.location[1] for node in unit.inputs if node.moves and node.location is not None
+            and node.label in after and after[node.label] not in (None, node.location)}
+
+
+def _unit_keeping_places(unit: FunctionalUnit) -> FunctionalUnit:
+    """The unit with an output said to lie in a holder the unit empties put back where its
+    input lay."""
+    emptied = _emptied_holders(unit)
+    before = {node.label: node for node in unit.inputs}
+    outputs = []
+    for node in unit.outputs:
+        was = before.get(node.label)
+        if (node.location is not None and node.location[1] in emptied and was is not None
+                and was.location is not None and was.location != node.location):
+            kept = tuple(s for s in node.states if s.name not in ("in", "on") or not s.relative)
+            node = replace(node, states=(*kept, *(s for s in was.states if s.name in ("in", "on") and s.relative)))
+        outputs.append(node)
+    return replace(unit, outputs=tuple(outputs))
+
+
 def resolve_places(subgraph: Subgraph, is_vessel: Callable[[str], bool]) -> Subgraph:
-    """The subgraph with every aliased place (`place_aliases`) written as its vessel."""
-    aliases = place_aliases(subgraph, is_vessel)
-    if not aliases:
-        return subgraph
-    return replace(subgraph, units=tuple(_unit(unit, aliases) for unit in subgraph.units))
+    """The subgraph with every aliased place (`place_aliases`) written as its vessel, and
+    every place a holder's contents named (`content_aliases`) as the thing they named."""
+    vessels, words = place_aliases(subgraph, is_vessel), content_aliases(subgraph)
+    units = []
+    for index, unit in enumerate(subgraph.units):
+        aliases = {**vessels, **{w: label for w, (label, seen) in words.items() if index < seen}}
+        units.append(_unit_keeping_places(_unit(unit, aliases) if aliases else unit))
+    return replace(subgraph, units=tuple(units))
 
 
 def _unit(unit: FunctionalUnit, aliases: dict[str, str]) -> FunctionalUnit:

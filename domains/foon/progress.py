@@ -216,6 +216,18 @@ def recipe_places(subgraph: Subgraph) -> frozenset[str]:
                      | {s.relative for node in _nodes(subgraph) for s in node.states if s.relative})
 
 
+def beyond_the_text(subgraph: Subgraph, gold: ProgressLine) -> bool:
+    """Whether no derivation from this recipe's text could give the gold line: it names a
+    place that no object or place of the recipe is, or a motion that no unit naming the
+    ingredient (as a node or in a `{...}` list) has."""
+    places = recipe_places(subgraph) | {NO_LOCATION}
+    motions = {unit.motion_name for unit in subgraph.units
+               if any(node.label == gold.ingredient or gold.ingredient in held(node)
+                      for node in (*unit.inputs, *unit.outputs))}
+    return (any(place not in places for _, place in gold.states)
+            or any(motion not in motions for motion in gold.motions))
+
+
 def classify(derived: ProgressLine | None, gold: ProgressLine,
              known_places: frozenset[str] = frozenset()) -> str | None:
     """The mismatch class of one ingredient, None when the lines are identical.

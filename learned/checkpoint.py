@@ -56,7 +56,8 @@ def load_checkpoint(path: Path) -> Checkpoint:
         data = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as error:  # a file that is not a torch checkpoint
         raise InvalidInputError(f"{path} is not a proposer checkpoint: {error}") from error
-    config = {"step_positions": False, **data["config"]}  # written before queries had positions
+    # written before queries had positions, or before the gate read the query
+    config = {"step_positions": False, "gate_reads_query": False, **data["config"]}
     model = build_model(ModelConfig(**config))
     model.load_state_dict({k: v.float() if v.is_floating_point() else v
                            for k, v in data["state_dict"].items()})

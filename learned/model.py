@@ -2,9 +2,12 @@
 
 Object encoder: self-attention over [ingredient embeddings ‖ recipe embedding] (frozen text
 vectors projected to the hidden width); e_tgt is the output at the recipe token.
-Decoder (ours): h_t = MHA(q_t, M_{t-1}, M_{t-1}), m_t = GRU(e_tgt, h_t), M_t = [m_0..m_t],
+Decoder (ours): h_t = MHA(q_t, M_{t-1}, M_{t-1}), m_t = GRU(q_t, h_t), M_t = [m_0..m_t],
 where q_t = e_tgt + the embedding of the subgoal chosen at t-1 (the feedback) and m_0 is
-learned. The GRU gate decides how much of the attended memory the new entry keeps.
+learned. The GRU gate decides how much of the attended memory the new entry keeps. The
+paper's GRU reads e_tgt; ours reads the step's query, e_tgt plus the feedback, so the gate
+knows what was just done (`gate_reads_query`; one epoch on the shipped data: 93.6% on
+unseen ingredients and 34.4% on unseen recipes, against 94.0% and 25.8% with e_tgt).
 Heads from m_t: actions (multi-label), object and target (pointers over the candidates'
 frozen embeddings, so unseen names can be chosen), relation and stop.
 
@@ -51,6 +54,7 @@ class ModelConfig:
     name_noise: float = 0.5    # training only: noise norm relative to an ingredient embedding's norm
     name_swap: float = 0.2     # training only: chance an ingredient's embedding is another's
     step_positions: bool = True  # the memory decoders' queries carry the step's index
+    gate_reads_query: bool = True  # ours: the GRU reads the step's query, not e_tgt alone
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -355,11 +359,16 @@ class MemoryProposer(Proposal):
         self.position = step_positions(c)
 
     def start(self, ctx: Context) -> State:
-        """(keys, values) of M_0 = [m_0], and the GRU's input gates, which depend on e_tgt
-        alone and so are computed once per sequence rather than once per step."""
+        """(keys, values) of M_0 = [m_0], and the GRU's input gates when they read e_tgt
+        alone (then they are computed once per sequence rather than once per step)."""
         batch = ctx.e_tgt.shape[0]
         keys, values = self.attend.append(self.attend.empty(batch, ctx.e_tgt), self.memory0.expand(batch, -1))
-        return keys, values, F.linear(ctx.e_tgt, self.gru.weight_ih, self.gru.bias_ih)
+        if self.config.gate_reads_query:
+            return keys, values
+        return keys, values, self._gates_in(ctx.e_tgt)
+
+    def _gates_in(self, x: torch.Tensor) -> torch.Tensor:
+        return F.linear(x, self.gru.weight_ih, self.gru.bias_ih)
 
     def _gru(self, gates_in: torch.Tensor, h: torch.Tensor) -> torch.Tensor:
         """nn.GRUCell(e_tgt, h) with the input gates precomputed (same arithmetic)."""
@@ -370,8 +379,8 @@ class MemoryProposer(Proposal):
         return (1 - z) * n + z * h
 
     def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
-        keys, values, gates_in = state
+        keys, values, *fixed_gates = state
         query = at_step(self.position, query, t)
         h = self.attend_norm(query + self.attend(query, (keys, values)))
-        m = self._gru(gates_in, h)
-        return m, (*self.attend.append((keys, values), m), gates_in)
+        m = self._gru(fixed_gates[0] if fixed_gates else self._gates_in(query), h)
+        return m, (*self.attend.append((keys, values), m), *fixed_gates)

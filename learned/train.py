@@ -89,11 +89,10 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
         if state.get("budget") != _budget(options):
             raise InvalidInputError(f"{resume} was written by a run with other options "
                                     f"({state.get('budget')}); delete it or train without resume")
-        try:
-            model.load_state_dict(state["model"])
-        except RuntimeError as error:  # the model's architecture changed since
-            raise InvalidInputError(f"{resume} holds a {options.model} model of another shape; "
-                                    f"delete it or train without resume") from error
+        if state.get("config") != config.to_dict():  # same shapes can mean another model
+            raise InvalidInputError(f"{resume} was written for another model configuration "
+                                    f"({state.get('config')}); delete it or train without resume")
+        model.load_state_dict(state["model"])
         optimizer.load_state_dict(state["optimizer"])
         start, history, seconds = state["epoch"], state["history"], state["seconds"]
     for epoch in range(start, options.epochs):
@@ -116,7 +115,7 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
         history.append({"epoch": epoch + 1, "loss": total / max(1, count), "seconds": seconds})
         atomic_save({"model": model.state_dict(), "optimizer": optimizer.state_dict(),
                      "epoch": epoch + 1, "history": history, "seconds": seconds,
-                     "budget": _budget(options)}, resume)
+                     "budget": _budget(options), "config": config.to_dict()}, resume)
     model.eval()
     meta = {"options": {k: str(v) for k, v in asdict(options).items()}, "history": history,
             "train_samples": len(train), "dataset": asdict(dataset.options), "train_seconds": seconds}

@@ -196,6 +196,23 @@ def test_a_resume_file_of_another_architecture_is_refused(tmp_path, monkeypatch)
     options = TrainOptions(epochs=1, batch_size=8, hidden=32, progress=False, encoder="hash", out=tmp_path / "m.pt")
     fit(options, data, table)
     import learned.train
-    monkeypatch.setattr(learned.train, "ModelConfig", partial(ModelConfig, step_positions=False))
-    with pytest.raises(InvalidInputError, match="another shape"):
-        fit(TrainOptions(**{**options.__dict__, "epochs": 2, "resume": True}), data, table)
+    for changed in ({"step_positions": False}, {"gate_reads_query": False}):  # other shapes; the same
+        monkeypatch.setattr(learned.train, "ModelConfig", partial(ModelConfig, **changed))
+        with pytest.raises(InvalidInputError, match="another model configuration"):
+            fit(TrainOptions(**{**options.__dict__, "epochs": 2, "resume": True}), data, table)
+
+
+def test_a_checkpoint_written_before_a_config_field_loads_as_its_model_was(tmp_path):
+    """Fields added since (step positions, the gate reading the query) take the value the
+    old model had, not today's default: the same weights mean another model otherwise."""
+    data = small_dataset(4)
+    table = embedding_table(data, "hash", _cache())
+    options = TrainOptions(epochs=1, batch_size=8, hidden=32, progress=False, encoder="hash", out=tmp_path / "m.pt")
+    path = fit(options, data, table)
+    stored = torch.load(path, weights_only=True)
+    assert stored["config"]["gate_reads_query"] and stored["config"]["step_positions"]
+    del stored["config"]["gate_reads_query"], stored["config"]["step_positions"]
+    stored["state_dict"] = {k: v for k, v in stored["state_dict"].items() if not k.startswith("position.")}
+    torch.save(stored, tmp_path / "old.pt")
+    config = load_proposer(tmp_path / "old.pt").model.config
+    assert not config.gate_reads_query and not config.step_positions

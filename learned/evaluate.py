@@ -52,6 +52,14 @@ def evaluate(proposer: Proposer, dataset: Dataset, scorer: Scorer, name: str = "
                         "unseen_recipes": len(dataset.splits["unseen"])}}
 
 
+def evaluate_draws(proposers: dict[str, Proposer], draws: Sequence[Sequence[Sample]],
+                   scorer: Scorer) -> dict[str, list[float]]:
+    """Success on each draw of unseen-ingredient test samples, per proposer: how far the
+    figure of one test split moves with the draw, beside the gaps between models."""
+    return {name: [evaluate_split(proposer, samples, scorer).success_rate for samples in draws]
+            for name, proposer in proposers.items()}
+
+
 def foon_recipe_name(subgraph_name: str) -> str:
     """"0001-whipped_cream" -> "whipped cream"."""
     return re.sub(r"^\d+[-_ ]*", "", subgraph_name).replace("_", " ").strip()

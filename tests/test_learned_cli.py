@@ -22,6 +22,8 @@ def test_bad_options_exit_2_with_one_line(capsys, tmp_path):
     with pytest.raises(SystemExit) as exited:
         main(["evaluate", "--ablation", "size", "--sizes", "2000,0"])
     assert exited.value.code == 2 and "2000,0" in capsys.readouterr().err
+    assert main(["evaluate", "--draws", "50"]) == 2
+    assert "--draws 50" in capsys.readouterr().err
 
 
 def test_table_row_from_a_checkpoint_of_another_budget_is_refused_before_training(capsys):
@@ -38,8 +40,9 @@ def test_train_then_evaluate_json(capsys, tmp_path):
     assert main(["train", "--seed", "7", "--samples-per-recipe", "2", "--epochs", "1", "--out", str(out), "--quiet"]) == 0
     assert out.is_file()
     capsys.readouterr()
-    assert main(["evaluate", "--model", str(out), "--json"]) == 0
+    assert main(["evaluate", "--model", str(out), "--json", "--draws", "1"]) == 0
     result = json.loads(capsys.readouterr().out)
+    assert result["draws"]["seeds"] == [7, 8] and len(result["draws"]["unseen_ingredients"]["ours"]) == 2
     assert result["model"] == "ours"
     assert set(result) >= {"unseen_ingredients", "unseen_recipes", "whole_plan_exact"}
     assert all(0.0 <= result[k] <= 1.0 for k in ("unseen_ingredients", "unseen_recipes", "whole_plan_exact"))

@@ -7,7 +7,7 @@ import json
 from learned.checkpoint import Checkpoint
 from learned.decode import Proposer
 from learned.embedding_cache import EmbeddingCache
-from learned.evaluate import evaluate, foon_recipe_name, foon_samples, generate, save_results
+from learned.evaluate import evaluate, evaluate_draws, foon_recipe_name, foon_samples, generate, save_results
 from learned.baselines import build_model
 from learned.model import ModelConfig
 from learned.train import embedding_table
@@ -28,6 +28,16 @@ def test_evaluate_reports_both_splits_in_range():
     for key in ("unseen_ingredients", "unseen_recipes", "whole_plan_exact"):
         assert 0.0 <= result[key] <= 1.0
     assert result["samples"]["unseen_recipes"] == len(data.splits["unseen"])
+
+
+def test_each_draw_is_scored_apart_for_each_model():
+    data = small_dataset(10)
+    test = data.splits["test"]
+    proposer = _proposer(data)
+    rates = evaluate_draws({"a": proposer, "b": proposer}, [test, test[:2]], score)
+    assert set(rates) == {"a", "b"} and rates["a"] == rates["b"]
+    assert rates["a"][0] == evaluate(proposer, data, score)["unseen_ingredients"]
+    assert rates["a"][1] == score(zip(generate(proposer, test[:2]), (s.subgoals for s in test[:2]))).success_rate
 
 
 def test_batched_greedy_matches_one_at_a_time():

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import json
 import shlex
+from dataclasses import replace
 from pathlib import Path
 
 import torch
@@ -14,8 +15,9 @@ from domains.errors import InvalidInputError
 from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, load_checkpoint
 from learned.dataset import DatasetOptions, build_dataset
 from learned.decode import Proposer
-from learned.evaluate import (compare_models, encoder_ablation, evaluate, evaluate_foon, save_results,
-                              size_ablation)
+from learned.decode import load_proposer
+from learned.evaluate import (CHECKPOINTS, compare_models, encoder_ablation, evaluate, evaluate_draws,
+                              evaluate_foon, save_results, size_ablation)
 from learned.knowledge import cooking_knowledge
 from learned.train import TrainOptions
 from verify.metrics import score
@@ -42,6 +44,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--epochs", type=int, default=None, help="epochs for models trained here")
     p.add_argument("--train-size", type=int, default=None,
                    help="training samples for models trained here (a smaller budget, the same for all)")
+    p.add_argument("--draws", type=int, default=0, metavar="N",
+                   help="also score the unseen-ingredient split on N more test draws (datasets of "
+                        "the next N seeds) for every model evaluated, and their mean")
     p.add_argument("--save", action="store_true", help="also write data/results/evaluate.json")
     p.add_argument("--threads", type=int, default=1, help="torch threads (default 1)")
     p.set_defaults(run=run)
@@ -58,6 +63,8 @@ def _table(models: dict) -> str:
 
 def run(args: argparse.Namespace) -> int:
     torch.set_num_threads(args.threads)  # two threads on a shared machine ran many times slower
+    if not 0 <= args.draws <= 20:
+        raise InvalidInputError(f"--draws {args.draws}: give 0 to 20 more test draws")
     ckpt = load_checkpoint(args.model or DEFAULT_CHECKPOINT)
     proposer = Proposer(ckpt)
     options = _train_options(ckpt.meta, args.epochs, args.train_size, args.resume)
@@ -79,6 +86,11 @@ def run(args: argparse.Namespace) -> int:
         trained = args.models or [key for key, _ in ROWS]
         result["models"] = {**compare_models(options, dataset, score, models=trained), **kept}
         save_results("table1", result["models"], command)
+    if args.draws:
+        result["draws"] = _draws(args, proposer, ckpt.model.config.kind, result, dataset,
+                                 (recipes, roles, held_out))
+        if args.all_models or args.save:  # beside Table I, or with the evaluation saved
+            save_results("draws", result["draws"], command)
     for kind in args.ablation:
         if kind == "size":
             sizes = {"sizes": args.sizes} if args.sizes else {}
@@ -96,6 +108,20 @@ def run(args: argparse.Namespace) -> int:
         if "models" in result:
             print(_table(result["models"]))
     return 0
+
+
+def _draws(args: argparse.Namespace, proposer: Proposer, kind: str, result: dict, dataset,
+           knowledge: tuple) -> dict:
+    """The evaluated model's, and with --all-models every model trained here, success on the
+    test split and on `args.draws` more test draws (datasets of the next seeds)."""
+    seeds = [dataset.options.seed + k for k in range(args.draws + 1)]
+    draws = [dataset.splits["test"]] + [
+        build_dataset(*knowledge, replace(dataset.options, seed=seed)).splits["test"] for seed in seeds[1:]]
+    trained = [name for name, row in result.get("models", {}).items() if not row.get("checkpoint")]
+    proposers = {kind: proposer, **{name: load_proposer(CHECKPOINTS / f"{name}.pt") for name in trained}}
+    rates = evaluate_draws(proposers, draws, score)
+    return {"seeds": seeds, "samples": [len(d) for d in draws], "unseen_ingredients": rates,
+            "mean": {name: sum(r) / len(r) for name, r in rates.items()}}
 
 
 def _model_list(text: str) -> list[str]:
@@ -160,6 +186,8 @@ def _command(args: argparse.Namespace) -> str:
         words += ["--models", ",".join(args.models)]
     if args.sizes:
         words += ["--sizes", ",".join(map(str, args.sizes))]
+    if args.draws:
+        words += ["--draws", str(args.draws)]
     words += ["--all-models"] * args.all_models + ["--resume"] * args.resume + ["--save"] * args.save + [w for kind in args.ablation for w in ("--ablation", kind)]
     return shlex.join(words)
 

@@ -88,3 +88,25 @@ def test_a_lid_opens_on_a_container_or_an_appliance_never_on_food():
     assert validate(compiled, [close_oven]).failing_step is None  # applicable; only goals unmet
     verdict = validate(compiled, [close_oven, open_banana])
     assert verdict.failing_step == 1 and any("item(banana)" in c for c in verdict.unsatisfied)
+
+
+@pytest.mark.slow
+@pytest.mark.foon
+def test_every_compiled_foon_gold_sequence_is_valid(foon_dir):
+    """The foundation's acceptance: of FOON-111's subgraphs, those that compile (all but the
+    two with "sit" and "ferment") have a valid gold sequence."""
+    from domains.errors import UnsupportedMotionError
+    from domains.foon.format import read_subgraph
+    from domains.recipe import Recipe
+
+    compiled = 0
+    for path in sorted((foon_dir / "subgraphs").glob("*.txt")):
+        recipe = Recipe(path.stem, read_subgraph(path))
+        try:
+            problem = compile_recipe(recipe, DEFAULT_KITCHEN)
+        except UnsupportedMotionError:
+            continue
+        compiled += 1
+        verdict = validate(problem, recipe.subgoals)
+        assert verdict.valid, f"{path.stem}: {verdict.reason}"
+    assert compiled == 79

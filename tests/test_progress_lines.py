@@ -7,6 +7,7 @@ import json
 
 import pytest
 
+from domains.cooking.catalogue import ingredient_names
 from domains.errors import InvalidInputError
 from domains.foon.format import parse_subgraph, read_subgraph
 from domains.foon.progress import (DIVERGENT, END_PRODUCT, ENDING, MISSING, MOTIONS, PHANTOM,
@@ -198,7 +199,8 @@ def foon111_agreement(foon_dir):
     for path in sorted((foon_dir / "subgraphs").glob("*.txt")):
         sub = read_subgraph(path)
         gold = read_gold_progress_lines(foon_dir / "progress_lines" / f"{path.stem}.json")
-        agreement = compare_progress_lines(progress_lines(sub), gold, recipe_places(sub))
+        agreement = compare_progress_lines(progress_lines(sub, frozenset(ingredient_names())), gold,
+                                           recipe_places(sub))
         total = agreement if total is None else total + agreement
     return total
 
@@ -217,6 +219,13 @@ def test_the_gold_lines_ask_for_more_than_the_texts_hold(foon_dir):
     assert (total - beyond) / total < 0.90
 
 
+def test_a_known_ingredient_gets_a_line_though_nothing_holds_or_makes_it():
+    crack = parse_subgraph(unit("egg|uncracked\nbowl|empty", "crack", "yolk|in:[bowl]"))
+    assert "egg" not in {line.ingredient for line in progress_lines(crack)}
+    egg = {line.ingredient: line for line in progress_lines(crack, frozenset({"egg", "rice"}))}["egg"]
+    assert entries(egg) == [("uncracked", "[]", "crack")]
+
+
 def test_beyond_the_text_needs_an_absent_place_or_motion():
     sub = parse_subgraph(unit("salt|in:[shaker]\nbowl|empty", "pour", "salt|in:[bowl]"))
     assert not beyond_the_text(sub, ProgressLine("salt", (("", "shaker"),), ("pour",), None))
@@ -226,9 +235,9 @@ def test_beyond_the_text_needs_an_absent_place_or_motion():
 
 def test_agreement_with_foon111_gold(foon_dir):
     """The brief asks for 0.90, which the gold files do not allow (the test above). This
-    pins what the derivation reaches (649 of 795), so a regression shows."""
+    pins what the derivation reaches (656 of 795), so a regression shows."""
     agreement = foon111_agreement(foon_dir)
     assert agreement.total == 795
-    assert agreement.identical >= 649
+    assert agreement.identical >= 656
     assert sum(agreement.counts().values()) == agreement.total - agreement.identical
-    assert agreement.counts()[PHANTOM] <= 79
+    assert agreement.counts()[PHANTOM] <= 80

@@ -10,7 +10,9 @@ definition leaves open was settled by measuring agreement with the 81 gold files
 
 - Food is what some object holds in a `{...}` list (`contains`, but also `greased {oil}`,
   `seasoned {salt}`) or what a unit makes, less vessels: objects ever `empty`, and holders
-  that nothing holds or places. Water is skipped, as food and as a holder.
+  that nothing holds or places; and any label the caller knows as an ingredient (the
+  project's catalogue: an egg that is cracked, never held). Water is skipped, as food and
+  as a holder.
 - Only a non-food node passes its state on: a product's `contains {...}` lists what it is
   made of, not what lies in it. Anything held gets a line, so a baking tray in an oven
   traces the oven's states.
@@ -73,14 +75,16 @@ def _nodes(subgraph: Subgraph) -> list[ObjectNode]:
     return [node for unit in subgraph.units for node in (*unit.inputs, *unit.outputs)]
 
 
-def food_labels(subgraph: Subgraph) -> frozenset[str]:
-    """Labels whose own nodes give entries: what is held or made, less vessels and water."""
+def food_labels(subgraph: Subgraph, ingredients: frozenset[str] = frozenset()) -> frozenset[str]:
+    """Labels whose own nodes give entries: what is held or made, less vessels, and the
+    labels among `ingredients` (known food); never water."""
     nodes = _nodes(subgraph)
     inside = {label for node in nodes for label in held(node)}
     placed = {node.label for node in nodes if location(node) != NO_LOCATION}
     holders = {node.label for node in nodes if held(node)}
     vessels = {node.label for node in nodes if node.state("empty")} | (holders - inside - placed)
-    return frozenset((inside | object_roles(subgraph).produced) - vessels - SKIPPED)
+    known = {node.label for node in nodes} & ingredients
+    return frozenset((((inside | object_roles(subgraph).produced) - vessels) | known) - SKIPPED)
 
 
 def _unit_entries(unit: FunctionalUnit, food: frozenset[str]) -> dict[str, list[Entry]]:
@@ -124,9 +128,10 @@ def end_product(subgraph: Subgraph, ingredient: str, food: frozenset[str]) -> st
     return made[-1] if made else None
 
 
-def progress_lines(subgraph: Subgraph) -> list[ProgressLine]:
-    """One line per traced object (food, and anything held), in first-appearance order."""
-    food = food_labels(subgraph)
+def progress_lines(subgraph: Subgraph, ingredients: frozenset[str] = frozenset()) -> list[ProgressLine]:
+    """One line per traced object (food, and anything held), in first-appearance order;
+    `ingredients` are labels known as food wherever they appear (`food_labels`)."""
+    food = food_labels(subgraph, ingredients)
     traces: dict[str, list[Entry]] = {}
     for unit in subgraph.units:
         for label, entries in _unit_entries(unit, food).items():

@@ -17,6 +17,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from domains.cooking.catalogue import ingredient_names
 from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.errors import HybridPlanError, InvalidInputError
 from domains.foon.format import read_subgraph
@@ -128,7 +129,7 @@ def _agreement(check: RecipeCheck, subgraph: Subgraph, path: Path) -> Agreement 
         check.fail(PROGRESS, str(error))
         return None
     labels = frozenset(n.label for u in subgraph.units for n in (*u.inputs, *u.outputs))
-    return compare_progress_lines(progress_lines(subgraph), gold, labels)
+    return compare_progress_lines(progress_lines(subgraph, frozenset(ingredient_names())), gold, labels)
 
 
 def plan_check(compiled: CompiledProblem, time_limit: float) -> tuple[bool, str | None]:

@@ -14,9 +14,9 @@ A holder's contents may name a thing by a shorter word, too: the "lentil kofta" 
 [kofta]". Until a unit makes an object of that name (the last one makes "kofta" with
 pickles), a place so named is the thing the holder's contents named.
 
-And a holder something is poured or sprinkled out of receives nothing in that unit: when
-ACT-0087's sesame seeds leave their bowl for the salad, the salad said to lie "in [bowl]"
-lies where it lay before.
+And a holder that the unit's moving object leaves (poured, sprinkled or lifted out of it)
+receives nothing in that unit: when ACT-0087's sesame seeds leave their bowl for the
+salad, the salad said to lie "in [bowl]" lies where it lay before.
 """
 
 from __future__ import annotations
@@ -72,9 +72,13 @@ def _emptied_holders(unit: FunctionalUnit) -> set[str]:
             and node.label in after and after[node.label] not in (None, node.location)}
 
 
+def _is_place(state: State) -> bool:
+    return state.name in ("in", "on") and bool(state.relative)
+
+
 def _unit_keeping_places(unit: FunctionalUnit) -> FunctionalUnit:
-    """The unit with an output said to lie in a holder the unit empties put back where its
-    input lay."""
+    """The unit with an output said to lie in a holder the unit's moving object leaves put
+    back where its input lay."""
     emptied = _emptied_holders(unit)
     before = {node.label: node for node in unit.inputs}
     outputs = []
@@ -82,15 +86,16 @@ def _unit_keeping_places(unit: FunctionalUnit) -> FunctionalUnit:
         was = before.get(node.label)
         if (node.location is not None and node.location[1] in emptied and was is not None
                 and was.location is not None and was.location != node.location):
-            kept = tuple(s for s in node.states if s.name not in ("in", "on") or not s.relative)
-            node = replace(node, states=(*kept, *(s for s in was.states if s.name in ("in", "on") and s.relative)))
+            states = [s for s in node.states if not _is_place(s)] + [s for s in was.states if _is_place(s)]
+            node = replace(node, states=tuple(states))
         outputs.append(node)
     return replace(unit, outputs=tuple(outputs))
 
 
 def resolve_places(subgraph: Subgraph, is_vessel: Callable[[str], bool]) -> Subgraph:
-    """The subgraph with every aliased place (`place_aliases`) written as its vessel, and
-    every place a holder's contents named (`content_aliases`) as the thing they named."""
+    """The subgraph with every aliased place (`place_aliases`) written as its vessel, every
+    place a holder's contents named (`content_aliases`) as the thing they named, and what a
+    unit put into the holder its moving object leaves back where it lay."""
     vessels, words = place_aliases(subgraph, is_vessel), content_aliases(subgraph)
     units = []
     for index, unit in enumerate(subgraph.units):

@@ -6,8 +6,8 @@ Decoder (ours): h_t = MHA(q_t, M_{t-1}, M_{t-1}), m_t = GRU(q_t, h_t), M_t = [m_
 where q_t = e_tgt + the embedding of the subgoal chosen at t-1 (the feedback) and m_0 is
 learned. The GRU gate decides how much of the attended memory the new entry keeps. The
 paper's GRU reads e_tgt; ours reads the step's query, e_tgt plus the feedback, so the gate
-knows what was just done (`gate_reads_query`; one epoch on the shipped data: 93.6% on
-unseen ingredients and 34.4% on unseen recipes, against 94.0% and 25.8% with e_tgt).
+knows what was just done (`gate_reads_query`; at the shipped budget: 96.05% on unseen
+ingredients and 27.0% on unseen recipes, against 95.88% and 22.6% with e_tgt).
 Heads from m_t: actions (multi-label), object and target (pointers over the candidates'
 frozen embeddings, so unseen names can be chosen), relation and stop.
 
@@ -18,7 +18,8 @@ ingredient's, jittered), so the model learns to find a role's ingredient when it
 unfamiliar. On the unseen-ingredient split after one epoch: 58% without them, 65% with the
 jitter and linear keys alone, 88% with both. A third: the query carries a learned
 embedding of the step index (`step_positions`; 94% after one epoch), as the transformer
-baseline's does; the Mem baseline has it too, so the two differ only in the gate.
+baseline's does; the Mem baseline has it too, so the two differ only in the gate and what
+it reads.
 
 Every decoder shares one step interface: `start(ctx) -> state`, `step(ctx, state, query)
 -> (m_t, state)`, with states as tuples of batch-first tensors, so greedy and beam search

@@ -372,7 +372,8 @@ class MemoryProposer(Proposal):
         return F.linear(x, self.gru.weight_ih, self.gru.bias_ih)
 
     def _gru(self, gates_in: torch.Tensor, h: torch.Tensor) -> torch.Tensor:
-        """nn.GRUCell(e_tgt, h) with the input gates precomputed (same arithmetic)."""
+        """nn.GRUCell(x, h) given x's input gates, W_ih x + b_ih (same arithmetic), so that
+        gates of a fixed x (e_tgt) are computed once per sequence."""
         r_i, z_i, n_i = gates_in.chunk(3, -1)
         r_h, z_h, n_h = F.linear(h, self.gru.weight_hh, self.gru.bias_hh).chunk(3, -1)
         r, z = torch.sigmoid(r_i + r_h), torch.sigmoid(z_i + z_h)

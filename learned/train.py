@@ -27,7 +27,7 @@ from learned.model import ModelConfig
 @dataclass(frozen=True)
 class TrainOptions:
     model: str = "ours"
-    epochs: int = 5  # the shipped model's budget: 95.9% on unseen ingredients
+    epochs: int = 5  # the shipped model's budget: 96.05% on unseen ingredients
     batch_size: int = 64
     lr: float = 3e-4  # the paper: 1e-4; 3e-4 fits the 60-minute CPU budget
     seed: int = 0

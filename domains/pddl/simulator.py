@@ -38,7 +38,7 @@ class ExpandingSimulator(UPSequentialSimulator):
     def _ground_action(self, action: Action, params: tuple[FNode, ...]) -> InstantaneousAction | None:
         key = (action, tuple(params))
         if key not in self._grounded:
-            if action not in self._problem.actions or not isinstance(action, InstantaneousAction):
+            if action not in self._actions or not isinstance(action, InstantaneousAction):
                 raise UPUsageError(f"The given action: {action.name} does not belong to the given problem.")
             self._grounded[key] = ground(action, params, self._problem, self._grounder.simplifier)
         return self._grounded[key]
@@ -65,7 +65,7 @@ def ground(action: InstantaneousAction, params: tuple[FNode, ...], problem: Prob
             if condition.is_false():
                 continue
             for instance in _instances(effect, condition, binding, problem):
-                grounded._add_effect_instance(instance)  # noqa: SLF001 (as unified-planning's grounder adds them)
+                grounded._add_effect_instance(instance)  # private, as unified-planning's grounder adds them
     except UPConflictingEffectsException:
         return None
     return grounded
@@ -98,5 +98,5 @@ def _substitute(node: FNode, binding: Binding) -> FNode:
     args = tuple(_substitute(arg, binding) for arg in node.args)
     if args == tuple(node.args):
         return node
-    payload = node._content.payload  # noqa: SLF001 (FNode offers no public accessor for every kind)
+    payload = node._content.payload  # private: FNode has no public accessor for every kind
     return node.environment.expression_manager.create_node(node.node_type, args, payload)

@@ -14,8 +14,7 @@ import torch
 from domains.errors import InvalidInputError
 from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, load_checkpoint
 from learned.dataset import DatasetOptions, build_dataset
-from learned.decode import Proposer
-from learned.decode import load_proposer
+from learned.decode import Proposer, load_proposer
 from learned.evaluate import (CHECKPOINTS, compare_models, encoder_ablation, evaluate, evaluate_draws,
                               evaluate_foon, save_results, size_ablation)
 from learned.knowledge import cooking_knowledge

@@ -8,6 +8,7 @@ from dataclasses import replace
 
 import pytest
 from unified_planning.engines.sequential_simulator import UPSequentialSimulator
+from unified_planning.shortcuts import PlanValidator
 
 from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.cooking.recipes import get_recipe, load_recipes
@@ -90,3 +91,20 @@ def test_verdicts_on_broken_plans_are_the_stock_simulators(name):
         assert verdict == validate(stock, plan)
         failures += not verdict.valid
     assert failures >= 4  # the comparison covered rejected plans, not only accepted ones
+
+
+@pytest.mark.parametrize("name", ["banana bread", "chicken noodle soup", "strawberry smoothie"])
+def test_validity_is_unified_plannings_plan_validators(name):
+    """unified-planning's sequential plan validator, on the problem as compiled, agrees with
+    `validate` on the gold plan and on plans with a step dropped."""
+    recipe = get_recipe(name)
+    compiled = compile_recipe(recipe, DEFAULT_KITCHEN)
+    steps = len(recipe.subgoals)
+    verdicts = set()
+    with PlanValidator(problem_kind=compiled.problem.kind, name="sequential_plan_validator") as validator:
+        for dropped in (None, 0, steps // 2, steps - 1):
+            plan = [s for i, s in enumerate(recipe.subgoals) if i != dropped]
+            theirs = validator.validate(compiled.problem, compiled.plan(plan)).status.name == "VALID"
+            assert validate(compiled, plan).valid == theirs, (dropped, theirs)
+            verdicts.add(theirs)
+    assert verdicts == {True, False}  # both answers were compared

@@ -11,10 +11,10 @@ from __future__ import annotations
 import torch
 from torch import nn
 
-from domains.errors import UnknownNameError
+from domains.errors import InvalidInputError, UnknownNameError
 from learned.batch import Targets
 from learned.model import (Context, IncrementalAttention, MemoryProposer, ModelConfig, Proposal, State,
-                           at_step, step_positions)
+                           at_step, empty_records, read_records, step_positions, write_records)
 
 
 class RNNProposer(Proposal):
@@ -54,8 +54,8 @@ class TransformerProposer(Proposal):
         prefix = torch.cat([state[0], x.unsqueeze(1)], dim=1)
         return self._run(ctx, prefix)[:, -1], (prefix,)
 
-    def teacher(self, ctx: Context, targets: Targets) -> list[torch.Tensor]:
-        """All steps in one causal pass, the way a transformer decoder trains."""
+    def teacher(self, ctx: Context, targets: Targets) -> tuple[list[torch.Tensor], list[torch.Tensor]]:
+        """All steps in one causal pass, the way a transformer decoder trains (no records)."""
         steps = targets.stop.shape[1]
         queries = [self.query(ctx, None)]
         for t in range(1, steps):
@@ -63,11 +63,15 @@ class TransformerProposer(Proposal):
                 ctx, targets.actions[:, t - 1], targets.objects[:, t - 1],
                 targets.relations[:, t - 1], targets.targets[:, t - 1])))
         prefix = torch.stack(queries, 1) + self.position.weight[:steps].unsqueeze(0)
-        return list(self._run(ctx, prefix).unbind(1))
+        return list(self._run(ctx, prefix).unbind(1)), []
 
 
 class UngatedMemoryProposer(Proposal):
-    """Mem: the same external memory as ours, appended without the gate."""
+    """Mem: the same external memory as ours, appended without the gate. With
+    `object_records` (an ablation, not the paper's baseline) it keeps ours' object records,
+    updated without a gate too: r_o = r_o + W subgoal."""
+
+    keeps_records = True
 
     def __init__(self, c: ModelConfig) -> None:
         super().__init__(c)
@@ -76,16 +80,32 @@ class UngatedMemoryProposer(Proposal):
         self.attend_norm = nn.LayerNorm(c.hidden)
         self.ff = nn.Sequential(nn.Linear(c.hidden, c.ff), nn.GELU(), nn.Linear(c.ff, c.hidden))
         self.position = step_positions(c)
+        if c.object_records:
+            self.record_add = nn.Linear(c.hidden, c.hidden)
+            self.record_read = nn.Linear(c.hidden, c.hidden)
 
     def start(self, ctx: Context) -> State:
         batch = ctx.e_tgt.shape[0]
-        return self.attend.append(self.attend.empty(batch, ctx.e_tgt), self.memory0.expand(batch, -1))
+        keys, values = self.attend.append(self.attend.empty(batch, ctx.e_tgt), self.memory0.expand(batch, -1))
+        return keys, values, empty_records(ctx, self.config.object_records)
 
     def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
+        keys, values, records = state
         query = at_step(self.position, query, t)
-        h = self.attend_norm(query + self.attend(query, state))
+        h = self.attend_norm(query + self.attend(query, (keys, values)))
         m = h + self.ff(h)
-        return m, self.attend.append(state, m)
+        return m, (*self.attend.append((keys, values), m), records)
+
+    def record(self, state: State, objects: torch.Tensor, done: torch.Tensor) -> State:
+        keys, values, records = state
+        if not self.config.object_records:
+            return state
+        return keys, values, write_records(records, objects, lambda old: old + self.record_add(done))
+
+    def record_logits(self, ctx: Context, state: State, m: torch.Tensor) -> torch.Tensor | None:
+        if not self.config.object_records:
+            return None
+        return read_records(self.record_read, self.heads, m, state[2], ctx)
 
 
 MODELS: dict[str, type[Proposal]] = {"ours": MemoryProposer, "rnn": RNNProposer,
@@ -95,4 +115,11 @@ MODELS: dict[str, type[Proposal]] = {"ours": MemoryProposer, "rnn": RNNProposer,
 def build_model(config: ModelConfig) -> Proposal:
     if config.kind not in MODELS:
         raise UnknownNameError(f"unknown model {config.kind!r}; choose from {sorted(MODELS)}")
+    if config.object_records and not MODELS[config.kind].keeps_records:
+        raise InvalidInputError(records_refusal(config.kind))
     return MODELS[config.kind](config)
+
+
+def records_refusal(kind: str) -> str:
+    keepers = sorted(k for k, m in MODELS.items() if m.keeps_records)
+    return f"model {kind!r} keeps no object records; only {keepers} do"

@@ -17,7 +17,7 @@ from domains.errors import InvalidInputError, UnknownNameError
 from learned.baselines import build_model
 from learned.dataset import ROOT, Vocab
 from learned.embedding_cache import atomic_save
-from learned.model import ModelConfig, Proposal
+from learned.model import Proposal, config_from_dict
 
 MODELS_DIR = ROOT / "data" / "models"
 DEFAULT_CHECKPOINT = MODELS_DIR / "ours.pt"
@@ -56,9 +56,7 @@ def load_checkpoint(path: Path) -> Checkpoint:
         data = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as error:  # a file that is not a torch checkpoint
         raise InvalidInputError(f"{path} is not a proposer checkpoint: {error}") from error
-    # written before queries had positions, or before the gate read the query
-    config = {"step_positions": False, "gate_reads_query": False, **data["config"]}
-    model = build_model(ModelConfig(**config))
+    model = build_model(config_from_dict(data["config"]))
     model.load_state_dict({k: v.float() if v.is_floating_point() else v
                            for k, v in data["state_dict"].items()})
     model.eval()

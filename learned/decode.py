@@ -115,7 +115,7 @@ class Proposer:
         live = torch.ones(batch, dtype=torch.bool)
         for t in range(max_steps):
             m, state = self.model.step(ctx, state, self.model.query(ctx, prev), t)
-            s = self._scores(self.model.heads(m, ctx), t)
+            s = self._scores(self.model.logits(ctx, state, m), t)
             stopping = live & (s.stop > s.go)
             scores = scores + torch.where(stopping, s.stop, torch.zeros_like(scores))
             live &= ~stopping
@@ -126,6 +126,7 @@ class Proposer:
             for b in live.nonzero().flatten().tolist():
                 plans[b].append(self._subgoal(inputs.names[b], a[b].item(), o[b].item(), r[b].item(), g[b].item()))
             prev = self._feed(ctx, a, o, r, g)
+            state = self.model.record(state, o, prev)
         return [Candidate(tuple(p), float(sc)) for p, sc in zip(plans, scores)]
 
     @torch.inference_mode()
@@ -139,7 +140,7 @@ class Proposer:
         done: list[Candidate] = []
         for t in range(max_steps):
             m, state = self.model.step(ctx, state, self.model.query(ctx, prev), t)
-            s = self._scores(self.model.heads(m, ctx), t)
+            s = self._scores(self.model.logits(ctx, state, m), t)
             for b in range(len(plans)):
                 if torch.isfinite(s.stop[b]):
                     done.append(Candidate(self._decode(names, plans[b]), float(scores[b] + s.stop[b])))
@@ -165,6 +166,7 @@ class Proposer:
             ctx = root.select(torch.zeros(len(plans), dtype=torch.long))
             state = tuple(x[rows] for x in state)
             prev = self._feed(ctx, a, o, r, g)
+            state = self.model.record(state, o, prev)
         else:
             done.extend(Candidate(self._decode(names, p), float(sc)) for p, sc in zip(plans, scores))
         done.sort(key=lambda c: -c.score)

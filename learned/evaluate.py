@@ -144,6 +144,26 @@ def encoder_ablation(options: TrainOptions, dataset: Dataset, scorer: Scorer,
     return results
 
 
+RECORDS_VARIANTS = {"ours": ("ours", True), "ours-no-records": ("ours", False),
+                    "mem": ("mem", False), "mem-records": ("mem", True)}  # row -> (model, object records)
+
+
+def records_ablation(options: TrainOptions, dataset: Dataset, scorer: Scorer, out_dir: Path | None = None,
+                     table: dict | None = None, known: dict[str, dict] | None = None) -> dict:
+    """Ours and Mem, each with and without object records, under one budget: whether ours'
+    lead comes from the records, from the gate, or from both. `known` holds rows measured
+    under this budget already (the shipped ours), which are taken rather than trained."""
+    table = table or embedding_table(dataset, options.encoder)
+    out_dir = Path(out_dir or CHECKPOINTS)
+    results = dict(known or {})
+    for name, (model, records) in RECORDS_VARIANTS.items():
+        if name in results:
+            continue
+        path = fit(replace(options, model=model, object_records=records, out=out_dir / f"{name}.pt"), dataset, table)
+        results[name] = evaluate(load_proposer(path), dataset, scorer, model)
+    return results
+
+
 def save_results(name: str, results: dict, command: str, root: Path = RESULTS_DIR) -> Path:
     """data/results/<name>.json with the command that produced it."""
     root.mkdir(parents=True, exist_ok=True)

@@ -22,14 +22,16 @@ baseline's does; the Mem baseline has it too, so the two differ only in the gate
 it reads.
 
 Every decoder shares one step interface: `start(ctx) -> state`, `step(ctx, state, query)
--> (m_t, state)`, with states as tuples of batch-first tensors, so greedy and beam search
-work for the baselines too.
+-> (m_t, state)`, `logits(ctx, state, m_t)`, and `record(state, object, subgoal)` once a
+subgoal is chosen (which only a decoder with object records uses), with states as tuples
+of batch-first tensors, so greedy and beam search work for the baselines too.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, replace
+from typing import Callable
 
 import torch
 import torch.nn.functional as F
@@ -56,9 +58,19 @@ class ModelConfig:
     name_swap: float = 0.2     # training only: chance an ingredient's embedding is another's
     step_positions: bool = True  # the memory decoders' queries carry the step's index
     gate_reads_query: bool = True  # ours: the GRU reads the step's query, not e_tgt alone
+    object_records: bool = False  # ours: a GRU-gated record per candidate, read by the object pointer
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+
+# what the models of configs written before these fields existed had
+_LEGACY = {"step_positions": False, "gate_reads_query": False, "object_records": False}
+
+
+def config_from_dict(stored: dict) -> ModelConfig:
+    """A stored config; a field it predates takes the value its model was trained with."""
+    return ModelConfig(**{**_LEGACY, **stored})
 
 
 @dataclass
@@ -173,8 +185,9 @@ class Heads(nn.Module):
         self.target_query = nn.Linear(c.hidden, c.hidden)
         self.scale = 1.0 / math.sqrt(c.hidden)
 
-    def forward(self, m: torch.Tensor, ctx: Context) -> StepLogits:
-        """m is (B, H) for one step or (B, T, H) for all steps at once."""
+    def forward(self, m: torch.Tensor, ctx: Context, record_logits: torch.Tensor | None = None) -> StepLogits:
+        """m is (B, H) for one step or (B, T, H) for all steps at once; `record_logits`, shaped
+        like the object logits, is what the decoder adds to them (its object records)."""
         z = self.norm(m)
         mask = ctx.candidate_mask if m.dim() == 2 else ctx.candidate_mask.unsqueeze(1)
 
@@ -193,6 +206,8 @@ class Heads(nn.Module):
         else:
             objects = point(self.object_query, ctx.object_keys)
             targets = point(self.target_query, ctx.target_keys)
+        if record_logits is not None:
+            objects = objects + record_logits
         return StepLogits(self.actions(z), objects, self.relations(z), targets, self.stop(z).squeeze(-1))
 
     def lookup(self, ctx: Context, feed_object: nn.Linear, feed_target: nn.Linear) -> Lookup:
@@ -204,6 +219,8 @@ class Heads(nn.Module):
 class Proposal(nn.Module):
     """Encoder, feedback embedding and heads shared by every decoder; subclasses define
     `start` and `step` (and may override `teacher` to run all steps at once)."""
+
+    keeps_records = False  # whether the decoder can keep object records (`ModelConfig.object_records`)
 
     def __init__(self, c: ModelConfig) -> None:
         super().__init__()
@@ -259,21 +276,40 @@ class Proposal(nn.Module):
     def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
         raise NotImplementedError
 
-    def teacher(self, ctx: Context, targets: Targets) -> list[torch.Tensor]:
-        """m_t for every decode step t = 0..T, feeding back the gold subgoals."""
-        state, outputs = self.start(ctx), []
+    def record(self, state: State, objects: torch.Tensor, done: torch.Tensor) -> State:
+        """Note that the chosen subgoals (embedded as `done`) acted on `objects` (candidate
+        indices, IGNORE for none); only a decoder that keeps object records changes state."""
+        return state
+
+    def record_logits(self, ctx: Context, state: State, m: torch.Tensor) -> torch.Tensor | None:
+        """What the decoder's object records add to the object logits at this step."""
+        return None
+
+    def logits(self, ctx: Context, state: State, m: torch.Tensor) -> StepLogits:
+        return self.heads(m, ctx, self.record_logits(ctx, state, m))
+
+    def teacher(self, ctx: Context, targets: Targets) -> tuple[list[torch.Tensor], list[torch.Tensor]]:
+        """m_t for every decode step t = 0..T, feeding back the gold subgoals, and the object
+        records' biases at every step (none for a decoder without records)."""
+        state, outputs, biases = self.start(ctx), [], []
         for t in range(targets.stop.shape[1]):
-            prev = None if t == 0 else self.feedback(
-                ctx, targets.actions[:, t - 1], targets.objects[:, t - 1],
-                targets.relations[:, t - 1], targets.targets[:, t - 1])
+            prev = None
+            if t > 0:
+                prev = self.feedback(ctx, targets.actions[:, t - 1], targets.objects[:, t - 1],
+                                     targets.relations[:, t - 1], targets.targets[:, t - 1])
+                state = self.record(state, targets.objects[:, t - 1], prev)
             m, state = self.step(ctx, state, self.query(ctx, prev), t)
             outputs.append(m)
-        return outputs
+            bias = self.record_logits(ctx, state, m)
+            if bias is not None:
+                biases.append(bias)
+        return outputs, biases
 
     def loss(self, inputs: Inputs, targets: Targets) -> tuple[torch.Tensor, dict[str, float]]:
         ctx = self.context(inputs)
-        outputs = torch.stack(self.teacher(ctx, targets), dim=1)  # (B, T + 1, H)
-        return _losses(self.heads(outputs, ctx), targets)
+        outputs, biases = self.teacher(ctx, targets)
+        bias = torch.stack(biases, dim=1) if biases else None  # (B, T + 1, C)
+        return _losses(self.heads(torch.stack(outputs, dim=1), ctx, bias), targets)
 
 
 def _disguise_names(inputs: Inputs, swap: float, noise: float) -> Inputs:
@@ -349,7 +385,23 @@ def at_step(position: nn.Embedding | None, query: torch.Tensor, t: int) -> torch
 
 
 class MemoryProposer(Proposal):
-    """Ours: the GRU-gated external memory."""
+    """Ours: the GRU-gated external memory, and (with `object_records`) a record per
+    candidate object.
+
+    The paper's memory holds one entry per step, so "which ingredients are done, and how
+    far along its progress line is each" must be read back out of one query vector: on
+    unseen ingredients, two thirds of the failed subgoals of the model without records
+    (1,326 of 1,973) chose a finished ingredient again in place of the one still waiting.
+    An object record keeps that per ingredient: when a subgoal acts on input ingredient o,
+    r_o = GRU(subgoal, r_o), a gate like the memory's deciding what the record keeps, and
+    the object pointer reads every ingredient's record (zero: untouched). Kitchen objects
+    and products keep none; the failures were about ingredients.
+
+    State: (keys, values) of the memory; the records (B, N, H), or (B, 0) without them; the
+    GRU's input gates when they read e_tgt alone (computed once per sequence), or (B, 0).
+    """
+
+    keeps_records = True
 
     def __init__(self, c: ModelConfig) -> None:
         super().__init__(c)
@@ -358,15 +410,15 @@ class MemoryProposer(Proposal):
         self.attend_norm = nn.LayerNorm(c.hidden)
         self.gru = nn.GRUCell(c.hidden, c.hidden)
         self.position = step_positions(c)
+        if c.object_records:
+            self.record_gru = nn.GRUCell(c.hidden, c.hidden)
+            self.record_read = nn.Linear(c.hidden, c.hidden)
 
     def start(self, ctx: Context) -> State:
-        """(keys, values) of M_0 = [m_0], and the GRU's input gates when they read e_tgt
-        alone (then they are computed once per sequence rather than once per step)."""
         batch = ctx.e_tgt.shape[0]
         keys, values = self.attend.append(self.attend.empty(batch, ctx.e_tgt), self.memory0.expand(batch, -1))
-        if self.config.gate_reads_query:
-            return keys, values
-        return keys, values, self._gates_in(ctx.e_tgt)
+        gates = ctx.e_tgt.new_zeros(batch, 0) if self.config.gate_reads_query else self._gates_in(ctx.e_tgt)
+        return keys, values, empty_records(ctx, self.config.object_records), gates
 
     def _gates_in(self, x: torch.Tensor) -> torch.Tensor:
         return F.linear(x, self.gru.weight_ih, self.gru.bias_ih)
@@ -381,8 +433,47 @@ class MemoryProposer(Proposal):
         return (1 - z) * n + z * h
 
     def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
-        keys, values, *fixed_gates = state
+        keys, values, records, gates = state
         query = at_step(self.position, query, t)
         h = self.attend_norm(query + self.attend(query, (keys, values)))
-        m = self._gru(fixed_gates[0] if fixed_gates else self._gates_in(query), h)
-        return m, (*self.attend.append((keys, values), m), *fixed_gates)
+        m = self._gru(gates if gates.shape[-1] else self._gates_in(query), h)
+        return m, (*self.attend.append((keys, values), m), records, gates)
+
+    def record(self, state: State, objects: torch.Tensor, done: torch.Tensor) -> State:
+        keys, values, records, gates = state
+        if not self.config.object_records:
+            return state
+        return keys, values, write_records(records, objects, lambda old: self.record_gru(done, old)), gates
+
+    def record_logits(self, ctx: Context, state: State, m: torch.Tensor) -> torch.Tensor | None:
+        if not self.config.object_records:
+            return None
+        return read_records(self.record_read, self.heads, m, state[2], ctx)
+
+
+def empty_records(ctx: Context, used: bool) -> torch.Tensor:
+    """A record per input ingredient (the candidates' first columns), zero: untouched; or
+    (B, 0) for a decoder that keeps none."""
+    batch = ctx.e_tgt.shape[0]
+    if not used:
+        return ctx.e_tgt.new_zeros(batch, 0)
+    return ctx.e_tgt.new_zeros(batch, ctx.tokens.shape[1] - 1, ctx.e_tgt.shape[-1])
+
+
+def write_records(records: torch.Tensor, objects: torch.Tensor,
+                  update: Callable[[torch.Tensor], torch.Tensor]) -> torch.Tensor:
+    """The records with each row's acted-on ingredient's record r replaced by update(r);
+    an object that is no input ingredient (a kitchen object, a product, IGNORE) keeps none."""
+    ingredient = (objects >= 0) & (objects < records.shape[1])
+    chosen = torch.where(ingredient, objects, torch.zeros_like(objects))
+    old = records[torch.arange(len(chosen), device=chosen.device), chosen]
+    # a one-hot write keeps the update differentiable without in-place indexing
+    write = F.one_hot(chosen, records.shape[1]).to(records.dtype) * ingredient.unsqueeze(-1)
+    return records + write.unsqueeze(-1) * (update(old) - old).unsqueeze(1)
+
+
+def read_records(read: nn.Linear, heads: Heads, m: torch.Tensor, records: torch.Tensor,
+                 ctx: Context) -> torch.Tensor:
+    """The object logits' share from the records, (B, C): zero for the fixed candidates."""
+    scores = torch.einsum("bh,bnh->bn", read(heads.norm(m)), records) * heads.scale
+    return F.pad(scores, (0, ctx.candidates.shape[1] - records.shape[1]))

@@ -17,11 +17,11 @@ from tqdm import tqdm
 
 from domains.errors import InvalidInputError
 from learned.batch import collate
-from learned.baselines import MODELS, build_model
+from learned.baselines import MODELS, build_model, records_refusal
 from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, resume_path, save_checkpoint
 from learned.dataset import Dataset, DatasetOptions, Roles, RecipeLike, build_dataset, save_dataset
 from learned.embedding_cache import EmbeddingCache, atomic_save
-from learned.model import ModelConfig
+from learned.model import ModelConfig, config_from_dict
 
 
 @dataclass(frozen=True)
@@ -38,6 +38,7 @@ class TrainOptions:
     train_size: int | None = None  # use only this many training samples (the size ablation)
     hidden: int = 512
     progress: bool = True
+    object_records: bool | None = None  # None: the model's own (ours keeps records, the paper's baselines none)
 
     def check(self) -> None:
         if self.model not in MODELS:
@@ -47,6 +48,8 @@ class TrainOptions:
                 raise InvalidInputError(f"{name} must be at least 1, got {getattr(self, name)}")
         if self.lr <= 0:
             raise InvalidInputError(f"lr must be positive, got {self.lr}")
+        if self.object_records and not MODELS[self.model].keeps_records:
+            raise InvalidInputError(f"--object-records: {records_refusal(self.model)}")
 
 
 def embedding_table(dataset: Dataset, encoder: str, cache: EmbeddingCache | None = None) -> dict[str, torch.Tensor]:
@@ -64,7 +67,15 @@ def _batches(n: int, size: int, rng: random.Random) -> Iterable[list[int]]:
 
 def _budget(options: TrainOptions) -> dict:
     """What a resumed run must share with the run it continues (it may add epochs)."""
-    return {k: v for k, v in asdict(options).items() if k not in ("epochs", "out", "resume", "progress")}
+    budget = {k: v for k, v in asdict(options).items() if k not in ("epochs", "out", "resume", "progress")}
+    if budget["object_records"] in (None, _own_records(options.model)):  # as runs from before the option
+        del budget["object_records"]
+    return budget
+
+
+def _own_records(model: str) -> bool:
+    """Whether a model keeps object records unless told: ours does; the paper's baselines not."""
+    return model == "ours"
 
 
 def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor]) -> Path:
@@ -77,8 +88,10 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
     if not train:
         raise InvalidInputError("the training split is empty: no recipe has split 'train'")
     dim = next(iter(table.values())).shape[-1]
+    records = _own_records(options.model) if options.object_records is None else options.object_records
     config = ModelConfig(kind=options.model, text_dim=dim, hidden=options.hidden,
-                         skills=len(dataset.vocab.skills), relations=len(dataset.vocab.relations))
+                         skills=len(dataset.vocab.skills), relations=len(dataset.vocab.relations),
+                         object_records=records)
     model = build_model(config)
     optimizer = torch.optim.Adam(model.parameters(), lr=options.lr)
     embed = lambda names: torch.stack([table[n] for n in names])
@@ -89,7 +102,7 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
         if state.get("budget") != _budget(options):
             raise InvalidInputError(f"{resume} was written by a run with other options "
                                     f"({state.get('budget')}); delete it or train without resume")
-        if state.get("config") != config.to_dict():  # same shapes can mean another model
+        if config_from_dict(state.get("config", {})) != config:  # same shapes can mean another model
             raise InvalidInputError(f"{resume} was written for another model configuration "
                                     f"({state.get('config')}); delete it or train without resume")
         model.load_state_dict(state["model"])

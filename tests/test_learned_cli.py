@@ -24,6 +24,9 @@ def test_bad_options_exit_2_with_one_line(capsys, tmp_path):
     assert exited.value.code == 2 and "2000,0" in capsys.readouterr().err
     assert main(["evaluate", "--draws", "50"]) == 2
     assert "--draws 50" in capsys.readouterr().err
+    assert main(["train", "--model", "trnsf", "--object-records", "--out", str(tmp_path / "x.pt")]) == 2
+    err = capsys.readouterr().err
+    assert "'trnsf' keeps no object records" in err and len(err.strip().splitlines()) == 1
 
 
 def test_table_row_from_a_checkpoint_of_another_budget_is_refused_before_training(capsys):

@@ -87,3 +87,19 @@ def test_encoder_ablation_takes_a_row_already_measured_under_its_budget(tmp_path
                             known={"hash": shipped})
     assert rows == {"hash": shipped}
     assert not list(tmp_path.iterdir())  # nothing trained
+
+
+def test_records_ablation_trains_ours_and_mem_with_and_without_records(tmp_path):
+    from learned.checkpoint import load_checkpoint
+    from learned.evaluate import records_ablation
+    from learned.train import TrainOptions
+
+    data = small_dataset(6)
+    table = embedding_table(data, "hash", EmbeddingCache("hash", root=None, factory=lambda name: HashEncoder()))
+    shipped = {"model": "ours", "unseen_ingredients": 0.5, "checkpoint": True}
+    options = TrainOptions(epochs=1, batch_size=16, hidden=32, progress=False, encoder="hash")
+    rows = records_ablation(options, data, score, out_dir=tmp_path, table=table, known={"ours": shipped})
+    assert list(rows) == ["ours", "ours-no-records", "mem", "mem-records"] and rows["ours"] is shipped
+    kept = {name: load_checkpoint(tmp_path / f"{name}.pt").model.config for name in list(rows)[1:]}
+    assert [(c.kind, c.object_records) for c in kept.values()] == [("ours", False), ("mem", False), ("mem", True)]
+    assert not (tmp_path / "ours.pt").exists()  # the known row is not trained again

@@ -72,22 +72,83 @@ def test_batch_shapes_and_candidate_masks():
     assert (targets.objects != IGNORE).sum() == targets.step_mask.sum()
 
 
-@pytest.mark.parametrize("kind", sorted(MODELS))
-def test_every_model_gives_masked_step_logits(kind):
+VARIANTS = [(kind, False) for kind in sorted(MODELS)] + [("ours", True), ("mem", True)]  # (kind, object records)
+
+
+def _small_model(data, kind: str = "ours", records: bool = False, dropout: float = 0.1):
+    return build_model(ModelConfig(kind=kind, text_dim=16, hidden=32, ff=64, dropout=dropout,
+                                   relations=len(data.vocab.relations), object_records=records))
+
+
+@pytest.mark.parametrize("kind, records", VARIANTS)
+def test_every_model_gives_masked_step_logits(kind, records):
     data = small_dataset(10)
     inputs, targets = collate(data.splits["train"][:3], data.vocab, _embed)
-    model = build_model(ModelConfig(kind=kind, text_dim=16, hidden=32, ff=64, relations=len(data.vocab.relations)))
+    model = _small_model(data, kind, records)
     ctx = model.context(inputs)
-    m, state = model.step(ctx, model.start(ctx), model.query(ctx, None), 0)
-    logits = model.heads(m, ctx)
+    start = model.start(ctx)
+    m, state = model.step(ctx, start, model.query(ctx, None), 0)
+    logits = model.logits(ctx, state, m)
     assert m.shape == (3, 32) and logits.actions.shape == (3, 10) and logits.stop.shape == (3,)
     assert torch.isinf(logits.objects[~inputs.candidate_mask]).all()
     assert torch.isfinite(logits.objects[inputs.candidate_mask]).all()
     loss, parts = model.loss(inputs, targets)
     loss.backward()
     assert torch.isfinite(loss) and set(parts) == {"actions", "object", "relation", "target", "stop"}
-    teacher = torch.stack(model.teacher(ctx, targets), 1)
-    assert teacher.shape == (3, targets.stop.shape[1], 32)
+    outputs, biases = model.teacher(ctx, targets)
+    assert torch.stack(outputs, 1).shape == (3, targets.stop.shape[1], 32)
+    assert all(b.shape == (3, inputs.candidates.shape[1]) for b in biases)
+
+
+@pytest.mark.parametrize("kind", ["ours", "mem"])
+def test_object_records_note_only_the_ingredient_acted_on(kind):
+    """A record is written for an input ingredient that a subgoal acted on, and for nothing
+    else (a kitchen object or product, or no object); the pointer reads exactly those."""
+    data = small_dataset(10)
+    inputs, _ = collate(data.splits["train"][:3], data.vocab, _embed)
+    model = _small_model(data, kind, records=True).eval()
+    n = inputs.ingredients.shape[1]
+    with torch.no_grad():
+        ctx = model.context(inputs)
+        m, state = model.step(ctx, model.start(ctx), model.query(ctx, None), 0)
+        assert not model.record_logits(ctx, state, m).any()  # nothing done yet
+        acted_on = torch.tensor([1, n, IGNORE])  # an ingredient; the first fixed candidate; none
+        state = model.record(state, acted_on, torch.randn(3, 32))
+        written = state[2].abs().sum(-1) > 0
+        expected = torch.zeros(3, n, dtype=torch.bool)
+        expected[0, 1] = True
+        assert torch.equal(written, expected)
+        read = model.record_logits(ctx, state, m)
+        assert read.shape == inputs.candidate_mask.shape
+        assert torch.equal(read != 0, torch.nn.functional.pad(expected, (0, read.shape[1] - n)))
+
+
+@pytest.mark.parametrize("kind", ["ours", "mem"])
+def test_decoding_step_by_step_gives_the_teachers_logits_with_object_records(kind):
+    """Decoding (lookup tables, a record after every choice) and training (the teacher over
+    gold subgoals) must see the same object logits, or the model decodes what it never
+    learned."""
+    data = small_dataset(10)
+    inputs, targets = collate(data.splits["train"][:3], data.vocab, _embed)
+    model = _small_model(data, kind, records=True, dropout=0.0).eval()
+    with torch.no_grad():
+        plain = model.context(inputs)
+        outputs, records = model.teacher(plain, targets)
+        taught = model.heads(torch.stack(outputs, 1), plain, torch.stack(records, 1)).objects
+        ctx = model.decoding_context(inputs)
+        state, prev = model.start(ctx), None
+        for t in range(targets.stop.shape[1]):
+            if t:
+                gold = (targets.actions[:, t - 1], targets.objects[:, t - 1],
+                        targets.relations[:, t - 1], targets.targets[:, t - 1])
+                prev = model.feedback(ctx, *gold)
+                state = model.record(state, gold[1], prev)
+            m, state = model.step(ctx, state, model.query(ctx, prev), t)
+            stepped = model.logits(ctx, state, m).objects
+            finite = torch.isfinite(stepped)
+            assert torch.equal(finite, torch.isfinite(taught[:, t]))
+            assert torch.allclose(stepped[finite], taught[:, t][finite], atol=1e-5)
+        assert state[2].abs().sum() > 0
 
 
 def test_transformer_teacher_matches_its_step_by_step_decoding():
@@ -95,18 +156,18 @@ def test_transformer_teacher_matches_its_step_by_step_decoding():
     inputs, targets = collate(data.splits["train"][:2], data.vocab, _embed)
     model = build_model(ModelConfig(kind="trnsf", text_dim=16, hidden=32, ff=64, dropout=0.0)).eval()
     ctx = model.context(inputs)
-    parallel = torch.stack(model.teacher(ctx, targets), 1)
-    sequential = torch.stack(super(type(model), model).teacher(ctx, targets), 1)
+    parallel = torch.stack(model.teacher(ctx, targets)[0], 1)
+    sequential = torch.stack(super(type(model), model).teacher(ctx, targets)[0], 1)
     assert torch.allclose(parallel, sequential, atol=1e-4)
 
 
-@pytest.mark.parametrize("kind", sorted(MODELS))
-def test_decoding_lookup_tables_give_the_same_logits_and_feedback(kind):
+@pytest.mark.parametrize("kind, records", VARIANTS)
+def test_decoding_lookup_tables_give_the_same_logits_and_feedback(kind, records):
     """The per-candidate tables of decoding_context are an algebraic shortcut: the step
     logits and the feedback must equal those computed from the weights."""
     data = small_dataset(10)
     inputs, targets = collate(data.splits["train"][:3], data.vocab, _embed)
-    model = build_model(ModelConfig(kind=kind, text_dim=16, hidden=32, ff=64, relations=len(data.vocab.relations))).eval()
+    model = _small_model(data, kind, records).eval()
     with torch.no_grad():
         plain, fast = model.context(inputs), model.decoding_context(inputs)
         assert plain.lookup is None and fast.lookup is not None
@@ -203,16 +264,20 @@ def test_a_resume_file_of_another_architecture_is_refused(tmp_path, monkeypatch)
 
 
 def test_a_checkpoint_written_before_a_config_field_loads_as_its_model_was(tmp_path):
-    """Fields added since (step positions, the gate reading the query) take the value the
-    old model had, not today's default: the same weights mean another model otherwise."""
+    """Fields added since (step positions, the gate reading the query, object records) take
+    the value the old model had, not today's default: the same weights mean another model
+    otherwise."""
     data = small_dataset(4)
     table = embedding_table(data, "hash", _cache())
     options = TrainOptions(epochs=1, batch_size=8, hidden=32, progress=False, encoder="hash", out=tmp_path / "m.pt")
     path = fit(options, data, table)
     stored = torch.load(path, weights_only=True)
-    assert stored["config"]["gate_reads_query"] and stored["config"]["step_positions"]
-    del stored["config"]["gate_reads_query"], stored["config"]["step_positions"]
-    stored["state_dict"] = {k: v for k, v in stored["state_dict"].items() if not k.startswith("position.")}
+    fields = ("gate_reads_query", "step_positions", "object_records")
+    assert all(stored["config"][f] for f in fields)
+    for f in fields:
+        del stored["config"][f]
+    stored["state_dict"] = {k: v for k, v in stored["state_dict"].items()
+                            if not k.startswith(("position.", "record_"))}
     torch.save(stored, tmp_path / "old.pt")
     config = load_proposer(tmp_path / "old.pt").model.config
-    assert not config.gate_reads_query and not config.step_positions
+    assert not any(getattr(config, f) for f in fields)

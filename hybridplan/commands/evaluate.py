@@ -15,8 +15,8 @@ from domains.errors import InvalidInputError
 from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, load_checkpoint
 from learned.dataset import DatasetOptions, build_dataset
 from learned.decode import Proposer, load_proposer
-from learned.evaluate import (CHECKPOINTS, compare_models, encoder_ablation, evaluate, evaluate_draws,
-                              evaluate_foon, save_results, size_ablation)
+from learned.evaluate import (CHECKPOINTS, RECORDS_VARIANTS, compare_models, encoder_ablation, evaluate,
+                              evaluate_draws, evaluate_foon, records_ablation, save_results, size_ablation)
 from learned.knowledge import cooking_knowledge
 from learned.train import TrainOptions
 from verify.metrics import score
@@ -36,8 +36,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "have been trained under the same budget")
     p.add_argument("--resume", action="store_true",
                    help="continue interrupted comparison or ablation training from its last epoch")
-    p.add_argument("--ablation", choices=("size", "encoder"), action="append", default=[],
-                   help="train and evaluate the paper's ablations")
+    p.add_argument("--ablation", choices=("size", "encoder", "records"), action="append", default=[],
+                   help="train and evaluate an ablation: the paper's two (training-set size, text "
+                        "encoder), or ours and Mem with and without object records")
     p.add_argument("--sizes", type=_size_list, default=None, metavar="LIST",
                    help="training-set sizes of the size ablation (default 2000,6000,10000,18000)")
     p.add_argument("--epochs", type=int, default=None, help="epochs for models trained here")
@@ -94,9 +95,14 @@ def run(args: argparse.Namespace) -> int:
         if kind == "size":
             sizes = {"sizes": args.sizes} if args.sizes else {}
             result["ablation_size"] = size_ablation(options, dataset, score, **sizes)
-        else:
+        elif kind == "encoder":
             result["ablation_encoder"] = encoder_ablation(options, dataset, score,
-                                                          known=_own_encoder_row(result, ckpt, options))
+                                                          known=_own_row(result, ckpt, options, ckpt.encoder))
+        else:
+            variant = {v: name for name, v in RECORDS_VARIANTS.items()}.get(
+                (ckpt.model.config.kind, ckpt.model.config.object_records))
+            known = _own_row(result, ckpt, replace(options, model=ckpt.model.config.kind), variant)
+            result["ablation_records"] = records_ablation(options, dataset, score, known=known)
         save_results(f"ablation_{kind}", result[f"ablation_{kind}"], command)
     if args.save:
         save_results("evaluate", result, command)
@@ -157,16 +163,17 @@ def _check_same_budget(meta: dict, options: TrainOptions) -> None:
                                 f"than this comparison; add its model to --models")
 
 
-def _own_encoder_row(result: dict, ckpt: Checkpoint, options: TrainOptions) -> dict[str, dict]:
-    """The evaluated checkpoint's row for its own encoder, when it is an ours model trained
-    under this ablation's budget (the shipped model is MiniLM's CLS row); else nothing."""
-    if ckpt.model.config.kind != options.model:
+def _own_row(result: dict, ckpt: Checkpoint, options: TrainOptions, row: str | None) -> dict[str, dict]:
+    """The evaluated checkpoint as the ablation's row `row`, when it is a model of the
+    ablation's kind trained under its budget (the shipped model is the encoder ablation's
+    MiniLM CLS row and the records ablation's ours row); else nothing."""
+    if row is None or ckpt.model.config.kind != options.model:
         return {}
     try:
         _check_same_budget(ckpt.meta, options)
     except InvalidInputError:
         return {}
-    return {ckpt.encoder: _checkpoint_row(result, ckpt.meta)}
+    return {row: _checkpoint_row(result, ckpt.meta)}
 
 
 def _checkpoint_row(result: dict, meta: dict) -> dict:

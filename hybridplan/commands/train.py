@@ -25,6 +25,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=TrainOptions.seed)
     p.add_argument("--samples-per-recipe", type=int, default=TrainOptions.samples_per_recipe)
     p.add_argument("--encoder", default=TrainOptions.encoder, help="minilm, minilm-mean, bert:PATH, ...")
+    p.add_argument("--object-records", action=argparse.BooleanOptionalAction, default=None,
+                   help="keep a record per ingredient for the object pointer (ours and mem; "
+                        "default: ours does, the paper's baselines do not)")
     p.add_argument("--out", type=Path, default=None, help=f"checkpoint path (default {DEFAULT_CHECKPOINT} for ours)")
     p.add_argument("--resume", action="store_true", help="continue from the last finished epoch")
     p.add_argument("--write-card", action="store_true", help=f"also rewrite {CARD_PATH.name}")
@@ -38,7 +41,8 @@ def run(args: argparse.Namespace) -> int:
     out = args.out or (DEFAULT_CHECKPOINT if args.model == "ours" else DEFAULT_CHECKPOINT.with_name(f"{args.model}.pt"))
     options = TrainOptions(model=args.model, epochs=args.epochs, batch_size=args.batch_size, lr=args.lr,
                            seed=args.seed, samples_per_recipe=args.samples_per_recipe, out=out,
-                           resume=args.resume, encoder=args.encoder, progress=not args.quiet)
+                           resume=args.resume, encoder=args.encoder, progress=not args.quiet,
+                           object_records=args.object_records)
     options.check()
     began = time.perf_counter()
     recipes, roles, held_out = cooking_knowledge()

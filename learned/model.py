@@ -19,7 +19,10 @@ unfamiliar. On the unseen-ingredient split after one epoch: 58% without them, 65
 jitter and linear keys alone, 88% with both. A third: the query carries a learned
 embedding of the step index (`step_positions`; 94% after one epoch), as the transformer
 baseline's does; the Mem baseline has it too, so the two differ only in the gate and what
-it reads.
+it reads. A fourth, ours alone among Table I's rows: object records (`object_records`,
+see MemoryProposer), a gated record per input ingredient that the object pointer reads
+(at the shipped budget: 97.18% on unseen ingredients and 85.1% of whole plans exact,
+against 96.05% and 77.5% without).
 
 Every decoder shares one step interface: `start(ctx) -> state`, `step(ctx, state, query)
 -> (m_t, state)`, `logits(ctx, state, m_t)`, and `record(state, object, subgoal)` once a

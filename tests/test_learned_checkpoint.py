@@ -22,7 +22,8 @@ def test_shipped_checkpoint_is_small_and_loads_fast(shipped):
     proposer, seconds = shipped
     assert DEFAULT_CHECKPOINT.stat().st_size < 30e6
     assert seconds < 2.0, f"loading took {seconds:.2f} s"
-    assert proposer.model.config.kind == "ours" and proposer.model.config.hidden == 512
+    config = proposer.model.config
+    assert config.kind == "ours" and config.hidden == 512 and config.object_records
 
 
 def test_club_sandwich_uses_a_held_out_substitute(shipped):

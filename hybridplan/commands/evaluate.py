@@ -86,11 +86,6 @@ def run(args: argparse.Namespace) -> int:
         trained = args.models or [key for key, _ in ROWS]
         result["models"] = {**compare_models(options, dataset, score, models=trained), **kept}
         save_results("table1", result["models"], command)
-    if args.draws:
-        result["draws"] = _draws(args, proposer, ckpt.model.config.kind, result, dataset,
-                                 (recipes, roles, held_out))
-        if args.all_models or args.save:  # beside Table I, or with the evaluation saved
-            save_results("draws", result["draws"], command)
     for kind in args.ablation:
         if kind == "size":
             sizes = {"sizes": args.sizes} if args.sizes else {}
@@ -104,6 +99,11 @@ def run(args: argparse.Namespace) -> int:
             known = _own_row(result, ckpt, replace(options, model=ckpt.model.config.kind), variant)
             result["ablation_records"] = records_ablation(options, dataset, score, known=known)
         save_results(f"ablation_{kind}", result[f"ablation_{kind}"], command)
+    if args.draws:
+        result["draws"] = _draws(args, proposer, ckpt.model.config.kind, result, dataset,
+                                 (recipes, roles, held_out))
+        if args.all_models or args.ablation or args.save:  # beside the tables, or the evaluation saved
+            save_results("draws", result["draws"], command)
     if args.save:
         save_results("evaluate", result, command)
     if args.json:
@@ -117,12 +117,14 @@ def run(args: argparse.Namespace) -> int:
 
 def _draws(args: argparse.Namespace, proposer: Proposer, kind: str, result: dict, dataset,
            knowledge: tuple) -> dict:
-    """The evaluated model's, and with --all-models every model trained here, success on the
-    test split and on `args.draws` more test draws (datasets of the next seeds)."""
+    """The evaluated model's, and every model trained here for Table I or the records
+    ablation, success on the test split and on `args.draws` more test draws (the datasets
+    of the next seeds)."""
     seeds = [dataset.options.seed + k for k in range(args.draws + 1)]
     draws = [dataset.splits["test"]] + [
         build_dataset(*knowledge, replace(dataset.options, seed=seed)).splits["test"] for seed in seeds[1:]]
-    trained = [name for name, row in result.get("models", {}).items() if not row.get("checkpoint")]
+    rows = {**result.get("models", {}), **result.get("ablation_records", {})}
+    trained = [name for name, row in rows.items() if not row.get("checkpoint")]
     proposers = {kind: proposer, **{name: load_proposer(CHECKPOINTS / f"{name}.pt") for name in trained}}
     rates = evaluate_draws(proposers, draws, score)
     return {"seeds": seeds, "samples": [len(d) for d in draws], "unseen_ingredients": rates,

@@ -6,8 +6,9 @@ Decoder (ours): h_t = MHA(q_t, M_{t-1}, M_{t-1}), m_t = GRU(q_t, h_t), M_t = [m_
 where q_t = e_tgt + the embedding of the subgoal chosen at t-1 (the feedback) and m_0 is
 learned. The GRU gate decides how much of the attended memory the new entry keeps. The
 paper's GRU reads e_tgt; ours reads the step's query, e_tgt plus the feedback, so the gate
-knows what was just done (`gate_reads_query`; at the shipped budget: 96.05% on unseen
-ingredients and 27.0% on unseen recipes, against 95.88% and 22.6% with e_tgt).
+knows what was just done (`gate_reads_query`; at the shipped budget, before object
+records: 96.05% on unseen ingredients and 27.0% on unseen recipes, against 95.88% and
+22.6% with e_tgt).
 Heads from m_t: actions (multi-label), object and target (pointers over the candidates'
 frozen embeddings, so unseen names can be chosen), relation and stop.
 

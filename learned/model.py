@@ -469,6 +469,8 @@ def write_records(records: torch.Tensor, objects: torch.Tensor,
     """The records with each row's acted-on ingredient's record r replaced by update(r);
     an object that is no input ingredient (a kitchen object, a product, IGNORE) keeps none."""
     ingredient = (objects >= 0) & (objects < records.shape[1])
+    if not ingredient.any():  # a step on the stove or a product: nothing to write, no update to run
+        return records
     chosen = torch.where(ingredient, objects, torch.zeros_like(objects))
     old = records[torch.arange(len(chosen), device=chosen.device), chosen]
     # a one-hot write keeps the update differentiable without in-place indexing

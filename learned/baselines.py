@@ -14,7 +14,7 @@ from torch import nn
 from domains.errors import InvalidInputError, UnknownNameError
 from learned.batch import Targets
 from learned.model import (Context, IncrementalAttention, MemoryProposer, ModelConfig, Proposal, State,
-                           at_step, empty_records, read_records, step_positions, write_records)
+                           at_step, empty_records, step_positions)
 
 
 class RNNProposer(Proposal):
@@ -96,16 +96,8 @@ class UngatedMemoryProposer(Proposal):
         m = h + self.ff(h)
         return m, (*self.attend.append((keys, values), m), records)
 
-    def record(self, state: State, objects: torch.Tensor, done: torch.Tensor) -> State:
-        keys, values, records = state
-        if not self.config.object_records:
-            return state
-        return keys, values, write_records(records, objects, lambda old: old + self.record_add(done))
-
-    def record_logits(self, ctx: Context, state: State, m: torch.Tensor) -> torch.Tensor | None:
-        if not self.config.object_records:
-            return None
-        return read_records(self.record_read, self.heads, m, state[2], ctx)
+    def update_record(self, old: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
+        return old + self.record_add(done)
 
 
 MODELS: dict[str, type[Proposal]] = {"ours": MemoryProposer, "rnn": RNNProposer,

@@ -44,6 +44,7 @@ from torch import nn
 from learned.batch import IGNORE, Inputs, Targets
 
 State = tuple[torch.Tensor, ...]
+RECORDS = 2  # where a decoder that keeps object records holds them in its state
 
 
 @dataclass(frozen=True)
@@ -62,7 +63,7 @@ class ModelConfig:
     name_swap: float = 0.2     # training only: chance an ingredient's embedding is another's
     step_positions: bool = True  # the memory decoders' queries carry the step's index
     gate_reads_query: bool = True  # ours: the GRU reads the step's query, not e_tgt alone
-    object_records: bool = False  # ours: a GRU-gated record per candidate, read by the object pointer
+    object_records: bool = False  # ours: a GRU-gated record per input ingredient, read by the object pointer
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -282,12 +283,22 @@ class Proposal(nn.Module):
 
     def record(self, state: State, objects: torch.Tensor, done: torch.Tensor) -> State:
         """Note that the chosen subgoals (embedded as `done`) acted on `objects` (candidate
-        indices, IGNORE for none); only a decoder that keeps object records changes state."""
-        return state
+        indices, IGNORE for none). A decoder that keeps object records holds them at
+        state[RECORDS] and says how one is updated (`update_record`); others keep state."""
+        if not self.config.object_records:
+            return state
+        records = write_records(state[RECORDS], objects, lambda old: self.update_record(old, done))
+        return (*state[:RECORDS], records, *state[RECORDS + 1:])
+
+    def update_record(self, old: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
+        """An ingredient's record after the subgoal `done` acted on it (record keepers only)."""
+        raise NotImplementedError
 
     def record_logits(self, ctx: Context, state: State, m: torch.Tensor) -> torch.Tensor | None:
         """What the decoder's object records add to the object logits at this step."""
-        return None
+        if not self.config.object_records:
+            return None
+        return read_records(self.record_read, self.heads, m, state[RECORDS], ctx)
 
     def logits(self, ctx: Context, state: State, m: torch.Tensor) -> StepLogits:
         return self.heads(m, ctx, self.record_logits(ctx, state, m))
@@ -389,8 +400,8 @@ def at_step(position: nn.Embedding | None, query: torch.Tensor, t: int) -> torch
 
 
 class MemoryProposer(Proposal):
-    """Ours: the GRU-gated external memory, and (with `object_records`) a record per
-    candidate object.
+    """Ours: the GRU-gated external memory, and (with `object_records`) a record per input
+    ingredient.
 
     The paper's memory holds one entry per step, so "which ingredients are done, and how
     far along its progress line is each" must be read back out of one query vector: on
@@ -443,16 +454,8 @@ class MemoryProposer(Proposal):
         m = self._gru(gates if gates.shape[-1] else self._gates_in(query), h)
         return m, (*self.attend.append((keys, values), m), records, gates)
 
-    def record(self, state: State, objects: torch.Tensor, done: torch.Tensor) -> State:
-        keys, values, records, gates = state
-        if not self.config.object_records:
-            return state
-        return keys, values, write_records(records, objects, lambda old: self.record_gru(done, old)), gates
-
-    def record_logits(self, ctx: Context, state: State, m: torch.Tensor) -> torch.Tensor | None:
-        if not self.config.object_records:
-            return None
-        return read_records(self.record_read, self.heads, m, state[2], ctx)
+    def update_record(self, old: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
+        return self.record_gru(done, old)
 
 
 def empty_records(ctx: Context, used: bool) -> torch.Tensor:

@@ -13,8 +13,8 @@ from torch import nn
 
 from domains.errors import InvalidInputError, UnknownNameError
 from learned.batch import Targets
-from learned.model import (Context, IncrementalAttention, MemoryProposer, ModelConfig, Proposal, State,
-                           at_step, empty_records, step_positions)
+from learned.lookup import Read
+from learned.model import Context, MemoryDecoder, MemoryProposer, ModelConfig, Proposal, State
 
 
 class RNNProposer(Proposal):
@@ -25,8 +25,8 @@ class RNNProposer(Proposal):
     def start(self, ctx: Context) -> State:
         return (ctx.e_tgt,)
 
-    def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
-        h = self.gru(query, state[0])
+    def step(self, ctx: Context, state: State, prev: Read | None, t: int) -> tuple[torch.Tensor, State]:
+        h = self.gru(self.query(ctx, prev), state[0])
         return h, (h,)
 
 
@@ -49,8 +49,8 @@ class TransformerProposer(Proposal):
     def start(self, ctx: Context) -> State:
         return (ctx.e_tgt.new_zeros(ctx.e_tgt.shape[0], 0, ctx.e_tgt.shape[1]),)
 
-    def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
-        x = query + self.position.weight[min(t, self.config.max_steps)]
+    def step(self, ctx: Context, state: State, prev: Read | None, t: int) -> tuple[torch.Tensor, State]:
+        x = self.query(ctx, prev) + self.position.weight[min(t, self.config.max_steps)]
         prefix = torch.cat([state[0], x.unsqueeze(1)], dim=1)
         return self._run(ctx, prefix)[:, -1], (prefix,)
 
@@ -66,38 +66,30 @@ class TransformerProposer(Proposal):
         return list(self._run(ctx, prefix).unbind(1)), []
 
 
-class UngatedMemoryProposer(Proposal):
+class UngatedMemoryProposer(MemoryDecoder):
     """Mem: the same external memory as ours, appended without the gate. With
     `object_records` (an ablation, not the paper's baseline) it keeps ours' object records,
     updated without a gate too: r_o = r_o + W subgoal."""
 
-    keeps_records = True
-
     def __init__(self, c: ModelConfig) -> None:
         super().__init__(c)
-        self.memory0 = nn.Parameter(torch.randn(c.hidden) * 0.02)
-        self.attend = IncrementalAttention(c.hidden, c.heads)
-        self.attend_norm = nn.LayerNorm(c.hidden)
         self.ff = nn.Sequential(nn.Linear(c.hidden, c.ff), nn.GELU(), nn.Linear(c.ff, c.hidden))
-        self.position = step_positions(c)
         if c.object_records:
             self.record_add = nn.Linear(c.hidden, c.hidden)
-            self.record_read = nn.Linear(c.hidden, c.hidden)
 
-    def start(self, ctx: Context) -> State:
-        batch = ctx.e_tgt.shape[0]
-        keys, values = self.attend.append(self.attend.empty(batch, ctx.e_tgt), self.memory0.expand(batch, -1))
-        return keys, values, empty_records(ctx, self.config.object_records)
+    def readers(self) -> dict[str, torch.Tensor]:
+        readers = super().readers()
+        if self.config.object_records:
+            readers["record"] = self.record_add.weight
+        return readers
 
-    def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
-        keys, values, records = state
-        query = at_step(self.position, query, t)
-        h = self.attend_norm(query + self.attend(query, (keys, values)))
+    def step(self, ctx: Context, state: State, prev: Read | None, t: int) -> tuple[torch.Tensor, State]:
+        _, h = self._attended(ctx, state, prev, t)
         m = h + self.ff(h)
-        return m, (*self.attend.append((keys, values), m), records)
+        return m, (*self.attend.append(state[:2], m), state[2])
 
-    def update_record(self, old: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
-        return old + self.record_add(done)
+    def update_record(self, old: torch.Tensor, done: Read) -> torch.Tensor:
+        return old + done.apply("record", self.record_add.weight, self.record_add.bias)
 
 
 MODELS: dict[str, type[Proposal]] = {"ours": MemoryProposer, "rnn": RNNProposer,

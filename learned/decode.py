@@ -20,6 +20,7 @@ from domains.errors import InvalidInputError
 from learned.batch import Inputs, make_inputs
 from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, load_checkpoint
 from learned.embedding_cache import EmbeddingCache
+from learned.lookup import Read
 from learned.model import Context, Proposal, StepLogits
 
 MAX_INGREDIENTS = 500
@@ -83,21 +84,25 @@ class Proposer:
             for skill in actions:
                 sets[a, index[skill]] = 1.0
         self.action_sets = sets
+        self.outside_sets = (1 - sets).T.contiguous()  # (skills, sets): 1 where a skill is not in the set
+        with torch.inference_mode():  # the lookup rows every request shares (learned/lookup.py)
+            self.shared = self.model.shared_tables(self.cache.embed(list(self.vocab.fixed)))
 
     def inputs(self, recipes: Sequence[str], ingredients: Sequence[Sequence[str]]) -> Inputs:
         return make_inputs(recipes, ingredients, self.vocab, self.cache.embed)
 
     def _scores(self, logits: StepLogits, t: int) -> _Scores:
-        sig = self.action_sets
-        actions = F.logsigmoid(logits.actions) @ sig.T + F.logsigmoid(-logits.actions) @ (1 - sig).T
+        # log p(set) = sum over its skills of log sigmoid(a) and over the others of
+        # log sigmoid(-a), which is log sigmoid(a) - a
+        actions = F.logsigmoid(logits.actions).sum(-1, keepdim=True) - logits.actions @ self.outside_sets
         stop = F.logsigmoid(logits.stop)
-        go = F.logsigmoid(-logits.stop)
+        go = stop - logits.stop
         if t == 0:
             stop, go = torch.full_like(stop, float("-inf")), torch.zeros_like(go)
         return _Scores(actions, F.log_softmax(logits.objects, -1), F.log_softmax(logits.relations, -1),
                        F.log_softmax(logits.targets, -1), stop, go)
 
-    def _feed(self, ctx: Context, a: torch.Tensor, o: torch.Tensor, r: torch.Tensor, g: torch.Tensor) -> torch.Tensor:
+    def _feed(self, ctx: Context, a: torch.Tensor, o: torch.Tensor, r: torch.Tensor, g: torch.Tensor) -> Read:
         return self.model.feedback(ctx, self.action_sets[a], o, r, g)
 
     def _subgoal(self, names: list[str], a: int, o: int, r: int, g: int) -> Subgoal:
@@ -107,22 +112,22 @@ class Proposer:
     def greedy(self, inputs: Inputs, max_steps: int = 60) -> list[Candidate]:
         """The most likely choice at every step (stop when stopping beats going on), for a
         whole batch at once."""
-        ctx = self.model.decoding_context(inputs)
+        ctx = self.model.decoding_context(inputs, self.shared)
         state, prev = self.model.start(ctx), None
         batch = ctx.e_tgt.shape[0]
         plans: list[list[Subgoal]] = [[] for _ in range(batch)]
         scores = torch.zeros(batch)
         live = torch.ones(batch, dtype=torch.bool)
         for t in range(max_steps):
-            m, state = self.model.step(ctx, state, self.model.query(ctx, prev), t)
+            m, state = self.model.step(ctx, state, prev, t)
             s = self._scores(self.model.logits(ctx, state, m), t)
             stopping = live & (s.stop > s.go)
-            scores = scores + torch.where(stopping, s.stop, torch.zeros_like(scores))
+            scores = scores + torch.where(stopping, s.stop, 0.0)
             live &= ~stopping
             if not live.any():
                 break
             (ta, a), (to, o), (tr, r), (tg, g) = (x.max(-1) for x in (s.actions, s.objects, s.relations, s.targets))
-            scores = scores + torch.where(live, s.go + ta + to + tr + tg, torch.zeros_like(scores))
+            scores = scores + torch.where(live, s.go + ta + to + tr + tg, 0.0)
             for b in live.nonzero().flatten().tolist():
                 plans[b].append(self._subgoal(inputs.names[b], a[b].item(), o[b].item(), r[b].item(), g[b].item()))
             prev = self._feed(ctx, a, o, r, g)
@@ -132,14 +137,14 @@ class Proposer:
     @torch.inference_mode()
     def beam(self, inputs: Inputs, beams: int, max_steps: int = 60) -> list[Candidate]:
         """Beam search over whole subgoals for one request (inputs of batch size 1)."""
-        root = self.model.decoding_context(inputs)
+        root = self.model.decoding_context(inputs, self.shared)
         names = inputs.names[0]
         ctx, state, prev = root, self.model.start(root), None
         scores = torch.zeros(1)
         plans: list[tuple[tuple[int, int, int, int], ...]] = [()]
         done: list[Candidate] = []
         for t in range(max_steps):
-            m, state = self.model.step(ctx, state, self.model.query(ctx, prev), t)
+            m, state = self.model.step(ctx, state, prev, t)
             s = self._scores(self.model.logits(ctx, state, m), t)
             for b in range(len(plans)):
                 if torch.isfinite(s.stop[b]):
@@ -163,7 +168,7 @@ class Proposer:
             r, g = ir[rows, picks[:, 3]], ig[rows, picks[:, 4]]
             plans = [plans[int(p)] + ((int(a[i]), int(o[i]), int(r[i]), int(g[i])),) for i, p in enumerate(rows)]
             scores = best.values
-            ctx = root.select(torch.zeros(len(plans), dtype=torch.long))
+            ctx = root.repeat(len(plans))
             state = tuple(x[rows] for x in state)
             prev = self._feed(ctx, a, o, r, g)
             state = self.model.record(state, o, prev)

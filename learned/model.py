@@ -25,10 +25,13 @@ see MemoryProposer), a gated record per input ingredient that the object pointer
 (at the shipped budget: 97.18% on unseen ingredients and 85.1% of whole plans exact,
 against 96.05% and 77.5% without).
 
-Every decoder shares one step interface: `start(ctx) -> state`, `step(ctx, state, query)
--> (m_t, state)`, `logits(ctx, state, m_t)`, and `record(state, object, subgoal)` once a
-subgoal is chosen (which only a decoder with object records uses), with states as tuples
-of batch-first tensors, so greedy and beam search work for the baselines too.
+Every decoder shares one step interface: `start(ctx) -> state`, `step(ctx, state, prev, t)
+-> (m_t, state)` given the feedback of the subgoal chosen before (a `Read`, None at t = 0),
+`logits(ctx, state, m_t)`, and `record(state, object, feedback)` once a subgoal is chosen
+(which only a decoder with object records uses), with states as tuples of batch-first
+tensors, so greedy and beam search work for the baselines too. Decoding runs on lookup
+tables that stand in for most per-step weight reads (learned/lookup.py); training on the
+weights; tests hold the two to the same outputs.
 """
 
 from __future__ import annotations
@@ -42,6 +45,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from learned.batch import IGNORE, Inputs, Targets
+from learned.lookup import CandidateRows, Lookup, Read, SharedTables, expand_batch, read_row
 
 State = tuple[torch.Tensor, ...]
 RECORDS = 2  # where a decoder that keeps object records holds them in its state
@@ -89,32 +93,12 @@ class Context:
     candidate_mask: torch.Tensor  # (B, C) True where choosable
     object_keys: torch.Tensor    # (B, C, H)
     target_keys: torch.Tensor    # (B, C, H)
-    lookup: "Lookup | None" = None  # decoding only
+    lookup: Lookup | None = None  # decoding only (learned/lookup.py)
 
-    def select(self, index: torch.Tensor) -> "Context":
-        return Context(*(None if getattr(self, f) is None else getattr(self, f)[index]
-                         for f in self.__dataclass_fields__))
-
-
-@dataclass
-class Lookup:
-    """Per-candidate tables that decoding would otherwise recompute at every step, since a
-    step reads them for one choice per row. A decoding step is bound by reading weights, not
-    by arithmetic, so a (C, H) table read beats an (H, H) weight read:
-    - the feedback embedding of each candidate as object and as target (a linear map
-      commutes with choosing a row);
-    - the pointer keys pulled through the heads' query projections:
-      (W z + b) . k = z . (k W) + b . k."""
-
-    feed_object: torch.Tensor    # (B, C, H)
-    feed_target: torch.Tensor    # (B, C, H)
-    object_query: torch.Tensor   # (B, C, H)
-    object_bias: torch.Tensor    # (B, C)
-    target_query: torch.Tensor   # (B, C, H)
-    target_bias: torch.Tensor    # (B, C)
-
-    def __getitem__(self, index: torch.Tensor) -> "Lookup":
-        return Lookup(*(getattr(self, f)[index] for f in self.__dataclass_fields__))
+    def repeat(self, rows: int) -> "Context":
+        """A one-request context as `rows` rows, one per beam hypothesis: views, not copies."""
+        tensors = (expand_batch(getattr(self, f), rows) for f in self.__dataclass_fields__ if f != "lookup")
+        return Context(*tensors, None if self.lookup is None else self.lookup.repeat(rows))
 
 
 @dataclass
@@ -150,7 +134,8 @@ class ObjectEncoder(nn.Module):
 
 class IncrementalAttention(nn.Module):
     """Multi-head attention of one query over a memory that grows one entry a step; keys and
-    values are projected once per entry and kept in the state (the decoder's K/V cache)."""
+    values are projected once per entry and kept in the state (the decoder's K/V cache). The
+    query's projection is its decoder's reader "attend", from the lookup tables in decoding."""
 
     def __init__(self, hidden: int, heads: int) -> None:
         super().__init__()
@@ -170,11 +155,11 @@ class IncrementalAttention(nn.Module):
         shape = (batch, self.heads, 0, self.width)
         return like.new_zeros(shape), like.new_zeros(shape)
 
-    def forward(self, query: torch.Tensor, state: State) -> torch.Tensor:
+    def forward(self, query: Read, state: State) -> torch.Tensor:
         keys, values = state
-        q = self._split(self.q(query))
+        q = self._split(query.apply("attend", self.q.weight, self.q.bias))
         attended = F.scaled_dot_product_attention(q, keys, values)  # (B, h, 1, w)
-        return self.out(attended.transpose(1, 2).reshape(query.shape[0], -1))
+        return self.out(attended.transpose(1, 2).reshape(q.shape[0], -1))
 
 
 class Heads(nn.Module):
@@ -200,14 +185,11 @@ class Heads(nn.Module):
             scores = torch.einsum("b...h,bch->b...c", query(z), keys)
             return (scores * self.scale).masked_fill(~mask, float("-inf"))
 
-        def point_up(table: torch.Tensor, bias: torch.Tensor) -> torch.Tensor:
-            scores = torch.einsum("bh,bch->bc", z, table) + bias
-            return (scores * self.scale).masked_fill(~mask, float("-inf"))
-
         if ctx.lookup is not None and m.dim() == 2:
-            look = ctx.lookup
-            objects = point_up(look.object_query, look.object_bias)
-            targets = point_up(look.target_query, look.target_bias)
+            rows = ctx.lookup.rows
+            scores = torch.baddbmm(rows.pointer_bias.flatten(1, 2), rows.pointers.flatten(1, 2), z.unsqueeze(-1))
+            scores = scores.view(z.shape[0], 2, -1).masked_fill(ctx.lookup.blocked, float("-inf"))
+            objects, targets = scores.unbind(1)
         else:
             objects = point(self.object_query, ctx.object_keys)
             targets = point(self.target_query, ctx.target_keys)
@@ -215,10 +197,13 @@ class Heads(nn.Module):
             objects = objects + record_logits
         return StepLogits(self.actions(z), objects, self.relations(z), targets, self.stop(z).squeeze(-1))
 
-    def lookup(self, ctx: Context, feed_object: nn.Linear, feed_target: nn.Linear) -> Lookup:
-        return Lookup(feed_object(ctx.candidates), feed_target(ctx.candidates),
-                      ctx.object_keys @ self.object_query.weight, ctx.object_keys @ self.object_query.bias,
-                      ctx.target_keys @ self.target_query.weight, ctx.target_keys @ self.target_query.bias)
+    def pointer_rows(self, object_keys: torch.Tensor, target_keys: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """The object and target keys (..., C, H) pulled through the heads' query projections,
+        scaled, for decoding's tables: (..., 2, C, H) and the biases' share (..., 2, C, 1)."""
+        keys = torch.stack([object_keys, target_keys], -3)
+        weights = torch.stack([self.object_query.weight, self.target_query.weight])
+        biases = torch.stack([self.object_query.bias, self.target_query.bias]).unsqueeze(-1)
+        return keys @ weights * self.scale, keys @ biases * self.scale
 
 
 class Proposal(nn.Module):
@@ -244,45 +229,85 @@ class Proposal(nn.Module):
         self.begin = nn.Parameter(torch.randn(c.hidden) * 0.02)
         self.heads = Heads(c)
 
-    def context(self, inputs: Inputs) -> Context:
+    def context(self, inputs: Inputs, shared: SharedTables | None = None) -> Context:
+        """The encoder's output and the pointer keys (the fixed candidates' from `shared`
+        where given)."""
         if self.training:
             inputs = _disguise_names(inputs, self.config.name_swap, self.config.name_noise)
         e_tgt, tokens, pad = self.encoder(inputs)
         ingredients = tokens[:, 1:]
+        fixed_object, fixed_target = (None, None) if shared is None else (shared.fixed_object_keys,
+                                                                          shared.fixed_target_keys)
         return Context(e_tgt, tokens, pad, inputs.candidates, inputs.candidate_mask,
-                       _keys(self.object_key, self.object_context, inputs, ingredients),
-                       _keys(self.target_key, self.target_context, inputs, ingredients))
+                       _keys(self.object_key, self.object_context, inputs, ingredients, fixed_object),
+                       _keys(self.target_key, self.target_context, inputs, ingredients, fixed_target))
 
     def feedback(self, ctx: Context, actions: torch.Tensor, objects: torch.Tensor,
-                 relations: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
+                 relations: torch.Tensor, targets: torch.Tensor) -> Read:
         """The embedding of a chosen subgoal: its action set, relation, and the frozen
-        embeddings of its object and target (so an unseen name feeds back sensibly)."""
+        embeddings of its object and target (so an unseen name feeds back sensibly); in
+        decoding, a sum of table rows that carries its readers' reads too."""
         rows = torch.arange(ctx.candidates.shape[0], device=objects.device)
-        objects, targets = objects.clamp(min=0), targets.clamp(min=0)
+        objects, targets, relations = objects.clamp(min=0), targets.clamp(min=0), relations.clamp(min=0)
         if ctx.lookup is not None:
-            chosen = ctx.lookup.feed_object[rows, objects] + ctx.lookup.feed_target[rows, targets]
-        else:
-            chosen = (self.feed_object(ctx.candidates[rows, objects])
-                      + self.feed_target(ctx.candidates[rows, targets]))
-        return self.feed_actions(actions) + self.feed_relation(relations.clamp(min=0)) + chosen
+            look, shared = ctx.lookup.rows, ctx.lookup.shared
+            row = (look.feeds[rows, 0, objects] + look.feeds[rows, 1, targets]
+                   + shared.relations[relations] + actions @ shared.skills + shared.skills_bias)
+            return shared.read(row)
+        chosen = self.feed_object(ctx.candidates[rows, objects]) + self.feed_target(ctx.candidates[rows, targets])
+        return Read(self.feed_actions(actions) + self.feed_relation(relations) + chosen)
 
-    def decoding_context(self, inputs: Inputs) -> Context:
-        """The context with its per-candidate lookup tables, for step-by-step decoding."""
-        ctx = self.context(inputs)
-        return replace(ctx, lookup=self.heads.lookup(ctx, self.feed_object, self.feed_target))
+    def readers(self) -> dict[str, torch.Tensor]:
+        """The weights of the linear maps this decoder applies to the feedback, or to its query
+        (linear in the feedback), by name: decoding reads their W x from the lookup tables
+        (learned/lookup.py) in place of reading W at every step. None by default."""
+        return {}
 
-    def query(self, ctx: Context, prev: torch.Tensor | None) -> torch.Tensor:
+    def _candidate_rows(self, object_keys: torch.Tensor, target_keys: torch.Tensor,
+                        embeddings: torch.Tensor, readers: torch.Tensor) -> CandidateRows:
+        feeds = torch.stack([self.feed_object(embeddings), self.feed_target(embeddings)], -3)
+        return CandidateRows(*self.heads.pointer_rows(object_keys, target_keys), read_row(feeds, readers))
+
+    def shared_tables(self, fixed: torch.Tensor) -> SharedTables:
+        """The lookup rows every request shares, given the fixed candidates' embeddings
+        (F, D): build once per loaded model, after its weights are final."""
+        readers = self.readers()
+        weights = torch.cat(list(readers.values())).T.contiguous() if readers else fixed.new_zeros(self.config.hidden, 0)
+        columns, at = {}, self.config.hidden
+        for name, weight in readers.items():
+            columns[name], at = slice(at, at + weight.shape[0]), at + weight.shape[0]
+        object_keys, target_keys = self.object_key(fixed), self.target_key(fixed)
+        return SharedTables(object_keys, target_keys, self._candidate_rows(object_keys, target_keys, fixed, weights),
+                            read_row(self.feed_relation.weight, weights), read_row(self.feed_actions.weight.T, weights),
+                            read_row(self.feed_actions.bias, weights), read_row(self.begin, weights), None,
+                            weights, columns, self.config.hidden)
+
+    def decoding_context(self, inputs: Inputs, shared: SharedTables | None = None) -> Context:
+        """The context with its lookup tables, for step-by-step decoding; `shared` is built
+        from the inputs' fixed candidates where not given."""
+        n = inputs.ingredients.shape[1]
+        shared = shared if shared is not None else self.shared_tables(inputs.candidates[0, n:])
+        ctx = self.context(inputs, shared)
+        own = self._candidate_rows(ctx.object_keys[:, :n], ctx.target_keys[:, :n], inputs.ingredients,
+                                   shared.readers)
+        lookup = Lookup(own.then(shared.fixed), read_row(ctx.e_tgt, shared.readers),
+                        ~inputs.candidate_mask.unsqueeze(1), shared)
+        return replace(ctx, lookup=lookup)
+
+    def query(self, ctx: Context, prev: Read | None) -> torch.Tensor:
         start = self.begin.expand_as(ctx.e_tgt)
-        return ctx.e_tgt + (start if prev is None else prev)
+        return ctx.e_tgt + (start if prev is None else prev.vector)
 
     def start(self, ctx: Context) -> State:
         raise NotImplementedError
 
-    def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
+    def step(self, ctx: Context, state: State, prev: Read | None, t: int) -> tuple[torch.Tensor, State]:
+        """m_t and the next state, given the feedback of the subgoal chosen at t - 1 (None at
+        the first step)."""
         raise NotImplementedError
 
-    def record(self, state: State, objects: torch.Tensor, done: torch.Tensor) -> State:
-        """Note that the chosen subgoals (embedded as `done`) acted on `objects` (candidate
+    def record(self, state: State, objects: torch.Tensor, done: Read) -> State:
+        """Note that the chosen subgoals (their feedback `done`) acted on `objects` (candidate
         indices, IGNORE for none). A decoder that keeps object records holds them at
         state[RECORDS] and says how one is updated (`update_record`); others keep state."""
         if not self.config.object_records:
@@ -290,7 +315,7 @@ class Proposal(nn.Module):
         records = write_records(state[RECORDS], objects, lambda old: self.update_record(old, done))
         return (*state[:RECORDS], records, *state[RECORDS + 1:])
 
-    def update_record(self, old: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
+    def update_record(self, old: torch.Tensor, done: Read) -> torch.Tensor:
         """An ingredient's record after the subgoal `done` acted on it (record keepers only)."""
         raise NotImplementedError
 
@@ -313,7 +338,7 @@ class Proposal(nn.Module):
                 prev = self.feedback(ctx, targets.actions[:, t - 1], targets.objects[:, t - 1],
                                      targets.relations[:, t - 1], targets.targets[:, t - 1])
                 state = self.record(state, targets.objects[:, t - 1], prev)
-            m, state = self.step(ctx, state, self.query(ctx, prev), t)
+            m, state = self.step(ctx, state, prev, t)
             outputs.append(m)
             bias = self.record_logits(ctx, state, m)
             if bias is not None:
@@ -352,12 +377,13 @@ def _disguise_names(inputs: Inputs, swap: float, noise: float) -> Inputs:
     return Inputs(disguised, mask, inputs.recipe, candidates, inputs.candidate_mask, inputs.names)
 
 
-def _keys(project: nn.Module, context: nn.Module, inputs: Inputs, encoded: torch.Tensor) -> torch.Tensor:
+def _keys(project: nn.Module, context: nn.Module, inputs: Inputs, encoded: torch.Tensor,
+          fixed: torch.Tensor | None = None) -> torch.Tensor:
     """Pointer keys: the projected frozen embedding of every candidate, plus for the input
     ingredients their object-encoder output; the fixed candidates are the same in every row
-    of a batch, so they are projected once, not once per sample."""
+    of a batch, so they are projected once, not once per sample (or given, once per model)."""
     n, batch = inputs.ingredients.shape[1], inputs.candidates.shape[0]
-    fixed = project(inputs.candidates[0, n:])
+    fixed = project(inputs.candidates[0, n:]) if fixed is None else fixed
     own = project(inputs.ingredients) + context(encoded)
     return torch.cat([own, fixed.unsqueeze(0).expand(batch, -1, -1)], dim=1)
 
@@ -399,7 +425,58 @@ def at_step(position: nn.Embedding | None, query: torch.Tensor, t: int) -> torch
     return query + position.weight[min(t, position.num_embeddings - 1)]
 
 
-class MemoryProposer(Proposal):
+class MemoryDecoder(Proposal):
+    """What ours and Mem share: an external memory M of one entry a step (m_0 learned),
+    attended by the step's query q_t = e_tgt + the feedback (the learned start at t = 0) +
+    the step's position; object records where configured. Subclasses say how the attended
+    memory h_t becomes m_t.
+
+    State: the memory's (keys, values), then the records (B, N, H), or (B, 0) without them.
+    """
+
+    keeps_records = True
+
+    def __init__(self, c: ModelConfig) -> None:
+        super().__init__(c)
+        self.memory0 = nn.Parameter(torch.randn(c.hidden) * 0.02)
+        self.attend = IncrementalAttention(c.hidden, c.heads)
+        self.attend_norm = nn.LayerNorm(c.hidden)
+        self.position = step_positions(c)
+        if c.object_records:
+            self.record_read = nn.Linear(c.hidden, c.hidden)
+
+    def readers(self) -> dict[str, torch.Tensor]:
+        return {"attend": self.attend.q.weight}
+
+    def shared_tables(self, fixed: torch.Tensor) -> SharedTables:
+        shared = super().shared_tables(fixed)
+        if self.position is None:
+            return shared
+        return replace(shared, positions=read_row(self.position.weight, shared.readers))
+
+    def start(self, ctx: Context) -> State:
+        batch = ctx.e_tgt.shape[0]
+        keys, values = self.attend.append(self.attend.empty(batch, ctx.e_tgt), self.memory0.expand(batch, -1))
+        return keys, values, empty_records(ctx, self.config.object_records)
+
+    def _query(self, ctx: Context, prev: Read | None, t: int) -> Read:
+        """q_t, with its reads where decoding has tables: the rows of e_tgt, of the feedback
+        (or the start) and of the step's position, summed."""
+        if ctx.lookup is None:
+            return Read(at_step(self.position, self.query(ctx, prev), t))
+        shared = ctx.lookup.shared
+        row = ctx.lookup.e_tgt + (shared.begin if prev is None else prev.row)
+        if shared.positions is not None:
+            row = row + shared.positions[min(t, len(shared.positions) - 1)]
+        return shared.read(row)
+
+    def _attended(self, ctx: Context, state: State, prev: Read | None, t: int) -> tuple[Read, torch.Tensor]:
+        """The step's query and h_t = LayerNorm(q_t + MHA(q_t, M, M))."""
+        query = self._query(ctx, prev, t)
+        return query, self.attend_norm(query.vector + self.attend(query, state[:2]))
+
+
+class MemoryProposer(MemoryDecoder):
     """Ours: the GRU-gated external memory, and (with `object_records`) a record per input
     ingredient.
 
@@ -412,50 +489,52 @@ class MemoryProposer(Proposal):
     the object pointer reads every ingredient's record (zero: untouched). Kitchen objects
     and products keep none; the failures were about ingredients.
 
-    State: (keys, values) of the memory; the records (B, N, H), or (B, 0) without them; the
-    GRU's input gates when they read e_tgt alone (computed once per sequence), or (B, 0).
+    State: the memory decoder's, then the GRU's input gates when they read e_tgt alone
+    (computed once per sequence), or (B, 0).
     """
-
-    keeps_records = True
 
     def __init__(self, c: ModelConfig) -> None:
         super().__init__(c)
-        self.memory0 = nn.Parameter(torch.randn(c.hidden) * 0.02)
-        self.attend = IncrementalAttention(c.hidden, c.heads)
-        self.attend_norm = nn.LayerNorm(c.hidden)
         self.gru = nn.GRUCell(c.hidden, c.hidden)
-        self.position = step_positions(c)
         if c.object_records:
             self.record_gru = nn.GRUCell(c.hidden, c.hidden)
-            self.record_read = nn.Linear(c.hidden, c.hidden)
+
+    def readers(self) -> dict[str, torch.Tensor]:
+        readers = super().readers()
+        if self.config.gate_reads_query:
+            readers["gates"] = self.gru.weight_ih
+        if self.config.object_records:
+            readers["record"] = self.record_gru.weight_ih
+        return readers
 
     def start(self, ctx: Context) -> State:
         batch = ctx.e_tgt.shape[0]
-        keys, values = self.attend.append(self.attend.empty(batch, ctx.e_tgt), self.memory0.expand(batch, -1))
-        gates = ctx.e_tgt.new_zeros(batch, 0) if self.config.gate_reads_query else self._gates_in(ctx.e_tgt)
-        return keys, values, empty_records(ctx, self.config.object_records), gates
+        if self.config.gate_reads_query:
+            return (*super().start(ctx), ctx.e_tgt.new_zeros(batch, 0))
+        return (*super().start(ctx), F.linear(ctx.e_tgt, self.gru.weight_ih, self.gru.bias_ih))
 
-    def _gates_in(self, x: torch.Tensor) -> torch.Tensor:
-        return F.linear(x, self.gru.weight_ih, self.gru.bias_ih)
+    def step(self, ctx: Context, state: State, prev: Read | None, t: int) -> tuple[torch.Tensor, State]:
+        keys, values, records, fixed_gates = state
+        query, h = self._attended(ctx, state, prev, t)
+        gates = fixed_gates if fixed_gates.shape[-1] else query.apply("gates", self.gru.weight_ih, self.gru.bias_ih)
+        m = gru_from_gates(gates, F.linear(h, self.gru.weight_hh, self.gru.bias_hh), h)
+        return m, (*self.attend.append((keys, values), m), records, fixed_gates)
 
-    def _gru(self, gates_in: torch.Tensor, h: torch.Tensor) -> torch.Tensor:
-        """nn.GRUCell(x, h) given x's input gates, W_ih x + b_ih (same arithmetic), so that
-        gates of a fixed x (e_tgt) are computed once per sequence."""
-        r_i, z_i, n_i = gates_in.chunk(3, -1)
-        r_h, z_h, n_h = F.linear(h, self.gru.weight_hh, self.gru.bias_hh).chunk(3, -1)
-        r, z = torch.sigmoid(r_i + r_h), torch.sigmoid(z_i + z_h)
-        n = torch.tanh(n_i + r * n_h)
-        return (1 - z) * n + z * h
+    def update_record(self, old: torch.Tensor, done: Read) -> torch.Tensor:
+        cell = self.record_gru
+        # an untouched record is zero, and W_hh 0 + b_hh is b_hh: no need to read W_hh
+        hidden = F.linear(old, cell.weight_hh, cell.bias_hh) if old.any() else cell.bias_hh.expand(len(old), -1)
+        return gru_from_gates(done.apply("record", cell.weight_ih, cell.bias_ih), hidden, old)
 
-    def step(self, ctx: Context, state: State, query: torch.Tensor, t: int) -> tuple[torch.Tensor, State]:
-        keys, values, records, gates = state
-        query = at_step(self.position, query, t)
-        h = self.attend_norm(query + self.attend(query, (keys, values)))
-        m = self._gru(gates if gates.shape[-1] else self._gates_in(query), h)
-        return m, (*self.attend.append((keys, values), m), records, gates)
 
-    def update_record(self, old: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
-        return self.record_gru(done, old)
+def gru_from_gates(gates_in: torch.Tensor, gates_hidden: torch.Tensor, h: torch.Tensor) -> torch.Tensor:
+    """nn.GRUCell(x, h) given its input gates W_ih x + b_ih and hidden gates W_hh h + b_hh,
+    so that the input gates can come from the lookup tables, or once per sequence for a
+    fixed x."""
+    width = h.shape[-1]
+    reset_update = torch.sigmoid(gates_in[..., :2 * width] + gates_hidden[..., :2 * width])
+    new = torch.tanh(torch.addcmul(gates_in[..., 2 * width:], reset_update[..., :width], gates_hidden[..., 2 * width:]))
+    return torch.lerp(new, h, reset_update[..., width:])  # (1 - z) n + z h
 
 
 def empty_records(ctx: Context, used: bool) -> torch.Tensor:
@@ -474,15 +553,15 @@ def write_records(records: torch.Tensor, objects: torch.Tensor,
     ingredient = (objects >= 0) & (objects < records.shape[1])
     if not ingredient.any():  # a step on the stove or a product: nothing to write, no update to run
         return records
-    chosen = torch.where(ingredient, objects, torch.zeros_like(objects))
-    old = records[torch.arange(len(chosen), device=chosen.device), chosen]
-    # a one-hot write keeps the update differentiable without in-place indexing
-    write = F.one_hot(chosen, records.shape[1]).to(records.dtype) * ingredient.unsqueeze(-1)
-    return records + write.unsqueeze(-1) * (update(old) - old).unsqueeze(1)
+    rows = torch.arange(len(objects), device=objects.device)
+    chosen = torch.where(ingredient, objects, 0)
+    old = records[rows, chosen]
+    # out of place, so the update stays differentiable; a row with no ingredient writes its old record back
+    return records.index_put((rows, chosen), torch.where(ingredient.unsqueeze(-1), update(old), old))
 
 
 def read_records(read: nn.Linear, heads: Heads, m: torch.Tensor, records: torch.Tensor,
                  ctx: Context) -> torch.Tensor:
     """The object logits' share from the records, (B, C): zero for the fixed candidates."""
-    scores = torch.einsum("bh,bnh->bn", read(heads.norm(m)), records) * heads.scale
+    scores = (records @ read(heads.norm(m)).unsqueeze(-1)).squeeze(-1) * heads.scale
     return F.pad(scores, (0, ctx.candidates.shape[1] - records.shape[1]))

@@ -3,6 +3,7 @@ that must overfit a handful of synthetic samples, for ours and every baseline.""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from functools import partial
 from pathlib import Path
 
@@ -16,7 +17,8 @@ from learned.dataset import DatasetOptions, build_dataset
 from learned.checkpoint import Checkpoint
 from learned.decode import Proposer, load_proposer
 from learned.embedding_cache import EmbeddingCache
-from learned.model import ModelConfig
+from learned.lookup import Read
+from learned.model import ModelConfig, gru_from_gates
 from learned.train import TrainOptions, embedding_table, fit
 from test_learned_dataset import HashEncoder, small_dataset, synthetic_kb
 
@@ -87,7 +89,7 @@ def test_every_model_gives_masked_step_logits(kind, records):
     model = _small_model(data, kind, records)
     ctx = model.context(inputs)
     start = model.start(ctx)
-    m, state = model.step(ctx, start, model.query(ctx, None), 0)
+    m, state = model.step(ctx, start, None, 0)
     logits = model.logits(ctx, state, m)
     assert m.shape == (3, 32) and logits.actions.shape == (3, 10) and logits.stop.shape == (3,)
     assert torch.isinf(logits.objects[~inputs.candidate_mask]).all()
@@ -110,10 +112,10 @@ def test_object_records_note_only_the_ingredient_acted_on(kind):
     n = inputs.ingredients.shape[1]
     with torch.no_grad():
         ctx = model.context(inputs)
-        m, state = model.step(ctx, model.start(ctx), model.query(ctx, None), 0)
+        m, state = model.step(ctx, model.start(ctx), None, 0)
         assert not model.record_logits(ctx, state, m).any()  # nothing done yet
         acted_on = torch.tensor([1, n, IGNORE])  # an ingredient; the first fixed candidate; none
-        state = model.record(state, acted_on, torch.randn(3, 32))
+        state = model.record(state, acted_on, Read(torch.randn(3, 32)))
         written = state[2].abs().sum(-1) > 0
         expected = torch.zeros(3, n, dtype=torch.bool)
         expected[0, 1] = True
@@ -143,7 +145,7 @@ def test_decoding_step_by_step_gives_the_teachers_logits_with_object_records(kin
                         targets.relations[:, t - 1], targets.targets[:, t - 1])
                 prev = model.feedback(ctx, *gold)
                 state = model.record(state, gold[1], prev)
-            m, state = model.step(ctx, state, model.query(ctx, prev), t)
+            m, state = model.step(ctx, state, prev, t)
             stepped = model.logits(ctx, state, m).objects
             finite = torch.isfinite(stepped)
             assert torch.equal(finite, torch.isfinite(taught[:, t]))
@@ -161,23 +163,60 @@ def test_transformer_teacher_matches_its_step_by_step_decoding():
     assert torch.allclose(parallel, sequential, atol=1e-4)
 
 
-@pytest.mark.parametrize("kind, records", VARIANTS)
-def test_decoding_lookup_tables_give_the_same_logits_and_feedback(kind, records):
-    """The per-candidate tables of decoding_context are an algebraic shortcut: the step
-    logits and the feedback must equal those computed from the weights."""
+@pytest.mark.parametrize("kind, records, legacy", [(*v, False) for v in VARIANTS] + [("ours", False, True)])
+def test_decoding_lookup_tables_give_the_same_logits_feedback_and_steps(kind, records, legacy):
+    """The lookup tables of decoding_context are an algebraic shortcut: the step logits, the
+    feedback, what every reader makes of it, and the next steps' outputs must equal those
+    computed from the weights (legacy: ours as first shipped, without step positions and
+    with the gate reading e_tgt)."""
     data = small_dataset(10)
     inputs, targets = collate(data.splits["train"][:3], data.vocab, _embed)
-    model = _small_model(data, kind, records).eval()
+    model = _small_model(data, kind, records, dropout=0.0)
+    if legacy:
+        model = build_model(replace(model.config, step_positions=False, gate_reads_query=False))
+    model.eval()
     with torch.no_grad():
         plain, fast = model.context(inputs), model.decoding_context(inputs)
         assert plain.lookup is None and fast.lookup is not None
-        m, _ = model.step(plain, model.start(plain), model.query(plain, None), 0)
+        m, _ = model.step(plain, model.start(plain), None, 0)
         for field in ("actions", "objects", "relations", "targets", "stop"):
             a, b = getattr(model.heads(m, plain), field), getattr(model.heads(m, fast), field)
             assert torch.equal(torch.isinf(a), torch.isinf(b))
             assert torch.allclose(a[torch.isfinite(a)], b[torch.isfinite(b)], atol=1e-5)
-        step = (targets.actions[:, 0], targets.objects[:, 0], targets.relations[:, 0], targets.targets[:, 0])
-        assert torch.allclose(model.feedback(plain, *step), model.feedback(fast, *step), atol=1e-5)
+        states = {"plain": model.start(plain), "fast": model.start(fast)}
+        prevs = {"plain": None, "fast": None}
+        for t in range(3):
+            outputs = {}
+            for name, ctx in (("plain", plain), ("fast", fast)):
+                outputs[name], states[name] = model.step(ctx, states[name], prevs[name], t)
+            assert torch.allclose(outputs["plain"], outputs["fast"], atol=1e-5)
+            step = (targets.actions[:, t], targets.objects[:, t], targets.relations[:, t], targets.targets[:, t])
+            prevs = {"plain": model.feedback(plain, *step), "fast": model.feedback(fast, *step)}
+            assert torch.allclose(prevs["plain"].vector, prevs["fast"].vector, atol=1e-5)
+            assert set(prevs["fast"].columns) == set(model.readers())
+            for reader, weight in model.readers().items():
+                bias = torch.randn(weight.shape[0])
+                assert torch.allclose(prevs["fast"].apply(reader, weight, bias),
+                                      prevs["plain"].apply(reader, weight, bias), atol=1e-5)
+            for name in states:
+                states[name] = model.record(states[name], step[1], prevs[name])
+
+
+def test_gru_from_gates_is_the_gru_cell():
+    cell = torch.nn.GRUCell(8, 8)
+    x, h = torch.randn(2, 8), torch.randn(2, 8)
+    gates_in = torch.nn.functional.linear(x, cell.weight_ih, cell.bias_ih)
+    gates_hidden = torch.nn.functional.linear(h, cell.weight_hh, cell.bias_hh)
+    assert torch.allclose(gru_from_gates(gates_in, gates_hidden, h), cell(x, h), atol=1e-6)
+
+
+def test_a_first_record_update_is_the_record_gru_on_a_zero_record():
+    """Ours skips reading W_hh for an untouched (zero) record; it must be the same update."""
+    data = small_dataset(10)
+    model = _small_model(data, "ours", records=True).eval()
+    done = Read(torch.randn(3, 32))
+    for old in (torch.zeros(3, 32), torch.randn(3, 32)):
+        assert torch.allclose(model.update_record(old, done), model.record_gru(done.vector, old), atol=1e-6)
 
 
 def test_unknown_model_is_named():

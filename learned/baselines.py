@@ -59,9 +59,7 @@ class TransformerProposer(Proposal):
         steps = targets.stop.shape[1]
         queries = [self.query(ctx, None)]
         for t in range(1, steps):
-            queries.append(self.query(ctx, self.feedback(
-                ctx, targets.actions[:, t - 1], targets.objects[:, t - 1],
-                targets.relations[:, t - 1], targets.targets[:, t - 1])))
+            queries.append(self.query(ctx, self.gold_feedback(ctx, targets, t - 1)))
         prefix = torch.stack(queries, 1) + self.position.weight[:steps].unsqueeze(0)
         return list(self._run(ctx, prefix).unbind(1)), []
 

@@ -246,9 +246,9 @@ class Proposal(nn.Module):
                  relations: torch.Tensor, targets: torch.Tensor) -> Read:
         """The embedding of a chosen subgoal: its action set, relation, and the frozen
         embeddings of its object and target (so an unseen name feeds back sensibly); in
-        decoding, a sum of table rows that carries its readers' reads too."""
+        decoding, a sum of table rows that carries its readers' reads too. Every index must
+        be a real choice (see `gold_feedback` for padded gold steps)."""
         rows = torch.arange(ctx.candidates.shape[0], device=objects.device)
-        objects, targets, relations = objects.clamp(min=0), targets.clamp(min=0), relations.clamp(min=0)
         if ctx.lookup is not None:
             look, shared = ctx.lookup.rows, ctx.lookup.shared
             row = (look.feeds[rows, 0, objects] + look.feeds[rows, 1, targets]
@@ -257,16 +257,21 @@ class Proposal(nn.Module):
         chosen = self.feed_object(ctx.candidates[rows, objects]) + self.feed_target(ctx.candidates[rows, targets])
         return Read(self.feed_actions(actions) + self.feed_relation(relations) + chosen)
 
+    def gold_feedback(self, ctx: Context, targets: Targets, t: int) -> Read:
+        """The feedback of the gold subgoal at step t; a padding step (IGNORE) feeds back
+        choice 0, which no real step reads."""
+        return self.feedback(ctx, targets.actions[:, t], targets.objects[:, t].clamp(min=0),
+                             targets.relations[:, t].clamp(min=0), targets.targets[:, t].clamp(min=0))
+
     def readers(self) -> dict[str, torch.Tensor]:
         """The weights of the linear maps this decoder applies to the feedback, or to its query
         (linear in the feedback), by name: decoding reads their W x from the lookup tables
         (learned/lookup.py) in place of reading W at every step. None by default."""
         return {}
 
-    def _candidate_rows(self, object_keys: torch.Tensor, target_keys: torch.Tensor,
-                        embeddings: torch.Tensor, readers: torch.Tensor) -> CandidateRows:
-        feeds = torch.stack([self.feed_object(embeddings), self.feed_target(embeddings)], -3)
-        return CandidateRows(*self.heads.pointer_rows(object_keys, target_keys), read_row(feeds, readers))
+    def _feeds(self, embeddings: torch.Tensor) -> torch.Tensor:
+        """The feedback embeddings of candidates (..., C, D) as object and as target: (..., 2, C, H)."""
+        return torch.stack([self.feed_object(embeddings), self.feed_target(embeddings)], -3)
 
     def shared_tables(self, fixed: torch.Tensor) -> SharedTables:
         """The lookup rows every request shares, given the fixed candidates' embeddings
@@ -277,10 +282,10 @@ class Proposal(nn.Module):
         for name, weight in readers.items():
             columns[name], at = slice(at, at + weight.shape[0]), at + weight.shape[0]
         object_keys, target_keys = self.object_key(fixed), self.target_key(fixed)
-        return SharedTables(object_keys, target_keys, self._candidate_rows(object_keys, target_keys, fixed, weights),
-                            read_row(self.feed_relation.weight, weights), read_row(self.feed_actions.weight.T, weights),
-                            read_row(self.feed_actions.bias, weights), read_row(self.begin, weights), None,
-                            weights, columns, self.config.hidden)
+        rows = CandidateRows(*self.heads.pointer_rows(object_keys, target_keys), read_row(self._feeds(fixed), weights))
+        return SharedTables(object_keys, target_keys, rows, read_row(self.feed_relation.weight, weights),
+                            read_row(self.feed_actions.weight.T, weights), read_row(self.feed_actions.bias, weights),
+                            read_row(self.begin, weights), None, weights, columns, self.config.hidden)
 
     def decoding_context(self, inputs: Inputs, shared: SharedTables | None = None) -> Context:
         """The context with its lookup tables, for step-by-step decoding; `shared` is built
@@ -288,8 +293,8 @@ class Proposal(nn.Module):
         n = inputs.ingredients.shape[1]
         shared = shared if shared is not None else self.shared_tables(inputs.candidates[0, n:])
         ctx = self.context(inputs, shared)
-        own = self._candidate_rows(ctx.object_keys[:, :n], ctx.target_keys[:, :n], inputs.ingredients,
-                                   shared.readers)
+        own = CandidateRows(*self.heads.pointer_rows(ctx.object_keys[:, :n], ctx.target_keys[:, :n]),
+                            read_row(self._feeds(inputs.ingredients), shared.readers))
         lookup = Lookup(own.then(shared.fixed), read_row(ctx.e_tgt, shared.readers),
                         ~inputs.candidate_mask.unsqueeze(1), shared)
         return replace(ctx, lookup=lookup)
@@ -335,8 +340,7 @@ class Proposal(nn.Module):
         for t in range(targets.stop.shape[1]):
             prev = None
             if t > 0:
-                prev = self.feedback(ctx, targets.actions[:, t - 1], targets.objects[:, t - 1],
-                                     targets.relations[:, t - 1], targets.targets[:, t - 1])
+                prev = self.gold_feedback(ctx, targets, t - 1)
                 state = self.record(state, targets.objects[:, t - 1], prev)
             m, state = self.step(ctx, state, prev, t)
             outputs.append(m)
@@ -531,10 +535,10 @@ def gru_from_gates(gates_in: torch.Tensor, gates_hidden: torch.Tensor, h: torch.
     """nn.GRUCell(x, h) given its input gates W_ih x + b_ih and hidden gates W_hh h + b_hh,
     so that the input gates can come from the lookup tables, or once per sequence for a
     fixed x."""
-    width = h.shape[-1]
-    reset_update = torch.sigmoid(gates_in[..., :2 * width] + gates_hidden[..., :2 * width])
-    new = torch.tanh(torch.addcmul(gates_in[..., 2 * width:], reset_update[..., :width], gates_hidden[..., 2 * width:]))
-    return torch.lerp(new, h, reset_update[..., width:])  # (1 - z) n + z h
+    split = (2 * h.shape[-1], h.shape[-1])
+    (rz_in, n_in), (rz_hidden, n_hidden) = gates_in.split(split, -1), gates_hidden.split(split, -1)
+    reset, update = torch.sigmoid(rz_in + rz_hidden).chunk(2, -1)
+    return torch.lerp(torch.tanh(torch.addcmul(n_in, reset, n_hidden)), h, update)  # (1 - z) n + z h
 
 
 def empty_records(ctx: Context, used: bool) -> torch.Tensor:

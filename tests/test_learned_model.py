@@ -141,10 +141,8 @@ def test_decoding_step_by_step_gives_the_teachers_logits_with_object_records(kin
         state, prev = model.start(ctx), None
         for t in range(targets.stop.shape[1]):
             if t:
-                gold = (targets.actions[:, t - 1], targets.objects[:, t - 1],
-                        targets.relations[:, t - 1], targets.targets[:, t - 1])
-                prev = model.feedback(ctx, *gold)
-                state = model.record(state, gold[1], prev)
+                prev = model.gold_feedback(ctx, targets, t - 1)
+                state = model.record(state, targets.objects[:, t - 1], prev)
             m, state = model.step(ctx, state, prev, t)
             stepped = model.logits(ctx, state, m).objects
             finite = torch.isfinite(stepped)
@@ -190,8 +188,7 @@ def test_decoding_lookup_tables_give_the_same_logits_feedback_and_steps(kind, re
             for name, ctx in (("plain", plain), ("fast", fast)):
                 outputs[name], states[name] = model.step(ctx, states[name], prevs[name], t)
             assert torch.allclose(outputs["plain"], outputs["fast"], atol=1e-5)
-            step = (targets.actions[:, t], targets.objects[:, t], targets.relations[:, t], targets.targets[:, t])
-            prevs = {"plain": model.feedback(plain, *step), "fast": model.feedback(fast, *step)}
+            prevs = {"plain": model.gold_feedback(plain, targets, t), "fast": model.gold_feedback(fast, targets, t)}
             assert torch.allclose(prevs["plain"].vector, prevs["fast"].vector, atol=1e-5)
             assert set(prevs["fast"].columns) == set(model.readers())
             for reader, weight in model.readers().items():
@@ -199,7 +196,7 @@ def test_decoding_lookup_tables_give_the_same_logits_feedback_and_steps(kind, re
                 assert torch.allclose(prevs["fast"].apply(reader, weight, bias),
                                       prevs["plain"].apply(reader, weight, bias), atol=1e-5)
             for name in states:
-                states[name] = model.record(states[name], step[1], prevs[name])
+                states[name] = model.record(states[name], targets.objects[:, t], prevs[name])
 
 
 def test_gru_from_gates_is_the_gru_cell():

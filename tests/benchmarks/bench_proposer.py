@@ -37,6 +37,7 @@ def main(repeats: int = 30) -> dict:
         beam.append(time.perf_counter() - began)
     figures = {"load_s": round(load_s, 3), "greedy_steps": steps,
                "greedy_median_ms": round(1000 * statistics.median(times), 1),
+               "greedy_min_ms": round(1000 * min(times), 1),
                "greedy_ms_per_step": round(1000 * statistics.median(times) / max(1, steps), 2),
                "greedy_p90_ms": round(1000 * sorted(times)[int(0.9 * len(times))], 1),
                "beam4_median_ms": round(1000 * statistics.median(beam), 1)}

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 import torch
+import torch.nn.functional as F
 
 from domains.errors import InvalidInputError, UnknownNameError
 from learned.baselines import MODELS, build_model
@@ -18,7 +19,7 @@ from learned.checkpoint import Checkpoint
 from learned.decode import Proposer, load_proposer
 from learned.embedding_cache import EmbeddingCache
 from learned.lookup import Read
-from learned.model import ModelConfig, gru_from_gates
+from learned.model import ModelConfig, StepLogits, gru_from_gates
 from learned.train import TrainOptions, embedding_table, fit
 from test_learned_dataset import HashEncoder, small_dataset, synthetic_kb
 
@@ -246,6 +247,19 @@ def test_beam_returns_k_sorted_candidates_with_masks(untrained):
         assert c.subgoals  # no stop before the first step
         assert all(g.object in allowed and g.target in allowed for g in c.subgoals)
     assert len(proposer.propose(sample.recipe, list(sample.ingredients), max_steps=2)[0].subgoals) <= 2
+
+
+def test_step_scores_are_the_log_probabilities_of_each_choice(untrained):
+    """Decoding scores an action set as the sum of its skills' log sigmoid and the other
+    skills' log sigmoid of minus the logit, and stopping against going on likewise."""
+    _, proposer = untrained
+    sets = proposer.action_sets
+    logits = StepLogits(torch.randn(3, sets.shape[1]) * 5, torch.randn(3, 7), torch.randn(3, 5),
+                        torch.randn(3, 7), torch.randn(3) * 5)
+    scores = proposer._scores(logits, t=1)
+    expected = F.logsigmoid(logits.actions) @ sets.T + F.logsigmoid(-logits.actions) @ (1 - sets).T
+    assert torch.allclose(scores.actions, expected, atol=1e-5)
+    assert torch.allclose(scores.go, F.logsigmoid(-logits.stop), atol=1e-6)
 
 
 def test_unknown_recipe_and_ingredient_names_are_fine(untrained):

@@ -9,10 +9,25 @@ from __future__ import annotations
 
 import statistics
 import time
+from typing import Callable
 
 import torch
 
 from learned.decode import load_proposer
+
+
+def _host_probe() -> Callable[[], float]:
+    """A fixed workload like a decoding step's (fp32 matrix-vector products, 3 MB of weights
+    each), timed between requests: this shared machine's speed moves by a third from minute
+    to minute, and a proposal's time over the probe's moves much less."""
+    weights, vector = torch.randn(1536, 512), torch.randn(1, 512)
+
+    def run() -> float:
+        began = time.perf_counter()
+        for _ in range(100):
+            torch.nn.functional.linear(vector, weights)
+        return time.perf_counter() - began
+    return run
 
 
 def main(repeats: int = 30) -> dict:
@@ -24,12 +39,14 @@ def main(repeats: int = 30) -> dict:
     ingredients = ["butter", "shallot", "carrot", "celery", "chicken", "chicken broth", "egg noodles",
                    "salt", "pepper", "parsley"]
     proposer.propose(recipe, ingredients)  # warm-up: embeds "shallot" once if new
-    times, steps = [], 0
+    probe = _host_probe()
+    times, probes, steps = [], [], 0
     for _ in range(repeats):
         began = time.perf_counter()
         [best] = proposer.propose(recipe, ingredients, max_steps=40)
         times.append(time.perf_counter() - began)
         steps = len(best.subgoals)
+        probes.append(probe())
     beam = []
     for _ in range(5):
         began = time.perf_counter()
@@ -40,7 +57,9 @@ def main(repeats: int = 30) -> dict:
                "greedy_min_ms": round(1000 * min(times), 1),
                "greedy_ms_per_step": round(1000 * statistics.median(times) / max(1, steps), 2),
                "greedy_p90_ms": round(1000 * sorted(times)[int(0.9 * len(times))], 1),
-               "beam4_median_ms": round(1000 * statistics.median(beam), 1)}
+               "beam4_median_ms": round(1000 * statistics.median(beam), 1),
+               "host_probe_ms": round(1000 * statistics.median(probes), 1),
+               "greedy_over_probe": round(statistics.median(t / p for t, p in zip(times, probes)), 2)}
     print(figures)
     return figures
 

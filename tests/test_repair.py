@@ -55,3 +55,30 @@ def test_fast_downward_completes_what_the_suggestions_cannot():
     result = repair_plan(compiled, gold[:3], (), RepairOptions(time_limit=120, planner_seconds=90))
     assert any("Fast Downward" in e.reason for e in result.edits)
     assert validate(compiled, result.subgoals).valid
+
+
+def test_a_step_proposed_too_early_waits_for_the_plans_own_step():
+    """Cutting the tomato before it is on the board: the plan puts it there next, so the cut
+    moves after that step rather than repair putting the tomato there twice."""
+    compiled, gold = compiled_gold("caprese salad")
+    early = [gold[1], gold[0]] + gold[2:]
+    assert not validate(compiled, early).valid
+    result = repair_plan(compiled, early, gold)
+    assert list(result.subgoals) == gold
+    assert [(e.kind, e.step, e.subgoal) for e in result.edits] == [("move", 1, gold[1])]
+
+
+def test_a_waiting_step_that_changes_nothing_by_then_is_dropped():
+    """Moving the brownie batter into the mixing bowl before it is mixed there (the paper's
+    example proposes this): once mixed, it is in the bowl, so the move is dropped, not the
+    mix done twice."""
+    compiled, gold = compiled_gold("chocolate brownie")
+    mix = next(i for i, s in enumerate(gold) if s.actions == ("mix",))
+    batter = gold[mix].object
+    move = gold[0].__class__(("pick-and-place",), batter, "in", gold[mix].target)
+    early = gold[:mix] + [move] + gold[mix:]
+    assert not validate(compiled, early).valid
+    result = repair_plan(compiled, early, gold)
+    assert list(result.subgoals) == gold
+    [edit] = result.edits
+    assert edit.kind == "drop" and "changes nothing" in edit.reason and edit.subgoal == move

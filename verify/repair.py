@@ -1,14 +1,17 @@
 """Plan repair: turn a rejected subgoal plan into one the validator accepts, edit by edit.
 
-Walk the plan in the simulator. At the first step that cannot apply, try to make it
-applicable by inserting one step from `suggestions` (the recipe's own subgoals: the
-knowledge of how this dish is made); failing that, and with `planner_seconds` to spend,
-insert the steps Fast Downward finds from the current state to the step's preconditions;
-failing both, drop the step. After the last step, complete towards the goal with the
-suggested steps that apply, in their order, then, if the goal is still unmet, with Fast
-Downward's plan from there. Every edit is recorded with its reason; the number of edits and
-the time are bounded. The result is only a repair if `verify.symbolic.validate` accepts
-it: the caller checks.
+Walk the plan in the simulator. At a step that cannot apply, find the one step from
+`suggestions` (the recipe's own subgoals: the knowledge of how this dish is made) that would
+make it applicable. If the plan itself takes that step later, the blocked step was
+proposed too early: it waits, and is moved to just after the plan's own step, or dropped
+if by then it changes nothing (so the plan does not do the enabling step twice). Otherwise
+insert the suggested step; failing that, and with `planner_seconds` to spend, insert the
+steps Fast Downward finds from the current state to the step's preconditions; failing
+both, drop the step. After the last step, complete towards the goal with the suggested
+steps that apply, in their order, then, if the goal is still unmet, with Fast Downward's
+plan from there. Every edit is recorded with its reason; the number of edits and the time
+are bounded. The result is only a repair if `verify.symbolic.validate` accepts it: the
+caller checks.
 """
 
 from __future__ import annotations
@@ -34,8 +37,8 @@ class RepairOptions:
 
 @dataclass(frozen=True)
 class Edit:
-    """One change to the plan: `kind` is insert, drop or complete; `step` its index in the
-    repaired plan (for a drop, the index the dropped step had there)."""
+    """One change to the plan: `kind` is insert, drop, move or complete; `step` its index in
+    the repaired plan (for a drop, the index the dropped step had there)."""
 
     kind: str
     step: int
@@ -76,6 +79,11 @@ class _Walker:
     def goals_met(self) -> bool:
         return not self.simulator.get_unsatisfied_goals(self.state)
 
+    def take(self, subgoal: Subgoal, plan: list[Subgoal]) -> None:
+        """Apply `subgoal` and append it to `plan`."""
+        self.state = self.after(subgoal)
+        plan.append(subgoal)
+
 
 def repair_plan(compiled: CompiledProblem, plan: Sequence[Subgoal], suggestions: Sequence[Subgoal],
                 options: RepairOptions = RepairOptions()) -> RepairResult:
@@ -92,12 +100,17 @@ def repair_plan(compiled: CompiledProblem, plan: Sequence[Subgoal], suggestions:
         return None
 
     walker = _Walker(compiled)
-    for subgoal in plan:
+    waiting: list[tuple[Subgoal, Subgoal]] = []  # (a step proposed too early, the plan's later step it needs)
+    for index, subgoal in enumerate(plan):
         stop = budget_left()
         if stop:
+            _drop_waiting(waiting, edits, len(repaired), "when repair stopped")
             return RepairResult(tuple(repaired), tuple(edits), stop)
         if not walker.applicable(subgoal):
             inserted = _enabling_step(walker, subgoal, suggestions, repaired)
+            if inserted is not None and inserted in plan[index + 1:]:
+                waiting.append((subgoal, inserted))
+                continue
             steps = [inserted] if inserted is not None else _planned(
                 walker, _preconditions(compiled, subgoal), options, deadline)
             if not steps:
@@ -107,17 +120,38 @@ def repair_plan(compiled: CompiledProblem, plan: Sequence[Subgoal], suggestions:
             source = "" if inserted is not None else " (Fast Downward)"
             for step in steps:
                 edits.append(Edit("insert", len(repaired), step, f"makes {subgoal} applicable{source}"))
-                walker.state = walker.after(step)
-                repaired.append(step)
-        walker.state = walker.after(subgoal)
-        repaired.append(subgoal)
+                walker.take(step, repaired)
+        walker.take(subgoal, repaired)
+        _take_waiting(walker, waiting, repaired, edits)
+    _drop_waiting(waiting, edits, len(repaired), "which did not make it applicable")
     stop = _complete(walker, suggestions, repaired, edits, budget_left)
     if stop is None and not walker.goals_met():
         for step in _planned(walker, None, options, deadline):
             edits.append(Edit("complete", len(repaired), step, "towards the unmet goal (Fast Downward)"))
-            walker.state = walker.after(step)
-            repaired.append(step)
+            walker.take(step, repaired)
     return RepairResult(tuple(repaired), tuple(edits), stop)
+
+
+def _take_waiting(walker: _Walker, waiting: list[tuple[Subgoal, Subgoal]], repaired: list[Subgoal],
+                  edits: list[Edit]) -> None:
+    """Take each waiting step whose awaited step is done and that applies now, in the order
+    they waited; one that would change nothing (its effect came with the awaited step) is
+    dropped instead."""
+    for entry in list(waiting):
+        step, needed = entry
+        if needed not in repaired or not walker.applicable(step):
+            continue
+        waiting.remove(entry)
+        if walker.after(step) == walker.state:
+            edits.append(Edit("drop", len(repaired), step, f"changes nothing once {needed} is done"))
+            continue
+        edits.append(Edit("move", len(repaired), step, f"after {needed}, which the plan does later"))
+        walker.take(step, repaired)
+
+
+def _drop_waiting(waiting: list[tuple[Subgoal, Subgoal]], edits: list[Edit], at: int, why: str) -> None:
+    edits.extend(Edit("drop", at, step, f"waited for {needed}, {why}") for step, needed in waiting)
+    waiting.clear()
 
 
 def _preconditions(compiled: CompiledProblem, subgoal: Subgoal) -> list | None:
@@ -174,6 +208,5 @@ def _complete(walker: _Walker, suggestions: Sequence[Subgoal], repaired: list[Su
                     or not walker.applicable(candidate):
                 continue
             edits.append(Edit("complete", len(repaired), candidate, "towards the unmet goal"))
-            walker.state = walker.after(candidate)
-            repaired.append(candidate)
+            walker.take(candidate, repaired)
     return None

@@ -9,6 +9,7 @@ clip a 5 cm wall).
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from typing import Callable
 
@@ -48,7 +49,12 @@ def straight_path(q0: np.ndarray, q1: np.ndarray, valid: Validity,
 
 def rrt_connect(q0: np.ndarray, q1: np.ndarray, valid: Validity, lower: np.ndarray,
                 upper: np.ndarray, options: PathOptions) -> list[np.ndarray] | None:
-    """RRTConnect in joint space within the time bound; the dense path, or None."""
+    """RRTConnect in joint space within the time bound; the dense path, or None.
+
+    OMPL checks a solution's segments at its own resolution, not at the dense path's joint
+    step, so a dense state can graze an obstacle that OMPL stepped over (4 paths in 1,000
+    round a 5 cm wall did). Every dense state is checked, and a path that fails is searched
+    for again in the time left."""
     space = ob.RealVectorStateSpace(len(q0))
     bounds = ob.RealVectorBounds(len(q0))
     for i, (lo, hi) in enumerate(zip(lower, upper)):
@@ -65,12 +71,18 @@ def rrt_connect(q0: np.ndarray, q1: np.ndarray, valid: Validity, lower: np.ndarr
     for i in range(dim):
         start[i], goal[i] = float(q0[i]), float(q1[i])
     setup.setStartAndGoalStates(start, goal)
-    if not setup.solve(options.max_seconds) or not setup.haveExactSolutionPath():
-        return None
-    solution = setup.getSolutionPath()
-    states = [np.array([solution.getState(k)[i] for i in range(dim)])
-              for k in range(solution.getStateCount())]
-    return densify(states, options.joint_step)
+    deadline = time.perf_counter() + options.max_seconds
+    while (left := deadline - time.perf_counter()) > 0:
+        setup.clear()
+        if not setup.solve(left) or not setup.haveExactSolutionPath():
+            return None
+        solution = setup.getSolutionPath()
+        states = [np.array([solution.getState(k)[i] for i in range(dim)])
+                  for k in range(solution.getStateCount())]
+        path = densify(states, options.joint_step)
+        if all(valid(q) for q in path[1:]):
+            return path
+    return None
 
 
 def plan_path(q0: np.ndarray, q1: np.ndarray, valid: Validity, lower: np.ndarray,

@@ -178,14 +178,17 @@ class Heads(nn.Module):
     def forward(self, m: torch.Tensor, ctx: Context, record_logits: torch.Tensor | None = None) -> StepLogits:
         """m is (B, H) for one step or (B, T, H) for all steps at once; `record_logits`, shaped
         like the object logits, is what the decoder adds to them (its object records)."""
-        z = self.norm(m)
-        mask = ctx.candidate_mask if m.dim() == 2 else ctx.candidate_mask.unsqueeze(1)
+        return self.read(self.norm(m), ctx, record_logits)
+
+    def read(self, z: torch.Tensor, ctx: Context, record_logits: torch.Tensor | None = None) -> StepLogits:
+        """`forward` given z = norm(m), which the object records read too."""
+        mask = ctx.candidate_mask if z.dim() == 2 else ctx.candidate_mask.unsqueeze(1)
 
         def point(query: nn.Linear, keys: torch.Tensor) -> torch.Tensor:
             scores = torch.einsum("b...h,bch->b...c", query(z), keys)
             return (scores * self.scale).masked_fill(~mask, float("-inf"))
 
-        if ctx.lookup is not None and m.dim() == 2:
+        if ctx.lookup is not None and z.dim() == 2:
             rows = ctx.lookup.rows
             scores = torch.baddbmm(rows.pointer_bias.flatten(1, 2), rows.pointers.flatten(1, 2), z.unsqueeze(-1))
             scores = scores.view(z.shape[0], 2, -1).masked_fill(ctx.lookup.blocked, float("-inf"))
@@ -293,10 +296,9 @@ class Proposal(nn.Module):
         n = inputs.ingredients.shape[1]
         shared = shared if shared is not None else self.shared_tables(inputs.candidates[0, n:])
         ctx = self.context(inputs, shared)
-        own = CandidateRows(*self.heads.pointer_rows(ctx.object_keys[:, :n], ctx.target_keys[:, :n]),
-                            read_row(self._feeds(inputs.ingredients), shared.readers))
-        lookup = Lookup(own.then(shared.fixed), read_row(ctx.e_tgt, shared.readers),
-                        ~inputs.candidate_mask.unsqueeze(1), shared)
+        feeds, e_tgt = _read_together(self._feeds(inputs.ingredients), ctx.e_tgt, shared.readers)
+        own = CandidateRows(*self.heads.pointer_rows(ctx.object_keys[:, :n], ctx.target_keys[:, :n]), feeds)
+        lookup = Lookup(own.then(shared.fixed), e_tgt, ~inputs.candidate_mask.unsqueeze(1), shared)
         return replace(ctx, lookup=lookup)
 
     def query(self, ctx: Context, prev: Read | None) -> torch.Tensor:
@@ -324,14 +326,16 @@ class Proposal(nn.Module):
         """An ingredient's record after the subgoal `done` acted on it (record keepers only)."""
         raise NotImplementedError
 
-    def record_logits(self, ctx: Context, state: State, m: torch.Tensor) -> torch.Tensor | None:
-        """What the decoder's object records add to the object logits at this step."""
+    def record_logits(self, ctx: Context, state: State, z: torch.Tensor) -> torch.Tensor | None:
+        """What the decoder's object records add to the object logits at this step, given
+        the heads' normed output z = heads.norm(m_t)."""
         if not self.config.object_records:
             return None
-        return read_records(self.record_read, self.heads, m, state[RECORDS], ctx)
+        return read_records(self.record_read, self.heads.scale, z, state[RECORDS], ctx)
 
     def logits(self, ctx: Context, state: State, m: torch.Tensor) -> StepLogits:
-        return self.heads(m, ctx, self.record_logits(ctx, state, m))
+        z = self.heads.norm(m)
+        return self.heads.read(z, ctx, self.record_logits(ctx, state, z))
 
     def teacher(self, ctx: Context, targets: Targets) -> tuple[list[torch.Tensor], list[torch.Tensor]]:
         """m_t for every decode step t = 0..T, feeding back the gold subgoals, and the object
@@ -344,7 +348,7 @@ class Proposal(nn.Module):
                 state = self.record(state, targets.objects[:, t - 1], prev)
             m, state = self.step(ctx, state, prev, t)
             outputs.append(m)
-            bias = self.record_logits(ctx, state, m)
+            bias = self.record_logits(ctx, state, self.heads.norm(m))
             if bias is not None:
                 biases.append(bias)
         return outputs, biases
@@ -354,6 +358,14 @@ class Proposal(nn.Module):
         outputs, biases = self.teacher(ctx, targets)
         bias = torch.stack(biases, dim=1) if biases else None  # (B, T + 1, C)
         return _losses(self.heads(torch.stack(outputs, dim=1), ctx, bias), targets)
+
+
+def _read_together(feeds: torch.Tensor, e_tgt: torch.Tensor, readers: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """read_row of the ingredients' feeds (B, 2, N, H) and of e_tgt (B, H) in one product:
+    the readers' weights are the largest table, and reading them once saves a pass over it."""
+    batch, roles, n, hidden = feeds.shape
+    rows = read_row(torch.cat([feeds.reshape(batch, roles * n, hidden), e_tgt.unsqueeze(1)], 1), readers)
+    return rows[:, :-1].reshape(batch, roles, n, -1), rows[:, -1]
 
 
 def _disguise_names(inputs: Inputs, swap: float, noise: float) -> Inputs:
@@ -564,8 +576,9 @@ def write_records(records: torch.Tensor, objects: torch.Tensor,
     return records.index_put((rows, chosen), torch.where(ingredient.unsqueeze(-1), update(old), old))
 
 
-def read_records(read: nn.Linear, heads: Heads, m: torch.Tensor, records: torch.Tensor,
+def read_records(read: nn.Linear, scale: float, z: torch.Tensor, records: torch.Tensor,
                  ctx: Context) -> torch.Tensor:
-    """The object logits' share from the records, (B, C): zero for the fixed candidates."""
-    scores = (records @ read(heads.norm(m)).unsqueeze(-1)).squeeze(-1) * heads.scale
+    """The object logits' share from the records, (B, C), given the heads' normed output z:
+    zero for the fixed candidates."""
+    scores = (records @ read(z).unsqueeze(-1)).squeeze(-1) * scale
     return F.pad(scores, (0, ctx.candidates.shape[1] - records.shape[1]))

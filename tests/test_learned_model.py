@@ -114,14 +114,14 @@ def test_object_records_note_only_the_ingredient_acted_on(kind):
     with torch.no_grad():
         ctx = model.context(inputs)
         m, state = model.step(ctx, model.start(ctx), None, 0)
-        assert not model.record_logits(ctx, state, m).any()  # nothing done yet
+        assert not model.record_logits(ctx, state, model.heads.norm(m)).any()  # nothing done yet
         acted_on = torch.tensor([1, n, IGNORE])  # an ingredient; the first fixed candidate; none
         state = model.record(state, acted_on, Read(torch.randn(3, 32)))
         written = state[2].abs().sum(-1) > 0
         expected = torch.zeros(3, n, dtype=torch.bool)
         expected[0, 1] = True
         assert torch.equal(written, expected)
-        read = model.record_logits(ctx, state, m)
+        read = model.record_logits(ctx, state, model.heads.norm(m))
         assert read.shape == inputs.candidate_mask.shape
         assert torch.equal(read != 0, torch.nn.functional.pad(expected, (0, read.shape[1] - n)))
 

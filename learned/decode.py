@@ -116,23 +116,28 @@ class Proposer:
         state, prev = self.model.start(ctx), None
         batch = ctx.e_tgt.shape[0]
         plans: list[list[Subgoal]] = [[] for _ in range(batch)]
-        scores = torch.zeros(batch)
-        live = torch.ones(batch, dtype=torch.bool)
+        scores, live = [0.0] * batch, [True] * batch
         for t in range(max_steps):
             m, state = self.model.step(ctx, state, prev, t)
             s = self._scores(self.model.logits(ctx, state, m), t)
-            stopping = live & (s.stop > s.go)
-            scores = scores + torch.where(stopping, s.stop, 0.0)
-            live &= ~stopping
-            if not live.any():
-                break
             (ta, a), (to, o), (tr, r), (tg, g) = (x.max(-1) for x in (s.actions, s.objects, s.relations, s.targets))
-            scores = scores + torch.where(live, s.go + ta + to + tr + tg, 0.0)
-            for b in live.nonzero().flatten().tolist():
-                plans[b].append(self._subgoal(inputs.names[b], a[b].item(), o[b].item(), r[b].item(), g[b].item()))
+            # read back once a step and decide in Python: each small tensor operation costs
+            # microseconds here, far more than its arithmetic
+            odds = torch.stack([s.stop, s.go, ta + to + tr + tg], 1).tolist()
+            choices = torch.stack([a, o, r, g], 1).tolist()
+            for b, (stop, go, chosen) in enumerate(odds):
+                if not live[b]:
+                    continue
+                if stop > go:
+                    scores[b], live[b] = scores[b] + stop, False
+                else:
+                    scores[b] += go + chosen
+                    plans[b].append(self._subgoal(inputs.names[b], *choices[b]))
+            if not any(live):
+                break
             prev = self._feed(ctx, a, o, r, g)
             state = self.model.record(state, o, prev)
-        return [Candidate(tuple(p), float(sc)) for p, sc in zip(plans, scores)]
+        return [Candidate(tuple(p), sc) for p, sc in zip(plans, scores)]
 
     @torch.inference_mode()
     def beam(self, inputs: Inputs, beams: int, max_steps: int = 60) -> list[Candidate]:

@@ -48,7 +48,7 @@ from learned.batch import IGNORE, Inputs, Targets
 from learned.lookup import CandidateRows, Lookup, Read, SharedTables, expand_batch, read_row
 
 State = tuple[torch.Tensor, ...]
-RECORDS = 2  # where a decoder that keeps object records holds them in its state
+RECORDS = 2  # where a memory decoder holds its object records in its state
 
 
 @dataclass(frozen=True)
@@ -315,23 +315,13 @@ class Proposal(nn.Module):
 
     def record(self, state: State, objects: torch.Tensor, done: Read) -> State:
         """Note that the chosen subgoals (their feedback `done`) acted on `objects` (candidate
-        indices, IGNORE for none). A decoder that keeps object records holds them at
-        state[RECORDS] and says how one is updated (`update_record`); others keep state."""
-        if not self.config.object_records:
-            return state
-        records = write_records(state[RECORDS], objects, lambda old: self.update_record(old, done))
-        return (*state[:RECORDS], records, *state[RECORDS + 1:])
-
-    def update_record(self, old: torch.Tensor, done: Read) -> torch.Tensor:
-        """An ingredient's record after the subgoal `done` acted on it (record keepers only)."""
-        raise NotImplementedError
+        indices, IGNORE for none); only a decoder that keeps object records changes state."""
+        return state
 
     def record_logits(self, ctx: Context, state: State, z: torch.Tensor) -> torch.Tensor | None:
         """What the decoder's object records add to the object logits at this step, given
-        the heads' normed output z = heads.norm(m_t)."""
-        if not self.config.object_records:
-            return None
-        return read_records(self.record_read, self.heads.scale, z, state[RECORDS], ctx)
+        the heads' normed output z = heads.norm(m_t); None without records."""
+        return None
 
     def logits(self, ctx: Context, state: State, m: torch.Tensor) -> StepLogits:
         z = self.heads.norm(m)
@@ -463,6 +453,21 @@ class MemoryDecoder(Proposal):
 
     def readers(self) -> dict[str, torch.Tensor]:
         return {"attend": self.attend.q.weight}
+
+    def record(self, state: State, objects: torch.Tensor, done: Read) -> State:
+        if not self.config.object_records:
+            return state
+        records = write_records(state[RECORDS], objects, lambda old: self.update_record(old, done))
+        return (*state[:RECORDS], records, *state[RECORDS + 1:])
+
+    def update_record(self, old: torch.Tensor, done: Read) -> torch.Tensor:
+        """An ingredient's record after the subgoal `done` acted on it."""
+        raise NotImplementedError
+
+    def record_logits(self, ctx: Context, state: State, z: torch.Tensor) -> torch.Tensor | None:
+        if not self.config.object_records:
+            return None
+        return read_records(self.record_read, self.heads.scale, z, state[RECORDS], ctx)
 
     def shared_tables(self, fixed: torch.Tensor) -> SharedTables:
         shared = super().shared_tables(fixed)

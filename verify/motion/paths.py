@@ -44,7 +44,12 @@ def densify(waypoints: list[np.ndarray], step: float) -> list[np.ndarray]:
 def straight_path(q0: np.ndarray, q1: np.ndarray, valid: Validity,
                   options: PathOptions) -> list[np.ndarray] | None:
     path = interpolate(q0, q1, options.joint_step)
-    return path if all(valid(q) for q in path[1:]) else None
+    return path if _free_after_start(path, valid) else None
+
+
+def _free_after_start(path: list[np.ndarray], valid: Validity) -> bool:
+    """Every state of a dense path but its first (the caller checked that) is valid."""
+    return all(valid(q) for q in path[1:])
 
 
 def rrt_connect(q0: np.ndarray, q1: np.ndarray, valid: Validity, lower: np.ndarray,
@@ -80,7 +85,7 @@ def rrt_connect(q0: np.ndarray, q1: np.ndarray, valid: Validity, lower: np.ndarr
         states = [np.array([solution.getState(k)[i] for i in range(dim)])
                   for k in range(solution.getStateCount())]
         path = densify(states, options.joint_step)
-        if all(valid(q) for q in path[1:]):
+        if _free_after_start(path, valid):
             return path
     return None
 

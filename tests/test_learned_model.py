@@ -203,8 +203,8 @@ def test_decoding_lookup_tables_give_the_same_logits_feedback_and_steps(kind, re
 def test_gru_from_gates_is_the_gru_cell():
     cell = torch.nn.GRUCell(8, 8)
     x, h = torch.randn(2, 8), torch.randn(2, 8)
-    gates_in = torch.nn.functional.linear(x, cell.weight_ih, cell.bias_ih)
-    gates_hidden = torch.nn.functional.linear(h, cell.weight_hh, cell.bias_hh)
+    gates_in = F.linear(x, cell.weight_ih, cell.bias_ih)
+    gates_hidden = F.linear(h, cell.weight_hh, cell.bias_hh)
     assert torch.allclose(gru_from_gates(gates_in, gates_hidden, h), cell(x, h), atol=1e-6)
 
 

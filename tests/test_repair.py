@@ -8,6 +8,7 @@ import pytest
 from domains.cooking.catalogue import affordances_of
 from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.cooking.recipes import get_recipe
+from domains.core import Subgoal
 from domains.pddl.compile import compile_recipe
 from verify.repair import RepairOptions, repair_plan
 from verify.symbolic import validate
@@ -75,7 +76,7 @@ def test_a_waiting_step_that_changes_nothing_by_then_is_dropped():
     compiled, gold = compiled_gold("chocolate brownie")
     mix = next(i for i, s in enumerate(gold) if s.actions == ("mix",))
     batter = gold[mix].object
-    move = gold[0].__class__(("pick-and-place",), batter, "in", gold[mix].target)
+    move = Subgoal(("pick-and-place",), batter, "in", gold[mix].target)
     early = gold[:mix] + [move] + gold[mix:]
     assert not validate(compiled, early).valid
     result = repair_plan(compiled, early, gold)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
@@ -20,8 +20,7 @@ from domains.cooking.recipes import load_recipes
 from domains.cooking.substitutions import ROLES, rename_ingredients
 from domains.core import Subgoal, Verdict
 from domains.errors import UnknownNameError
-from domains.pddl.compile import CompiledProblem, compile_world
-from domains.pddl.world import build_world
+from domains.pddl.compile import CompiledProblem, compile_recipe
 from domains.recipe import Recipe
 from hybridplan.report import FAILED, REPAIRED, VERIFIED, PlanReport, StepReport
 from hybridplan.resolve import MIN_RECIPE_SIMILARITY, NameResolver
@@ -160,13 +159,7 @@ def compile_fitted(fitted: FittedRecipe, kitchen: Kitchen, extra_places: set[str
     def affordances(name: str) -> frozenset[str] | None:
         return affordances_of(typed_by.get(name, name))
 
-    world = build_world(fitted.recipe.subgraph, kitchen, affordances, fitted.extras, extra_places)
-    if fitted.extras and fitted.recipe.subgoals:
-        dish = fitted.recipe.subgoals[-1]
-        where = world.goal_locations.get(dish.object, (dish.relation, dish.target))
-        world = replace(world, goal_locations={**world.goal_locations,
-                                               **{extra: where for extra in fitted.extras}})
-    return compile_world(world)
+    return compile_recipe(fitted.recipe, kitchen, affordances, fitted.extras, extra_places)
 
 
 def _missing_equipment(recipe: Recipe, kitchen: Kitchen) -> str | None:

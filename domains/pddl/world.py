@@ -82,7 +82,8 @@ def build_world(subgraph: Subgraph, kitchen: Kitchen,
                 extra_items: Iterable[str] = (), extra_places: Iterable[str] = ()) -> World:
     """The world of `subgraph` in `kitchen`. `affordances(name)` gives an ingredient's
     affordances (None: unknown, unrestricted); `extra_items` are ingredients at hand that
-    the recipe does not name (they start on the table); `extra_places` are kitchen objects
+    the recipe does not name (they start on the table and must end in the finished dish);
+    `extra_places` are kitchen objects
     to include though the recipe does not use them (a proposal may)."""
     extra_places = set(extra_places)
     subgraph = resolve_places(subgraph, object_roles(subgraph).is_vessel)
@@ -118,6 +119,9 @@ def build_world(subgraph: Subgraph, kitchen: Kitchen,
 
     goal_locations, goal_states = _goal(last, products, kinds, place,
                                         _merged_later(subgraph), _dish(subgraph))
+    dish_place = _dish_place(subgraph, goal_locations, place)
+    if dish_place is not None:
+        goal_locations.update({item: dish_place for item in extra_items})
     for _, target in goal_locations.values():
         kinds.setdefault(target, CONTAINER)
     appliances = {n for n, k in kinds.items() if k == APPLIANCE}
@@ -331,6 +335,18 @@ def _dish(subgraph: Subgraph) -> set[str]:
     """The finished dish's labels (`graph.goal_nodes`), which stay in the goal whatever
     else the recipe did with them."""
     return {node.label for node in goal_nodes(subgraph)}
+
+
+def _dish_place(subgraph: Subgraph, goal_locations: Mapping[str, Place],
+                place: Callable[[str, str], str]) -> Place | None:
+    """Where the finished dish ends: the goal place of its last node that has one, else
+    where that node says it lies."""
+    nodes = goal_nodes(subgraph)
+    for node in reversed(nodes):
+        if node.label in goal_locations:
+            return goal_locations[node.label]
+    where = nodes[-1].location
+    return (where[0], place(where[1], nodes[-1].label)) if where else None
 
 
 def _goal(last: Mapping[str, ObjectNode], products: Mapping[str, set[str]],

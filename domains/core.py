@@ -29,7 +29,7 @@ class Subgoal:
                 "relation": self.relation, "target": self.target}
 
     @classmethod
-    def from_dict(cls, data: dict) -> "Subgoal":
+    def from_dict(cls, data: dict) -> Subgoal:
         return cls(tuple(data["actions"]), data["object"], data["relation"], data["target"])
 
     def __str__(self) -> str:

@@ -7,6 +7,7 @@ from functools import cached_property
 
 from domains.core import Subgoal
 from domains.foon.model import Subgraph
+from domains.foon.reading import Reading, read
 
 TRAIN = "train"
 UNSEEN = "unseen"
@@ -22,11 +23,17 @@ class Recipe:
     category: str = ""
 
     @cached_property
+    def reading(self) -> Reading:
+        """The subgraph read once (places resolved, kinds, products, initial places): what
+        the gold subgoals and the planning world are both built from."""
+        return read(self.subgraph)
+
+    @cached_property
     def subgoals(self) -> tuple[Subgoal, ...]:
         """The gold subgoal sequence derived from the subgraph."""
         from domains.foon.subgoals import derive_subgoals
 
-        return tuple(derive_subgoals(self.subgraph))
+        return tuple(derive_subgoals(self.reading))
 
     @cached_property
     def ingredients(self) -> tuple[str, ...]:

@@ -22,6 +22,11 @@ SKILLS: tuple[str, ...] = (
     "open",            # open, close, cover or uncover a container
 )
 
+# Skills that carry the object to the target (the rest work it where it lies).
+MOVING_SKILLS = frozenset({"pick-and-place", "pour", "scoop", "sprinkle", "spread"})
+# Skills the robot needs a tool in hand for.
+TOOL_SKILLS = ("cut", "mix", "scoop", "spread")
+
 # Every FOON motion spelling we support, lower case, without FOON's `*`.
 MOTION_SKILLS: dict[str, tuple[str, ...]] = {}
 

@@ -7,15 +7,13 @@ from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 
-from domains.cooking.kitchen import CONTAINER, TOOL, Kitchen
+from domains.cooking.kitchen import Kitchen
 from domains.core import Subgoal
+from domains.kinds import CONTAINER, SKILL_TOOL_CATEGORIES, TOOL
 from domains.pddl.compile import CompiledProblem
 from hybridplan.report import StepReport
 from verify.motion.check import MotionChecker
 from verify.motion.step import MotionStep
-
-# Which kitchen tool category each skill picks up.
-SKILL_TOOLS = {"cut": "knife", "spread": "knife", "mix": "spoon", "scoop": "spoon"}
 
 
 def motion_steps(compiled: CompiledProblem, plan: Sequence[Subgoal], kitchen: Kitchen) -> list[MotionStep]:
@@ -34,10 +32,12 @@ def motion_steps(compiled: CompiledProblem, plan: Sequence[Subgoal], kitchen: Ki
 
 
 def _tool(skills: tuple[str, ...], kitchen: Kitchen) -> str | None:
+    """The kitchen tool the first skill that needs one picks up (`SKILL_TOOL_CATEGORIES`)."""
     for skill in skills:
-        category = SKILL_TOOLS.get(skill)
-        if category:
-            return next((o.name for o in kitchen.objects if o.kind == TOOL and o.category == category), None)
+        for category in SKILL_TOOL_CATEGORIES.get(skill, ()):
+            tool = next((o.name for o in kitchen.objects if o.kind == TOOL and o.category == category), None)
+            if tool is not None:
+                return tool
     return None
 
 

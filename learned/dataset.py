@@ -39,7 +39,7 @@ class RecipeLike(Protocol):
     subgoals: tuple[Subgoal, ...]
 
 
-Roles = Mapping[str, Mapping[str, Sequence[str]]]
+SubstitutionRoles = Mapping[str, Mapping[str, Sequence[str]]]
 
 
 @dataclass(frozen=True)
@@ -130,7 +130,7 @@ def _sample(recipe: RecipeLike, mapping: dict[str, str], split: str, rng: random
     return Sample(recipe.name, tuple(ingredients), subgoals, split, tuple(sorted(mapping.items())))
 
 
-def _train_samples(recipe: RecipeLike, roles: Roles, held_out: frozenset[str],
+def _train_samples(recipe: RecipeLike, roles: SubstitutionRoles, held_out: frozenset[str],
                    options: DatasetOptions, rng: random.Random) -> Iterable[Sample]:
     table = roles.get(recipe.name, {})
     for _ in range(options.samples_per_recipe):
@@ -140,7 +140,7 @@ def _train_samples(recipe: RecipeLike, roles: Roles, held_out: frozenset[str],
         yield _sample(recipe, mapping, "test" if holds else "train", rng, options.swap_tries)
 
 
-def _unseen_samples(recipe: RecipeLike, roles: Roles, held_out: frozenset[str],
+def _unseen_samples(recipe: RecipeLike, roles: SubstitutionRoles, held_out: frozenset[str],
                     options: DatasetOptions, rng: random.Random) -> Iterable[Sample]:
     table = roles.get(recipe.name, {})
     for k in range(options.unseen_per_recipe):
@@ -160,7 +160,7 @@ def build_vocab(train: Sequence[Sample]) -> Vocab:
     return Vocab(SKILLS, tuple(action_sets), tuple(relations), tuple(sorted(fixed)))
 
 
-def build_dataset(recipes: Sequence[RecipeLike], roles: Roles, held_out: Iterable[str],
+def build_dataset(recipes: Sequence[RecipeLike], roles: SubstitutionRoles, held_out: Iterable[str],
                   options: DatasetOptions = DatasetOptions()) -> Dataset:
     """Samples for every recipe: train and test from "train" recipes, unseen from the rest.
 

@@ -19,7 +19,7 @@ from domains.errors import InvalidInputError
 from learned.batch import collate
 from learned.baselines import MODELS, build_model, records_refusal
 from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, resume_path, save_checkpoint
-from learned.dataset import Dataset, DatasetOptions, Roles, RecipeLike, build_dataset, save_dataset
+from learned.dataset import Dataset, DatasetOptions, SubstitutionRoles, RecipeLike, build_dataset, save_dataset
 from learned.embedding_cache import EmbeddingCache, atomic_save
 from learned.model import ModelConfig, config_from_dict
 
@@ -135,7 +135,7 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
     return save_checkpoint(options.out, Checkpoint(model, dataset.vocab, options.encoder, table, meta))
 
 
-def train(options: TrainOptions, recipes: Sequence[RecipeLike], roles: Roles,
+def train(options: TrainOptions, recipes: Sequence[RecipeLike], roles: SubstitutionRoles,
           held_out: Iterable[str]) -> Path:
     """Build the dataset from the knowledge base (cached under data/cache/datasets/<seed>/),
     embed its names once, and fit the model."""

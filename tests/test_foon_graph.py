@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from domains.foon.format import parse_subgraph, read_subgraphs
-from domains.foon.graph import (build_graph, end_product, goal_nodes, ingredients,
-                                is_container, is_ingredient, is_tool, object_roles)
+from domains.foon.graph import build_graph, end_product, goal_nodes, ingredients
+from domains.kinds import classify
 
 # Made-up recipes (not FOON data). Both start by putting a tomato on a board and cutting it.
 SALSA = """O\ttomato\t1
@@ -82,14 +82,13 @@ def salad():
     return parse_subgraph(SALAD, name="salad")
 
 
-def test_roles_from_contains_states():
-    roles = object_roles(salsa())
-    assert roles.food == {"tomato", "onion", "salsa"}
-    assert roles.containers == {"cutting board", "bowl"}
-    assert roles.tools == {"knife", "spoon"}
-    assert roles.produced == {"salsa"}
-    assert is_ingredient("onion", salsa()) and not is_ingredient("knife", salsa())
-    assert is_container("bowl", salsa()) and is_tool("spoon", salsa())
+def test_kinds_from_contains_states():
+    kinds = classify(salsa())
+    assert kinds.contained == {"tomato", "onion", "salsa"}
+    assert {label for label in kinds.labels if kinds.is_vessel(label)} == {"cutting board", "bowl"}
+    assert kinds.produced == {"salsa"}
+    assert kinds.is_food("onion") and not kinds.is_food("knife")
+    assert not kinds.is_food("spoon") and not kinds.is_vessel("spoon")
 
 
 def test_ingredients_raw_in_first_appearance_order():

@@ -1,5 +1,5 @@
 """The rules that turn FOON units into a robot-complete subgoal sequence
-(`domains.foon.subgoals`), each on a hand-written snippet (not FOON-111 data)."""
+(`domains.foon.rules`, `domains.foon.implicit`), each on a hand-written snippet (not FOON-111 data)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,9 @@ import pytest
 from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.core import Subgoal
 from domains.foon.format import parse_subgraph
-from domains.foon.subgoals import derive_annotated_subgoals, derive_subgoals, is_appliance_label
+from domains.foon.reading import read
+from domains.foon.subgoals import derive_annotated_subgoals, derive_subgoals
+from domains.kinds import is_appliance_label
 from domains.pddl.compile import compile_recipe
 from domains.pddl.world import build_world
 from domains.pddl.environment import quiet_environment
@@ -33,12 +35,12 @@ def _node(spec: str) -> str:
 
 
 def derive(*units: str) -> list[Subgoal]:
-    return derive_subgoals(parse_subgraph("".join(units), name="snippet"))
+    return derive_subgoals(read(parse_subgraph("".join(units), name="snippet")))
 
 
 def annotate(*units: str) -> list[tuple[Subgoal, bool]]:
     """The derived subgoals, each with whether it is an implicit step."""
-    return derive_annotated_subgoals(parse_subgraph("".join(units), name="snippet"))
+    return derive_annotated_subgoals(read(parse_subgraph("".join(units), name="snippet")))
 
 
 def sg(actions: str, obj: str, relation: str, target: str) -> Subgoal:
@@ -353,7 +355,7 @@ def test_a_squeezer_is_a_vessel_not_food():
 
 
 def world_of(*units: str):
-    return build_world(parse_subgraph("".join(units), name="snippet"), DEFAULT_KITCHEN)
+    return build_world(read(parse_subgraph("".join(units), name="snippet")), DEFAULT_KITCHEN)
 
 
 BEANS = [unit(["pot; empty", "*water; in [jug]"], "pour", ["pot; contains {water}", "*water; in [pot]"]),

@@ -9,10 +9,11 @@ import pytest
 
 from domains.cooking.catalogue import ingredient_names
 from domains.errors import InvalidInputError
+from domains import kinds
 from domains.foon.format import parse_subgraph, read_subgraph
 from domains.foon.progress import (DIVERGENT, END_PRODUCT, ENDING, MISSING, MOTIONS, PHANTOM,
                                    ProgressLine, beyond_the_text, classify, compare_progress_lines,
-                                   food_labels, progress_lines, read_gold_progress_lines,
+                                   progress_lines, read_gold_progress_lines,
                                    recipe_places)
 
 
@@ -132,7 +133,7 @@ def test_a_vessel_held_by_an_appliance_traces_the_appliance():
             unit("oven|on|contains:{tray}\ntray|contains:{bun}|in:[oven]", "turn off",
                  "oven|off|contains:{tray}")]
     lines = lines_of(*oven)
-    assert "tray" not in food_labels(parse_subgraph("".join(oven)))  # it was empty once
+    assert "tray" not in kinds.classify(parse_subgraph("".join(oven))).traced_food()  # it was empty once
     assert entries(lines["tray"]) == [("on", "oven", "turn off")]
     assert entries(lines["bun"]) == [("raw", "[]", "pick-and-place"), ("", "tray", "turn off")]
 

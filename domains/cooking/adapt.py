@@ -6,7 +6,8 @@ from collections.abc import Iterable
 from dataclasses import replace
 
 from domains.foon.model import FunctionalUnit, ObjectNode, State
-from domains.foon.subgoals import object_roles, unit_subgoals
+from domains.foon.rules import unit_subgoals
+from domains.kinds import classify
 from domains.recipe import Recipe
 from domains.skills import skills_for
 
@@ -18,10 +19,10 @@ def omit_ingredients(recipe: Recipe, names: Iterable[str]) -> Recipe:
     gone = set(names)
     if not gone:
         return recipe
-    roles = object_roles(recipe.subgraph)
+    kinds = classify(recipe.subgraph)
     units = []
     for unit in recipe.subgraph.units:
-        acted_on = {s.object for s in unit_subgoals(unit, skills_for(unit.motion), roles)}
+        acted_on = {s.object for s in unit_subgoals(unit, skills_for(unit.motion), kinds)}
         if acted_on and acted_on <= gone:
             continue
         units.append(_without(unit, gone))

@@ -13,13 +13,9 @@ import math
 from dataclasses import dataclass
 
 from domains.errors import UnknownNameError
+from domains.kinds import APPLIANCE, CONTAINER, HEAT_SOURCE_CATEGORIES, TOOL
 
 Vec3 = tuple[float, float, float]
-
-# kinds
-CONTAINER = "container"   # holds ingredients: bowls, pans, pots, plates, cups, boards
-TOOL = "tool"             # held to act on an ingredient: knives, spoons, whisks
-APPLIANCE = "appliance"   # switched on or off; some heat what is on or in them
 
 
 @dataclass(frozen=True)
@@ -32,7 +28,7 @@ class KitchenObject:
 
     @property
     def is_heat_source(self) -> bool:
-        return self.category in ("stove", "oven", "toaster", "microwave", "grill")
+        return self.category in HEAT_SOURCE_CATEGORIES
 
 
 @dataclass(frozen=True)

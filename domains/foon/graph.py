@@ -1,5 +1,5 @@
 """The state graph of FOON: object-state nodes and motion nodes in one networkx DiGraph, and
-the roles objects play in a recipe (ingredient, container, tool).
+what a recipe's graph says of its ingredients and its finished dish.
 
 An object-state node is keyed by its label and the set of its states, so the same object in
 the same states is one node however many recipes mention it; that sharing is what lets a
@@ -9,80 +9,29 @@ universal FOON chain one recipe's output into another recipe's input.
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass
 
 import networkx as nx
 
 from domains.foon.model import FunctionalUnit, ObjectNode, State, Subgraph
+from domains.kinds import classify
 
 StateKey = tuple[str, str | None, tuple[str, ...]]
 ObjectKey = tuple[str, str, frozenset[StateKey]]
 MotionKey = tuple[str, str, frozenset[ObjectKey], frozenset[ObjectKey]]
 
 
-# ----------------------------------------------------------------------------- roles
-
-
-@dataclass(frozen=True)
-class Roles:
-    """What each label of one subgraph is, decided from the `contains` states alone:
-
-    - food: named inside some `contains {...}` (raw ingredients and intermediate products);
-    - container: holds something (`contains` state) but is never held itself (bowl, pot);
-    - tool: never holds and is never held (knife, spoon without contents, stove, lid).
-    `produced` are labels that first appear as the output of a unit that did not take them
-    in (a new product such as "salad").
-    """
-
-    food: frozenset[str]
-    containers: frozenset[str]
-    tools: frozenset[str]
-    produced: frozenset[str]
-
-
-def object_roles(subgraph: Subgraph) -> Roles:
-    held: set[str] = set()
-    holders: set[str] = set()
-    labels: set[str] = set()
-    produced: set[str] = set()
-    for unit in subgraph.units:
-        inputs = {node.label for node in unit.inputs}
-        for node in unit.outputs:
-            if node.label not in labels and node.label not in inputs:
-                produced.add(node.label)
-        for node in unit.inputs + unit.outputs:
-            labels.add(node.label)
-            held.update(node.contents)
-            if node.state("contains") is not None:
-                holders.add(node.label)
-    return Roles(frozenset(held), frozenset(holders - held),
-                 frozenset(labels - holders - held), frozenset(produced))
-
-
-def is_ingredient(label: str, subgraph: Subgraph) -> bool:
-    """Food of this recipe: something some object contains (intermediates included).
-    For many labels, call `object_roles` once instead."""
-    return label in object_roles(subgraph).food
-
-
-def is_container(label: str, subgraph: Subgraph) -> bool:
-    return label in object_roles(subgraph).containers
-
-
-def is_tool(label: str, subgraph: Subgraph) -> bool:
-    """Utensils and appliances: objects that never contain and are never contained."""
-    return label in object_roles(subgraph).tools
+# ----------------------------------------------------------------------------- the dish
 
 
 def ingredients(subgraph: Subgraph) -> list[str]:
     """Raw ingredients in first-appearance order, as an object or inside a `contains`
     list (an ingredient may only ever be named there): food that no unit produced."""
-    roles = object_roles(subgraph)
+    kinds = classify(subgraph)
     seen: list[str] = []
     for unit in subgraph.units:
         for node in unit.inputs + unit.outputs:
             for label in (node.label, *node.contents):
-                if label in roles.food and label not in roles.produced and label not in seen:
+                if kinds.is_food(label) and label not in kinds.produced and label not in seen:
                     seen.append(label)
     return seen
 
@@ -91,19 +40,18 @@ def goal_nodes(subgraph: Subgraph) -> list[ObjectNode]:
     """The finished dish's object-state nodes.
 
     FOON-111's 2023 files mark the dish with a fourth number on its O line (`goal_mark`):
-    the marked outputs of the last unit that has any are the goal, less containers and
-    tools (0073 also marks its drinking glass). Files without marks fall back to the last
-    unit's outputs that are neither containers nor tools, and to all of its outputs if
-    that leaves none.
+    the marked outputs of the last unit that has any are the goal, less what is not food
+    (0073 also marks its drinking glass). Files without marks fall back to the last
+    unit's food outputs, and to all of its outputs if that leaves none.
     """
-    roles = object_roles(subgraph)
+    kinds = classify(subgraph)
     for unit in reversed(subgraph.units):
         marked = [n for n in unit.outputs if n.goal_mark is not None]
-        food = [n for n in marked if n.label not in roles.containers | roles.tools]
+        food = [n for n in marked if kinds.is_food(n.label)]
         if food or marked:
             return food or marked
     last = subgraph.units[-1].outputs
-    return [n for n in last if n.label not in roles.containers | roles.tools] or list(last)
+    return [n for n in last if kinds.is_food(n.label)] or list(last)
 
 
 def end_product(subgraph: Subgraph) -> str:

@@ -34,8 +34,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from domains.errors import InvalidInputError
-from domains.foon.graph import object_roles
 from domains.foon.model import FunctionalUnit, ObjectNode, Subgraph
+from domains.kinds import classify as classify_labels
 
 NO_LOCATION = "[]"
 SKIPPED = frozenset({"water"})
@@ -73,18 +73,6 @@ def held(node: ObjectNode) -> tuple[str, ...]:
 
 def _nodes(subgraph: Subgraph) -> list[ObjectNode]:
     return [node for unit in subgraph.units for node in (*unit.inputs, *unit.outputs)]
-
-
-def food_labels(subgraph: Subgraph, ingredients: frozenset[str] = frozenset()) -> frozenset[str]:
-    """Labels whose own nodes give entries: what is held or made, less vessels, and the
-    labels among `ingredients` (known food); never water."""
-    nodes = _nodes(subgraph)
-    inside = {label for node in nodes for label in held(node)}
-    placed = {node.label for node in nodes if location(node) != NO_LOCATION}
-    holders = {node.label for node in nodes if held(node)}
-    vessels = {node.label for node in nodes if node.state("empty")} | (holders - inside - placed)
-    known = {node.label for node in nodes} & ingredients
-    return frozenset((((inside | object_roles(subgraph).produced) - vessels) | known) - SKIPPED)
 
 
 def _unit_entries(unit: FunctionalUnit, food: frozenset[str]) -> dict[str, list[Entry]]:
@@ -130,8 +118,9 @@ def end_product(subgraph: Subgraph, ingredient: str, food: frozenset[str]) -> st
 
 def progress_lines(subgraph: Subgraph, ingredients: frozenset[str] = frozenset()) -> list[ProgressLine]:
     """One line per traced object (food, and anything held), in first-appearance order;
-    `ingredients` are labels known as food wherever they appear (`food_labels`)."""
-    food = food_labels(subgraph, ingredients)
+    `ingredients` are labels known as food wherever they appear (`Kinds.traced_food`);
+    water is never followed."""
+    food = classify_labels(subgraph).traced_food(ingredients) - SKIPPED
     traces: dict[str, list[Entry]] = {}
     for unit in subgraph.units:
         for label, entries in _unit_entries(unit, food).items():
@@ -206,7 +195,7 @@ class Agreement:
     def counts(self) -> Counter:
         return Counter(m.kind for m in self.mismatches)
 
-    def __add__(self, other: "Agreement") -> "Agreement":
+    def __add__(self, other: Agreement) -> Agreement:
         return Agreement(self.total + other.total, self.identical + other.identical,
                          self.mismatches + other.mismatches, self.extra + other.extra)
 

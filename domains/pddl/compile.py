@@ -14,12 +14,13 @@ from dataclasses import dataclass, field
 from unified_planning.model import InstantaneousAction, Object, Problem, ProblemKind
 from unified_planning.plans import ActionInstance, SequentialPlan
 
-from domains.cooking.kitchen import APPLIANCE, CONTAINER, TOOL, Kitchen
+from domains.cooking.kitchen import Kitchen
 from domains.core import Subgoal
 from domains.errors import CompileError
+from domains.kinds import APPLIANCE, CONTAINER, ITEM, TOOL
 from domains.pddl.schemas import Facts, Vocabulary, action_name, make_action, make_vocabulary
 from domains.pddl.simulator import ExpandingSimulator
-from domains.pddl.world import ITEM, World, build_world
+from domains.pddl.world import World, build_world
 from domains.recipe import Recipe
 from domains.skills import MOTION_SKILLS, SKILLS, skills_for
 
@@ -135,7 +136,7 @@ def compile_recipe(recipe: Recipe, kitchen: Kitchen, affordances=None,
     motion no skill covers, CompileError when the recipe leaves nothing to achieve."""
     for index, unit in enumerate(recipe.subgraph.units):
         skills_for(unit.motion, f"{recipe.name}, unit {index + 1}")
-    world = build_world(recipe.subgraph, kitchen, affordances, extra_items, extra_places)
+    world = build_world(recipe.reading, kitchen, affordances, extra_items, extra_places)
     return compile_world(world)
 
 

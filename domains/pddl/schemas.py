@@ -41,13 +41,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from unified_planning.model import Fluent, InstantaneousAction, Object, Variable
-from unified_planning.shortcuts import (FALSE, And, BoolType, Equals, Implies, Not, Or,
-                                        UserType)
+from unified_planning.shortcuts import FALSE, And, BoolType, Equals, Implies, Not, Or, UserType
+
+from domains.skills import TOOL_SKILLS
 
 PRIMARY_ORDER = ("switch", "open", "pour", "scoop", "sprinkle", "pick-and-place", "spread",
                  "mix", "heat", "cut")
-MOVING_SKILLS = frozenset({"pick-and-place", "pour", "scoop", "sprinkle", "spread"})
-TOOL_SKILLS = ("cut", "mix", "scoop", "spread")
 STATES = ("cut", "cooked", "mixed")
 SKILL_STATE = {"cut": "cut", "heat": "cooked", "mix": "mixed"}
 AFFORDANCE_OF = {"pour": "pourable", "sprinkle": "sprinklable", "cut": "cuttable",

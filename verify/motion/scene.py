@@ -19,7 +19,8 @@ import numpy as np
 import pinocchio as pin
 from verify.motion.bullet import p
 
-from domains.cooking.kitchen import APPLIANCE, Kitchen
+from domains.cooking.kitchen import Kitchen
+from domains.kinds import APPLIANCE
 from domains.errors import InvalidInputError, UnknownNameError
 from verify.motion.collision import CollisionWorld
 

@@ -13,7 +13,7 @@ from typing import Callable
 import numpy as np
 import pinocchio as pin
 
-from domains.cooking.kitchen import APPLIANCE, TOOL
+from domains.kinds import APPLIANCE, HEAT_SOURCE_FOR_CATEGORY, SKILL_TOOL_CATEGORIES, TOOL
 from verify.motion.primitives import (APPROACH, POUR_TILTS, SCOOP_TILTS, SHAKE_TILTS, SIDE_PITCH,
                                       Choice, Empty, Move, Op, Planner, SetState, Stir, Take,
                                       Tilt, at, backed, down, expected_pose, pitched, raised)
@@ -22,9 +22,6 @@ from verify.motion.scene import FOOD, Scene
 from verify.motion.step import EFFECT, Failure, MotionStep
 
 Phase = Callable[[], list[Op]]
-TOOL_CATEGORIES = {"cut": ("knife",), "spread": ("knife", "spatula"), "scoop": ("spoon",),
-                   "mix": ("whisk", "spoon", "spatula")}
-HEAT_SOURCE_FOR = {"tray": "oven", "pan": "stove", "pot": "stove"}
 FRONT_SWITCH = ("blender",)   # appliance categories with the switch on the front face
 FRONT_SWITCH_HEIGHT = 0.05    # above the appliance's bottom: the tilted fingers clear the table
 PRESS_DEPTH = 0.005           # how far the fingertips push into a front switch
@@ -37,7 +34,7 @@ def _around(plan: Planner, *names: str) -> frozenset[str]:
 
 
 def default_tool(scene: Scene, skill: str) -> str | None:
-    for category in TOOL_CATEGORIES.get(skill, ()):
+    for category in SKILL_TOOL_CATEGORIES.get(skill, ()):
         for obj in scene.kitchen.objects:
             if obj.kind == TOOL and obj.category == category and obj.name in scene.bodies:
                 return obj.name
@@ -267,7 +264,7 @@ def heat_source(plan: Planner, vessel: str) -> str | None:
         return vessel
     if body.support and scene.get(body.support).role == APPLIANCE:
         return body.support
-    wanted = HEAT_SOURCE_FOR.get(_category(plan, vessel), "stove")
+    wanted = HEAT_SOURCE_FOR_CATEGORY.get(_category(plan, vessel), "stove")
     sources = [o for o in scene.kitchen.objects if o.is_heat_source and o.name in scene.bodies]
     chosen = next((o for o in sources if o.category == wanted), sources[0] if sources else None)
     return chosen.name if chosen else None

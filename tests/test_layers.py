@@ -1,4 +1,4 @@
-"""The layers of DESIGN.md: domains imports none of the others; learned and verify import
+"""The layers of docs/design.md: domains imports none of the others; learned and verify import
 domains and never each other; hybridplan composes them."""
 
 from __future__ import annotations

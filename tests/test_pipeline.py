@@ -2,7 +2,7 @@
 
 These tests drive the pipeline with a scripted proposer (gold plans, corrupted on purpose)
 so that they test the hybrid's guarantee, not the model's skill; the shipped model is
-tested in test_shipped_model.py.
+tested in test_learned_checkpoint.py and test_cli_plan.py.
 """
 
 from __future__ import annotations

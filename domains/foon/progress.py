@@ -2,7 +2,7 @@
 (physical state, location) and the motion applied to it, derived from a recipe's units,
 and compared with FOON-111's gold lines.
 
-The walk follows REFERENCE's definition: units in file order; an ingredient's own input node
+The walk follows their definition: units in file order; an ingredient's own input node
 gives (its physical states joined, its place) and the unit's motion; a container holding
 ingredients gives each of them (the container's physical state, the container). What the
 definition leaves open was settled by measuring agreement with the 81 gold files

@@ -3,8 +3,8 @@
 Most moves between neighbouring waypoints are short and free, so the straight segment
 (checked at a fine joint step) answers them in a few milliseconds; OMPL's RRTConnect runs
 only when the segment is blocked, under a time bound, because an infeasible query spends
-its whole budget. The validity-checking resolution is fine (REFERENCE.md: 0.01 let paths
-clip a 5 cm wall).
+its whole budget. The validity-checking resolution is fine (OMPL's default of 0.01 let
+paths clip a 5 cm wall).
 """
 
 from __future__ import annotations

@@ -79,19 +79,22 @@ class CompiledProblem:
         action = self.actions.get(subgoal.actions)
         if action is None:
             return Grounding(None, f"no skill combines {'+'.join(subgoal.actions)}")
-        missing = [n for n in (subgoal.object, subgoal.target) if self.world.resolve(n) is None]
+        names = {n: self.world.resolve(n) for n in (subgoal.object, subgoal.target)}
+        missing = [n for n, instance in names.items() if instance is None]
         if missing:
             return Grounding(None, f"object {missing[0]!r} is not in the problem")
+        instances = {n: str(instance) for n, instance in names.items()}
         relation = self.vocabulary.relations.get(_relation_key(subgoal))
         if relation is None:
             return Grounding(None, f"relation {subgoal.relation!r} does not fit "
                                    f"{'+'.join(subgoal.actions)}")
-        x = self.objects[self.world.resolve(subgoal.object)]
-        t = self.objects[self.world.resolve(subgoal.target)]
-        for name, obj, parameter in zip((subgoal.object, subgoal.target), (x, t), action.parameters):
+        x = self.objects[instances[subgoal.object]]
+        t = self.objects[instances[subgoal.target]]
+        for name, obj, parameter in zip((subgoal.object, subgoal.target), (x, t),
+                                        action.parameters[:2], strict=True):
             if not _is_a(obj.type, parameter.type):
                 return Grounding(None, f"{'+'.join(subgoal.actions)} cannot take {name!r}, "
-                                       f"a {self.world.kinds[self.world.resolve(name)]}")
+                                       f"a {self.world.kinds[instances[name]]}")
         return Grounding(ActionInstance(action, (x, t, relation)))
 
     def plan(self, subgoals: Sequence[Subgoal]) -> SequentialPlan:

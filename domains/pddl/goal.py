@@ -3,7 +3,7 @@ recipe's last nodes; and FOON's many words for the three states the skills produ
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Set
 
 from domains.foon.graph import goal_nodes
 from domains.foon.model import ObjectNode, Subgraph
@@ -73,7 +73,7 @@ def dish_place(subgraph: Subgraph, goal_locations: Mapping[str, Place],
 
 def goal(last: Mapping[str, ObjectNode], products: Mapping[str, set[str]],
           kinds: Mapping[str, str], place: Callable[[str, str], str],
-          merged: set[str] = frozenset(), dish: set[str] = frozenset()
+          merged: Set[str] = frozenset(), dish: Set[str] = frozenset()
           ) -> tuple[dict[str, Place], frozenset[tuple[str, str]]]:
     """The finished dish: every item that did not go into a product, nor leave its last
     own node's place for good (`merged_later`), where the recipe leaves it and in the

@@ -20,7 +20,7 @@ from domains.errors import CompileError
 from domains.kinds import APPLIANCE, CONTAINER, ITEM, TOOL
 from domains.pddl.schemas import Facts, Vocabulary, action_name, make_action, make_vocabulary
 from domains.pddl.simulator import ExpandingSimulator
-from domains.pddl.world import World, build_world
+from domains.pddl.world import AffordanceLookup, World, build_world
 from domains.recipe import Recipe
 from domains.skills import MOTION_SKILLS, SKILLS, skills_for
 
@@ -133,7 +133,7 @@ def pddl_name(name: str) -> str:
     return clean if clean[:1].isalpha() else f"o_{clean}"
 
 
-def compile_recipe(recipe: Recipe, kitchen: Kitchen, affordances=None,
+def compile_recipe(recipe: Recipe, kitchen: Kitchen, affordances: AffordanceLookup | None = None,
                    extra_items: Iterable[str] = (), extra_places: Iterable[str] = ()) -> CompiledProblem:
     """The planning problem of `recipe` in `kitchen`. Raises UnsupportedMotionError for a
     motion no skill covers, CompileError when the recipe leaves nothing to achieve."""

@@ -23,6 +23,7 @@ from unified_planning.engines.sequential_simulator import UPSequentialSimulator
 from unified_planning.exceptions import UPConflictingEffectsException, UPUsageError
 from unified_planning.model import Action, Effect, FNode, InstantaneousAction, Problem
 from unified_planning.model.operators import OperatorKind
+from unified_planning.model.walkers import Simplifier
 
 _QUANTIFIERS = frozenset({OperatorKind.EXISTS, OperatorKind.FORALL})
 Binding = dict[FNode, FNode]
@@ -45,7 +46,7 @@ class ExpandingSimulator(UPSequentialSimulator):
 
 
 def ground(action: InstantaneousAction, params: tuple[FNode, ...], problem: Problem,
-           simplifier) -> InstantaneousAction | None:
+           simplifier: Simplifier) -> InstantaneousAction | None:
     """`action` with `params` for its parameters, as unified-planning's grounder makes it
     (`create_action_with_given_subs`) but with universal effects expanded; None when its
     preconditions simplify to false or two of its effects conflict."""

@@ -135,8 +135,6 @@ BAD = [
     ("O\tcup\nM\tpour\nO\tcup\t1\n", 1, "needs a label and a flag"),
     ("O\t\t0\n", 1, "empty object label"),
     ("O\tcup\t0\tx\n", 1, "goal mark must be a number"),
-    ("\n\nO\tcup\t0\n//\n", 4, "starting at line 3 has no M line"),
-    ("O\tcup\t0\nM\tpour\nO\tcup\t1\nM\tstir\n", 4, "second M line"),
     ("M\tpour\n", 1, "M line before any input"),
     ("O\tcup\t0\nM\t\n", 2, "without a motion name"),
     ("O\tcup\t0\nM\tpour\t<1,2>\tx\n", 2, "text after the <..> timestamps"),

@@ -7,9 +7,11 @@ reads back to an equal `Subgraph`. Every malformed line raises `FoonFormatError`
 file and the 1-based line, because annotation files are written by hand and a silent skip
 would corrupt the state graph built on them.
 
-FOON-111 itself holds two slips that the default reading tolerates so that every public
-file loads: a unit with no output objects after its M line (0018, line 90) and a
-zero-padded flag `00` (ACT-0054). `strict=True` rejects both.
+Real files hold slips that the default reading repairs, each with a warning naming the
+file and line (`Subgraph.warnings`), so that a user's file loads: a unit with no output
+objects after its M line (FOON-111's 0018), a zero-padded flag `00` (ACT-0054), a second M
+line where a `//` is missing (read as the start of the next unit), and a unit with no M
+line (skipped). `strict=True` makes each of them an error.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from __future__ import annotations
 import os
 import re
 import tempfile
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from domains.errors import FoonFormatError, InvalidInputError
@@ -76,9 +78,16 @@ class _Reader:
         self.units: list[FunctionalUnit] = []
         self.comments: list[str] = []
         self.unit = _UnitDraft()
+        self.warnings: list[str] = []
 
     def fail(self, message: str, line: int | None = None) -> FoonFormatError:
         return FoonFormatError(self.source, self.line if line is None else line, message)
+
+    def tolerate(self, message: str, line: int | None = None) -> None:
+        """A slip the default reading repairs: an error when strict, else a warning."""
+        if self.strict:
+            raise self.fail(message, line)
+        self.warnings.append(f"{self.source}:{self.line if line is None else line}: {message}")
 
     def feed(self, raw: str) -> None:
         self.line += 1
@@ -113,8 +122,10 @@ class _Reader:
         label, flag = fields[0].strip(), fields[1].strip()
         if not label:
             raise self.fail("empty object label")
-        if flag not in ("0", "1") and (self.strict or not flag.isdigit() or int(flag) > 1):
-            raise self.fail(f"bad object flag {flag!r} for {label!r} (expected 0 or 1)")
+        if flag not in ("0", "1"):
+            if not flag.isdigit() or int(flag) > 1:
+                raise self.fail(f"bad object flag {flag!r} for {label!r} (expected 0 or 1)")
+            self.tolerate(f"bad object flag {flag!r} for {label!r}: read as {int(flag)}")
         goal_mark = self.number(fields[2], "goal mark") if len(fields) == 3 else None
         draft = _ObjectDraft(label, int(flag) == 1, node_id, goal_mark)
         target = self.unit.outputs if self.unit.motion is not None else self.unit.inputs
@@ -172,13 +183,21 @@ class _Reader:
         if not self.unit.inputs:
             raise self.fail("M line before any input object")
         if self.unit.motion is not None:
-            raise self.fail("second M line in one functional unit (missing '//'?)")
+            self.tolerate("second M line in one functional unit (missing '//'?): read as the "
+                          "start of the next unit")
+            self.split_at_second_motion()
         fields = _drop_trailing_blanks(fields)
         if not fields or not fields[0].strip():
             raise self.fail("M line without a motion name")
         self.unit.motion = fields[0]
         self.unit.motion_id = motion_id
         self.unit.times = self.times(fields[1:])
+
+    def split_at_second_motion(self) -> None:
+        outputs, inputs = _split_outputs(self.unit.outputs)
+        self.unit.outputs = outputs
+        self.close_unit()
+        self.unit.inputs, self.unit.start = inputs, self.line
 
     def times(self, fields: list[str]) -> tuple[str, ...]:
         """`<a,b>`, `<Assumed>` or one or two bare fields. FOON-111 has a few `<Assumed`
@@ -211,14 +230,27 @@ class _Reader:
             self.unit = _UnitDraft()
             return
         if unit.motion is None:
-            raise self.fail(f"functional unit starting at line {unit.start} has no M line")
-        if not unit.outputs and self.strict:
-            raise self.fail(f"functional unit starting at line {unit.start} has no output "
-                            "objects after its M line")
+            self.tolerate(f"functional unit starting at line {unit.start} has no M line: skipped")
+            self.unit = _UnitDraft()
+            return
+        if not unit.outputs:
+            self.tolerate(f"functional unit starting at line {unit.start} has no output "
+                          "objects after its M line")
         self.units.append(FunctionalUnit(
             tuple(o.build() for o in unit.inputs), unit.motion,
             tuple(o.build() for o in unit.outputs), unit.times, unit.motion_id))
         self.unit = _UnitDraft()
+
+
+def _split_outputs(outputs: list[_ObjectDraft]) -> tuple[list[_ObjectDraft], list[_ObjectDraft]]:
+    """The objects between two M lines of one unit, as the first unit's outputs and the next
+    unit's inputs: the next unit restates what the first left, so its inputs start at the
+    first label met twice; with none met twice, its inputs are the first unit's outputs."""
+    labels = [draft.label for draft in outputs]
+    split = next((i for i, label in enumerate(labels) if label in labels[:i]), None)
+    if split is None:
+        return outputs, [replace(draft, states=list(draft.states)) for draft in outputs]
+    return outputs[:split], outputs[split:]
 
 
 def _drop_trailing_blanks(fields: list[str]) -> list[str]:
@@ -230,7 +262,7 @@ def _drop_trailing_blanks(fields: list[str]) -> list[str]:
 def parse_subgraph(text: str, source: str = "<string>", name: str | None = None, *,
                    strict: bool = False) -> Subgraph:
     """Read FOON text (either variant). `source` names the text in errors; `name` defaults
-    to the source's file stem; `strict` also rejects FOON-111's tolerated slips."""
+    to the source's file stem; `strict` makes every repaired slip an error."""
     reader = _Reader(source, strict)
     for raw in text.splitlines():
         reader.feed(raw)
@@ -238,7 +270,7 @@ def parse_subgraph(text: str, source: str = "<string>", name: str | None = None,
     if not reader.units:
         raise reader.fail("no functional units", max(reader.line, 1))
     return Subgraph(name if name is not None else Path(source).stem,
-                    tuple(reader.units), tuple(reader.comments))
+                    tuple(reader.units), tuple(reader.comments), tuple(reader.warnings))
 
 
 def read_subgraph(path: Path | str, *, strict: bool = False) -> Subgraph:

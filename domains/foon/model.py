@@ -76,3 +76,5 @@ class Subgraph:
     name: str
     units: tuple[FunctionalUnit, ...]
     comments: tuple[str, ...] = field(default=(), compare=False)
+    # What the reader repaired to read the file ("path:line: what"); see domains.foon.format.
+    warnings: tuple[str, ...] = field(default=(), compare=False)

@@ -5,7 +5,9 @@ what it was before `domains.kinds` took over from four separate classifiers.
 in the planning world and its flags (I item, V vessel, E equipment, T tool label,
 A appliance label, F food of the raw graph, L followed by a progress line). The project's
 recipes are pinned label by label; FOON-111's by a digest, so that none of its text is
-copied here.
+copied here. Two FOON digests were rewritten since, on purpose: 0029 and 0082 end in a wait
+("sit", "ferment"), which the reading now drops (`domains.foon.waits`), so their worlds
+exist and the wait's product is the food that went in.
 """
 
 from __future__ import annotations

@@ -8,8 +8,8 @@ from dataclasses import replace
 from domains.foon.model import FunctionalUnit, ObjectNode, State
 from domains.foon.rules import unit_subgoals
 from domains.kinds import classify
+from domains.motions import unit_skills
 from domains.recipe import Recipe
-from domains.skills import skills_for
 
 
 def omit_ingredients(recipe: Recipe, names: Iterable[str]) -> Recipe:
@@ -22,7 +22,8 @@ def omit_ingredients(recipe: Recipe, names: Iterable[str]) -> Recipe:
     kinds = classify(recipe.subgraph)
     units = []
     for unit in recipe.subgraph.units:
-        acted_on = {s.object for s in unit_subgoals(unit, skills_for(unit.motion), kinds)}
+        skills = unit_skills(unit)
+        acted_on = {s.object for s in unit_subgoals(unit, skills, kinds)} if skills else set()
         if acted_on and acted_on <= gone:
             continue
         units.append(_without(unit, gone))

@@ -17,8 +17,8 @@ from types import MappingProxyType
 from domains.cooking.catalogue import get_ingredient
 from domains.errors import InvalidInputError
 from domains.foon.model import FunctionalUnit, ObjectNode, State, Subgraph
+from domains.motions import unit_skills
 from domains.recipe import Recipe
-from domains.skills import skills_for
 
 _ROLES: dict[str, dict[str, tuple[str, ...]]] = {
     "banana bread": {
@@ -295,7 +295,7 @@ def required_affordances(recipe: Recipe, ingredient: str) -> frozenset[str]:
 
 
 def _unit_needs(unit: FunctionalUnit, ingredient: str) -> set[str]:
-    skills = skills_for(unit.motion)
+    skills = unit_skills(unit)
     mover = next((n for n in unit.inputs if n.moves), None)
     needs: set[str] = set()
     if _MIX_SKILL in skills and any(n.label == ingredient for n in unit.inputs):

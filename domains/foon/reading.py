@@ -1,7 +1,7 @@
 """One reading of a recipe's subgraph, made once and handed on.
 
 Both the derivation of the gold subgoals and the planning world start from the same facts:
-the subgraph with its place names resolved (`places.resolve_places`), what each label is
+the subgraph without its waits (`domains.foon.waits`), with its place names resolved (`places.resolve_places`), what each label is
 (`domains.kinds`), what each product is made of, and where everything lies before the
 first unit touches it. `read` computes them once; `Recipe.reading` keeps it.
 """
@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 from domains.foon.model import FunctionalUnit, ObjectNode, Subgraph
 from domains.foon.places import resolve_places
+from domains.foon.waits import drop_waits
 from domains.kinds import TABLE, Kinds, classify, is_appliance_label, is_tool_label
 
 Place = tuple[str, str]  # (relation, place name)
@@ -28,6 +29,7 @@ class Reading:
     initial_places: Mapping[str, Place]       # where each thing lies before it is acted on
     first_nodes: Mapping[str, ObjectNode]     # each label's first node
     last_nodes: Mapping[str, ObjectNode]      # each label's last output node
+    waits: tuple[str, ...] = ()               # the units read as waits (`domains.foon.waits`)
 
     @property
     def name(self) -> str:
@@ -35,8 +37,9 @@ class Reading:
 
 
 def read(subgraph: Subgraph) -> Reading:
-    """The reading of `subgraph`: places resolved by the vessels the raw text shows, then
-    everything else of the resolved subgraph."""
+    """The reading of `subgraph`: its waits dropped, places resolved by the vessels the
+    text shows, then everything else of the resolved subgraph."""
+    subgraph, waits = drop_waits(subgraph)
     resolved = resolve_places(subgraph, classify(subgraph).is_vessel)
     kinds = classify(resolved)
     first: dict[str, ObjectNode] = {}
@@ -47,7 +50,7 @@ def read(subgraph: Subgraph) -> Reading:
         for node in unit.outputs:
             last[node.label] = node
     return Reading(resolved, kinds, product_components(resolved, kinds),
-                   initial_places(resolved), first, last)
+                   initial_places(resolved), first, last, waits)
 
 
 def initial_places(subgraph: Subgraph) -> dict[str, Place]:

@@ -13,7 +13,7 @@ from domains.foon.implicit import implicit_steps, misplaced_inputs
 from domains.foon.reading import Reading
 from domains.foon.rules import unit_subgoals
 from domains.foon.scene import initial_scene
-from domains.skills import skills_for
+from domains.motions import unit_skills
 
 
 def derive_subgoals(reading: Reading) -> list[Subgoal]:
@@ -35,7 +35,7 @@ def derive_annotated_subgoals(reading: Reading) -> list[tuple[Subgoal, bool]]:
         scene.apply(subgoal)
 
     for index, unit in enumerate(reading.subgraph.units):
-        skills = skills_for(unit.motion, f"{reading.name}, unit {index + 1}")
+        skills = unit_skills(unit, f"{reading.name}, unit {index + 1}")
         for subgoal in misplaced_inputs(unit, kinds, scene):
             add(subgoal, True)
         for subgoal in unit_subgoals(unit, skills, kinds, scene.where):

@@ -18,11 +18,18 @@ from domains.cooking.kitchen import Kitchen
 from domains.core import Subgoal
 from domains.errors import CompileError
 from domains.kinds import APPLIANCE, CONTAINER, ITEM, TOOL
-from domains.pddl.schemas import Facts, Vocabulary, action_name, make_action, make_vocabulary
+from domains.motions import MOTION_SKILLS, unit_skills
+from domains.pddl.schemas import (
+    Facts,
+    Vocabulary,
+    action_name,
+    make_action,
+    make_vocabulary,
+)
 from domains.pddl.simulator import ExpandingSimulator
 from domains.pddl.world import AffordanceLookup, World, build_world
 from domains.recipe import Recipe
-from domains.skills import MOTION_SKILLS, SKILLS, skills_for
+from domains.skills import SKILLS
 
 # Every type name, so that no object takes one (the problem names only the types it uses).
 TYPE_NAMES = frozenset({"thing", "body", "food", "vessel", "machine", "utensil", "relation",
@@ -138,7 +145,7 @@ def compile_recipe(recipe: Recipe, kitchen: Kitchen, affordances: AffordanceLook
     """The planning problem of `recipe` in `kitchen`. Raises UnsupportedMotionError for a
     motion no skill covers, CompileError when the recipe leaves nothing to achieve."""
     for index, unit in enumerate(recipe.subgraph.units):
-        skills_for(unit.motion, f"{recipe.name}, unit {index + 1}")
+        unit_skills(unit, f"{recipe.name}, unit {index + 1}")
     world = build_world(recipe.reading, kitchen, affordances, extra_items, extra_places)
     return compile_world(world)
 

@@ -41,7 +41,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from unified_planning.model import Fluent, InstantaneousAction, Object, Variable
-from unified_planning.shortcuts import FALSE, And, BoolType, Equals, Implies, Not, Or, UserType
+from unified_planning.shortcuts import (
+    FALSE,
+    And,
+    BoolType,
+    Equals,
+    Implies,
+    Not,
+    Or,
+    UserType,
+)
 
 from domains.skills import TOOL_SKILLS
 

@@ -31,9 +31,16 @@ from domains.kinds import (
     says_off,
     tool_skills,
 )
-from domains.pddl.goal import canonical_states, dish_labels, dish_place, goal, merged_later
+from domains.motions import unit_skills
+from domains.pddl.goal import (
+    canonical_states,
+    dish_labels,
+    dish_place,
+    goal,
+    merged_later,
+)
 from domains.pddl.instances import container_instances, split_instances
-from domains.skills import MOVING_SKILLS, skills_for
+from domains.skills import MOVING_SKILLS
 
 Place = tuple[str, str]  # (relation, place name)
 
@@ -179,7 +186,7 @@ def _cut_places(reading: Reading) -> list[tuple[str, str]]:
 
 def _unit_skills(reading: Reading) -> list[tuple[FunctionalUnit, tuple[str, ...]]]:
     """Each unit with its motion's skills; UnsupportedMotionError names the recipe and unit."""
-    return [(unit, skills_for(unit.motion, f"{reading.name}, unit {index + 1}"))
+    return [(unit, unit_skills(unit, f"{reading.name}, unit {index + 1}"))
             for index, unit in enumerate(reading.subgraph.units)]
 
 

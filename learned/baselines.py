@@ -1,4 +1,5 @@
-"""The paper's baselines, on the same encoder, feedback and heads as ours (Table I).
+"""The paper's baselines, on the same encoder, feedback and heads as ours (Table I), and the
+registry of every model kind (ours from learned/model.py, and these).
 
 - RNN: a GRU over the queries, no external memory.
 - Trnsf: a causal transformer decoder over the generated prefix, cross-attending to the
@@ -13,8 +14,7 @@ from torch import nn
 
 from domains.errors import InvalidInputError, UnknownNameError
 from learned.batch import Targets
-from learned.lookup import Read
-from learned.model import Context, MemoryDecoder, MemoryProposer, ModelConfig, Proposal, State
+from learned.model import Context, DecoderState, MemoryDecoder, MemoryProposer, ModelConfig, Proposal
 
 
 class RNNProposer(Proposal):
@@ -22,12 +22,13 @@ class RNNProposer(Proposal):
         super().__init__(c)
         self.gru = nn.GRUCell(c.hidden, c.hidden)
 
-    def start(self, ctx: Context) -> State:
-        return (ctx.e_tgt,)
+    def start(self, ctx: Context) -> DecoderState:
+        return DecoderState(hidden=ctx.e_tgt)
 
-    def step(self, ctx: Context, state: State, prev: Read | None, t: int) -> tuple[torch.Tensor, State]:
-        h = self.gru(self.query(ctx, prev), state[0])
-        return h, (h,)
+    def step(self, ctx: Context, state: DecoderState, prev: torch.Tensor | None,
+             t: int) -> tuple[torch.Tensor, DecoderState]:
+        h = self.gru(self.query(ctx, prev), state.hidden)
+        return h, DecoderState(hidden=h)
 
 
 class TransformerProposer(Proposal):
@@ -46,13 +47,14 @@ class TransformerProposer(Proposal):
                            memory_key_padding_mask=ctx.token_pad)
         return self.norm(out)
 
-    def start(self, ctx: Context) -> State:
-        return (ctx.e_tgt.new_zeros(ctx.e_tgt.shape[0], 0, ctx.e_tgt.shape[1]),)
+    def start(self, ctx: Context) -> DecoderState:
+        return DecoderState(prefix=ctx.e_tgt.new_zeros(ctx.e_tgt.shape[0], 0, ctx.e_tgt.shape[1]))
 
-    def step(self, ctx: Context, state: State, prev: Read | None, t: int) -> tuple[torch.Tensor, State]:
+    def step(self, ctx: Context, state: DecoderState, prev: torch.Tensor | None,
+             t: int) -> tuple[torch.Tensor, DecoderState]:
         x = self.query(ctx, prev) + self.position.weight[min(t, self.config.max_steps)]
-        prefix = torch.cat([state[0], x.unsqueeze(1)], dim=1)
-        return self._run(ctx, prefix)[:, -1], (prefix,)
+        prefix = torch.cat([state.prefix, x.unsqueeze(1)], dim=1)
+        return self._run(ctx, prefix)[:, -1], DecoderState(prefix=prefix)
 
     def teacher(self, ctx: Context, targets: Targets) -> tuple[list[torch.Tensor], list[torch.Tensor]]:
         """All steps in one causal pass, the way a transformer decoder trains (no records)."""
@@ -75,19 +77,11 @@ class UngatedMemoryProposer(MemoryDecoder):
         if c.object_records:
             self.record_add = nn.Linear(c.hidden, c.hidden)
 
-    def readers(self) -> dict[str, torch.Tensor]:
-        readers = super().readers()
-        if self.config.object_records:
-            readers["record"] = self.record_add.weight
-        return readers
+    def merge(self, ctx: Context, q: torch.Tensor, h: torch.Tensor) -> torch.Tensor:
+        return h + self.ff(h)
 
-    def step(self, ctx: Context, state: State, prev: Read | None, t: int) -> tuple[torch.Tensor, State]:
-        _, h = self._attended(ctx, state, prev, t)
-        m = h + self.ff(h)
-        return m, (*self.attend.append(state[:2], m), state[2])
-
-    def update_record(self, old: torch.Tensor, done: Read) -> torch.Tensor:
-        return old + done.apply("record", self.record_add.weight, self.record_add.bias)
+    def update_record(self, old: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
+        return old + self.record_add(done)
 
 
 MODELS: dict[str, type[Proposal]] = {"ours": MemoryProposer, "rnn": RNNProposer,

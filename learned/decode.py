@@ -20,8 +20,8 @@ from domains.errors import InvalidInputError
 from learned.batch import Inputs, make_inputs
 from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, load_checkpoint
 from learned.embedding_cache import EmbeddingCache
-from learned.lookup import Read
-from learned.model import Context, Proposal, StepLogits
+from learned.fast_decode import FastContext, FastDecoder
+from learned.model import Proposal, StepLogits
 
 MAX_INGREDIENTS = 500
 
@@ -85,8 +85,8 @@ class Proposer:
                 sets[a, index[skill]] = 1.0
         self.action_sets = sets
         self.outside_sets = (1 - sets).T.contiguous()  # (skills, sets): 1 where a skill is not in the set
-        with torch.inference_mode():  # the lookup rows every request shares (learned/lookup.py)
-            self.shared = self.model.shared_tables(self.cache.embed(list(self.vocab.fixed)))
+        with torch.inference_mode():  # the tables every request shares (learned/fast_decode.py)
+            self.fast = FastDecoder.from_model(self.model, self.cache.embed(list(self.vocab.fixed)))
 
     def inputs(self, recipes: Sequence[str], ingredients: Sequence[Sequence[str]]) -> Inputs:
         return make_inputs(recipes, ingredients, self.vocab, self.cache.embed)
@@ -102,8 +102,9 @@ class Proposer:
         return _Scores(actions, F.log_softmax(logits.objects, -1), F.log_softmax(logits.relations, -1),
                        F.log_softmax(logits.targets, -1), stop, go)
 
-    def _feed(self, ctx: Context, a: torch.Tensor, o: torch.Tensor, r: torch.Tensor, g: torch.Tensor) -> Read:
-        return self.model.feedback(ctx, self.action_sets[a], o, r, g)
+    def _feed(self, ctx: FastContext, a: torch.Tensor, o: torch.Tensor, r: torch.Tensor,
+              g: torch.Tensor) -> torch.Tensor:
+        return self.fast.feedback(ctx, self.action_sets[a], o, r, g)
 
     def _subgoal(self, names: list[str], a: int, o: int, r: int, g: int) -> Subgoal:
         return Subgoal(self.vocab.action_sets[a], names[o], self.vocab.relations[r], names[g])
@@ -112,14 +113,15 @@ class Proposer:
     def greedy(self, inputs: Inputs, max_steps: int = 60) -> list[Candidate]:
         """The most likely choice at every step (stop when stopping beats going on), for a
         whole batch at once."""
-        ctx = self.model.decoding_context(inputs, self.shared)
-        state, prev = self.model.start(ctx), None
+        fast = self.fast
+        ctx = fast.context(inputs)
+        state, prev = fast.start(ctx), None
         batch = ctx.e_tgt.shape[0]
         plans: list[list[Subgoal]] = [[] for _ in range(batch)]
         scores, live = [0.0] * batch, [True] * batch
         for t in range(max_steps):
-            m, state = self.model.step(ctx, state, prev, t)
-            s = self._scores(self.model.logits(ctx, state, m), t)
+            m, state = fast.step(ctx, state, prev, t)
+            s = self._scores(fast.logits(ctx, state, m), t)
             (ta, a), (to, o), (tr, r), (tg, g) = (x.max(-1) for x in (s.actions, s.objects, s.relations, s.targets))
             # read back once a step and decide in Python: each small tensor operation costs
             # microseconds here, far more than its arithmetic
@@ -136,29 +138,30 @@ class Proposer:
             if not any(live):
                 break
             prev = self._feed(ctx, a, o, r, g)
-            state = self.model.record(state, o, prev)
+            state = fast.record(state, o, prev)
         return [Candidate(tuple(p), sc) for p, sc in zip(plans, scores)]
 
     @torch.inference_mode()
     def beam(self, inputs: Inputs, beams: int, max_steps: int = 60) -> list[Candidate]:
         """Beam search over whole subgoals for one request (inputs of batch size 1)."""
-        root = self.model.decoding_context(inputs, self.shared)
+        fast = self.fast
+        root = fast.context(inputs)
         names = inputs.names[0]
-        ctx, state, prev = root, self.model.start(root), None
+        ctx, state, prev = root, fast.start(root), None
         scores = torch.zeros(1)
         plans: list[tuple[tuple[int, int, int, int], ...]] = [()]
         done: list[Candidate] = []
         for t in range(max_steps):
-            m, state = self.model.step(ctx, state, prev, t)
-            s = self._scores(self.model.logits(ctx, state, m), t)
+            m, state = fast.step(ctx, state, prev, t)
+            s = self._scores(fast.logits(ctx, state, m), t)
             for b in range(len(plans)):
                 if torch.isfinite(s.stop[b]):
                     done.append(Candidate(self._decode(names, plans[b]), float(scores[b] + s.stop[b])))
             k = beams
             ta, ia = s.actions.topk(min(k, s.actions.shape[1]), -1)
-            to, io = s.objects.topk(min(k, int(ctx.candidate_mask[0].sum())), -1)
+            to, io = s.objects.topk(min(k, int(ctx.plain.candidate_mask[0].sum())), -1)
             tr, ir = s.relations.topk(min(k, s.relations.shape[1]), -1)
-            tg, ig = s.targets.topk(min(k, int(ctx.candidate_mask[0].sum())), -1)
+            tg, ig = s.targets.topk(min(k, int(ctx.plain.candidate_mask[0].sum())), -1)
             total = (scores + s.go)[:, None, None, None, None] + ta[:, :, None, None, None] \
                 + to[:, None, :, None, None] + tr[:, None, None, :, None] + tg[:, None, None, None, :]
             flat = total.reshape(-1)
@@ -174,9 +177,9 @@ class Proposer:
             plans = [plans[int(p)] + ((int(a[i]), int(o[i]), int(r[i]), int(g[i])),) for i, p in enumerate(rows)]
             scores = best.values
             ctx = root.repeat(len(plans))
-            state = tuple(x[rows] for x in state)
+            state = state.select(rows)
             prev = self._feed(ctx, a, o, r, g)
-            state = self.model.record(state, o, prev)
+            state = fast.record(state, o, prev)
         else:
             done.extend(Candidate(self._decode(names, p), float(sc)) for p, sc in zip(plans, scores))
         done.sort(key=lambda c: -c.score)

@@ -18,8 +18,8 @@ from learned.dataset import DatasetOptions, build_dataset
 from learned.checkpoint import Checkpoint
 from learned.decode import Proposer, load_proposer
 from learned.embedding_cache import EmbeddingCache
-from learned.lookup import Read
-from learned.model import ModelConfig, StepLogits, gru_from_gates
+from learned.fast_decode import FastDecoder, gru_from_gates
+from learned.model import ModelConfig, StepLogits
 from learned.train import TrainOptions, embedding_table, fit
 from test_learned_dataset import HashEncoder, small_dataset, synthetic_kb
 
@@ -116,8 +116,8 @@ def test_object_records_note_only_the_ingredient_acted_on(kind):
         m, state = model.step(ctx, model.start(ctx), None, 0)
         assert not model.record_logits(ctx, state, model.heads.norm(m)).any()  # nothing done yet
         acted_on = torch.tensor([1, n, IGNORE])  # an ingredient; the first fixed candidate; none
-        state = model.record(state, acted_on, Read(torch.randn(3, 32)))
-        written = state[2].abs().sum(-1) > 0
+        state = model.record(state, acted_on, torch.randn(3, 32))
+        written = state.records.abs().sum(-1) > 0
         expected = torch.zeros(3, n, dtype=torch.bool)
         expected[0, 1] = True
         assert torch.equal(written, expected)
@@ -137,19 +137,20 @@ def test_decoding_step_by_step_gives_the_teachers_logits_with_object_records(kin
     with torch.no_grad():
         plain = model.context(inputs)
         outputs, records = model.teacher(plain, targets)
-        taught = model.heads(torch.stack(outputs, 1), plain, torch.stack(records, 1)).objects
-        ctx = model.decoding_context(inputs)
-        state, prev = model.start(ctx), None
+        taught = model.heads(model.heads.norm(torch.stack(outputs, 1)), plain, torch.stack(records, 1)).objects
+        fast = _fast(model, inputs)
+        ctx = fast.context(inputs)
+        state, prev = fast.start(ctx), None
         for t in range(targets.stop.shape[1]):
             if t:
-                prev = model.gold_feedback(ctx, targets, t - 1)
-                state = model.record(state, targets.objects[:, t - 1], prev)
-            m, state = model.step(ctx, state, prev, t)
-            stepped = model.logits(ctx, state, m).objects
+                prev = _gold_row(fast, ctx, targets, t - 1)
+                state = fast.record(state, targets.objects[:, t - 1], prev)
+            m, state = fast.step(ctx, state, prev, t)
+            stepped = fast.logits(ctx, state, m).objects
             finite = torch.isfinite(stepped)
             assert torch.equal(finite, torch.isfinite(taught[:, t]))
             assert torch.allclose(stepped[finite], taught[:, t][finite], atol=1e-5)
-        assert state[2].abs().sum() > 0
+        assert state.records.abs().sum() > 0
 
 
 def test_transformer_teacher_matches_its_step_by_step_decoding():
@@ -162,12 +163,34 @@ def test_transformer_teacher_matches_its_step_by_step_decoding():
     assert torch.allclose(parallel, sequential, atol=1e-4)
 
 
+def _fast(model, inputs, generic: bool = False) -> FastDecoder:
+    """The model's fast path, its fixed candidates those of `inputs`; `generic`: the base
+    FastDecoder, which reads the feedback and the pointers alone from the tables."""
+    fixed = inputs.candidates[0, inputs.ingredients.shape[1]:]
+    if generic:
+        return FastDecoder(model, FastDecoder.shared_tables(model, fixed))
+    return FastDecoder.from_model(model, fixed)
+
+
+def _gold_row(fast, ctx, targets, t):
+    return fast.feedback(ctx, targets.actions[:, t], targets.objects[:, t].clamp(min=0),
+                         targets.relations[:, t].clamp(min=0), targets.targets[:, t].clamp(min=0))
+
+
+def _assert_same_logits(plain, fast):
+    for field in ("actions", "objects", "relations", "targets", "stop"):
+        a, b = getattr(plain, field), getattr(fast, field)
+        assert torch.equal(torch.isinf(a), torch.isinf(b)), field
+        assert torch.allclose(a[torch.isfinite(a)], b[torch.isfinite(b)], atol=1e-5), field
+
+
+@pytest.mark.parametrize("generic", [False, True])
 @pytest.mark.parametrize("kind, records, legacy", [(*v, False) for v in VARIANTS] + [("ours", False, True)])
-def test_decoding_lookup_tables_give_the_same_logits_feedback_and_steps(kind, records, legacy):
-    """The lookup tables of decoding_context are an algebraic shortcut: the step logits, the
-    feedback, what every reader makes of it, and the next steps' outputs must equal those
-    computed from the weights (legacy: ours as first shipped, without step positions and
-    with the gate reading e_tgt)."""
+def test_fast_decoding_gives_the_reference_models_logits_feedback_and_steps(kind, records, legacy, generic):
+    """The fast path's tables are an algebraic shortcut: the step logits, the feedback, what
+    every reader makes of it, the next steps' outputs and the records must equal the
+    reference model's (legacy: ours as first shipped, without step positions and with the
+    gate reading e_tgt)."""
     data = small_dataset(10)
     inputs, targets = collate(data.splits["train"][:3], data.vocab, _embed)
     model = _small_model(data, kind, records, dropout=0.0)
@@ -175,29 +198,31 @@ def test_decoding_lookup_tables_give_the_same_logits_feedback_and_steps(kind, re
         model = build_model(replace(model.config, step_positions=False, gate_reads_query=False))
     model.eval()
     with torch.no_grad():
-        plain, fast = model.context(inputs), model.decoding_context(inputs)
-        assert plain.lookup is None and fast.lookup is not None
-        m, _ = model.step(plain, model.start(plain), None, 0)
-        for field in ("actions", "objects", "relations", "targets", "stop"):
-            a, b = getattr(model.heads(m, plain), field), getattr(model.heads(m, fast), field)
-            assert torch.equal(torch.isinf(a), torch.isinf(b))
-            assert torch.allclose(a[torch.isfinite(a)], b[torch.isfinite(b)], atol=1e-5)
-        states = {"plain": model.start(plain), "fast": model.start(fast)}
-        prevs = {"plain": None, "fast": None}
+        fast = _fast(model, inputs, generic)
+        plain, ctx = model.context(inputs), fast.context(inputs)
+        assert set(fast.shared.columns) == set(type(fast).readers(model))
+        assert generic or kind not in ("ours", "mem") or "attend" in fast.shared.columns
+        states, prevs = (model.start(plain), fast.start(ctx)), (None, None)
         for t in range(3):
-            outputs = {}
-            for name, ctx in (("plain", plain), ("fast", fast)):
-                outputs[name], states[name] = model.step(ctx, states[name], prevs[name], t)
-            assert torch.allclose(outputs["plain"], outputs["fast"], atol=1e-5)
-            prevs = {"plain": model.gold_feedback(plain, targets, t), "fast": model.gold_feedback(fast, targets, t)}
-            assert torch.allclose(prevs["plain"].vector, prevs["fast"].vector, atol=1e-5)
-            assert set(prevs["fast"].columns) == set(model.readers())
-            for reader, weight in model.readers().items():
+            (m, plain_state), (m_fast, fast_state) = (model.step(plain, states[0], prevs[0], t),
+                                                      fast.step(ctx, states[1], prevs[1], t))
+            assert torch.allclose(m, m_fast, atol=1e-5)
+            _assert_same_logits(model.logits(plain, plain_state, m), fast.logits(ctx, fast_state, m))
+            prevs = (model.gold_feedback(plain, targets, t), _gold_row(fast, ctx, targets, t))
+            assert torch.allclose(prevs[0], fast.vector(prevs[1]), atol=1e-5)
+            for reader, weight in type(fast).readers(model).items():
                 bias = torch.randn(weight.shape[0])
-                assert torch.allclose(prevs["fast"].apply(reader, weight, bias),
-                                      prevs["plain"].apply(reader, weight, bias), atol=1e-5)
-            for name in states:
-                states[name] = model.record(states[name], targets.objects[:, t], prevs[name])
+                assert torch.allclose(fast.read(prevs[1], reader, bias), F.linear(prevs[0], weight, bias), atol=1e-5)
+            states = (model.record(plain_state, targets.objects[:, t], prevs[0]),
+                      fast.record(fast_state, targets.objects[:, t], prevs[1]))
+            if records:
+                assert torch.allclose(states[0].records, states[1].records, atol=1e-5)
+
+
+def test_the_proposer_decodes_on_its_models_fast_path(untrained):
+    _, proposer = untrained
+    assert type(proposer.fast).__name__ == "FastGatedMemory" and proposer.fast.model is proposer.model
+    assert set(proposer.fast.shared.columns) == {"attend", "gates"}
 
 
 def test_gru_from_gates_is_the_gru_cell():
@@ -209,12 +234,15 @@ def test_gru_from_gates_is_the_gru_cell():
 
 
 def test_a_first_record_update_is_the_record_gru_on_a_zero_record():
-    """Ours skips reading W_hh for an untouched (zero) record; it must be the same update."""
+    """The fast path skips reading W_hh for an untouched (zero) record; it must be the same update."""
     data = small_dataset(10)
+    inputs, _ = collate(data.splits["train"][:3], data.vocab, _embed)
     model = _small_model(data, "ours", records=True).eval()
-    done = Read(torch.randn(3, 32))
+    fast = _fast(model, inputs)
+    done = torch.randn(3, 32)
+    row = torch.cat([done, done @ fast.shared.readers], -1)  # the row a feedback `done` has in decoding
     for old in (torch.zeros(3, 32), torch.randn(3, 32)):
-        assert torch.allclose(model.update_record(old, done), model.record_gru(done.vector, old), atol=1e-6)
+        assert torch.allclose(fast.update_record(old, row), model.record_gru(done, old), atol=1e-6)
 
 
 def test_unknown_model_is_named():

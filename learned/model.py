@@ -32,7 +32,8 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from learned.batch import IGNORE, Inputs, Targets
+from learned.batch import Inputs, Targets
+from learned.objective import disguise_names, losses
 
 
 @dataclass(frozen=True)
@@ -211,7 +212,7 @@ class Proposal(nn.Module):
         """The encoder's output and the pointer keys; `fixed_keys`, the fixed candidates'
         (object, target) keys where already projected: they are the same in every request."""
         if self.training:
-            inputs = _disguise_names(inputs, self.config.name_swap, self.config.name_noise)
+            inputs = disguise_names(inputs, self.config.name_swap, self.config.name_noise)
         e_tgt, tokens, pad = self.encoder(inputs)
         ingredients = tokens[:, 1:]
         fixed_object, fixed_target = (None, None) if fixed_keys is None else fixed_keys
@@ -279,7 +280,7 @@ class Proposal(nn.Module):
         ctx = self.context(inputs)
         outputs, shares = self.teacher(ctx, targets)
         share = torch.stack(shares, dim=1) if shares else None  # (B, T + 1, C)
-        return _losses(self.heads(self.heads.norm(torch.stack(outputs, dim=1)), ctx, share), targets)
+        return losses(self.heads(self.heads.norm(torch.stack(outputs, dim=1)), ctx, share), targets)
 
 
 class MemoryDecoder(Proposal):
@@ -381,31 +382,6 @@ def read_records(read: torch.Tensor, scale: float, records: torch.Tensor, candid
     return F.pad(scores, (0, candidates - records.shape[1]))
 
 
-def _disguise_names(inputs: Inputs, swap: float, noise: float) -> Inputs:
-    """Training-time name augmentation in embedding space, the same for an ingredient
-    wherever it appears (encoder input, pointer key, feedback).
-
-    With chance `swap` an ingredient's vector becomes another ingredient's from elsewhere
-    in the batch, so the model must find a role's ingredient by elimination (the one that
-    none of the recipe's other roles claims), which is what an unseen substitute needs;
-    then every vector is moved by noise of `noise` times its norm, so no role hangs on one
-    exact vector.
-    """
-    ing, mask = inputs.ingredients, inputs.ingredient_mask
-    flat = ing[mask]
-    if swap > 0 and len(flat) > 1:
-        others = flat[torch.randint(len(flat), (len(flat),))]
-        chosen = torch.rand(len(flat), 1) < swap
-        flat = torch.where(chosen, others, flat)
-    if noise > 0:
-        jitter = torch.randn_like(flat)
-        flat = flat + jitter / jitter.norm(dim=-1, keepdim=True).clamp(min=1e-6) * flat.norm(dim=-1, keepdim=True) * noise
-    disguised = ing.masked_scatter(mask.unsqueeze(-1), flat)
-    n = ing.shape[1]
-    candidates = torch.cat([disguised, inputs.candidates[:, n:]], dim=1)
-    return Inputs(disguised, mask, inputs.recipe, candidates, inputs.candidate_mask, inputs.names)
-
-
 def _keys(project: nn.Module, context: nn.Module, inputs: Inputs, encoded: torch.Tensor,
           fixed: torch.Tensor | None = None) -> torch.Tensor:
     """Pointer keys: the projected frozen embedding of every candidate, plus for the input
@@ -415,26 +391,3 @@ def _keys(project: nn.Module, context: nn.Module, inputs: Inputs, encoded: torch
     fixed = project(inputs.candidates[0, n:]) if fixed is None else fixed
     own = project(inputs.ingredients) + context(encoded)
     return torch.cat([own, fixed.unsqueeze(0).expand(batch, -1, -1)], dim=1)
-
-
-def _pick(logits: torch.Tensor, gold: torch.Tensor) -> torch.Tensor:
-    """NLL of the gold choice; masked choices stay impossible but finite for the gradient."""
-    logits = logits[:, :gold.shape[1]]
-    logits = logits.masked_fill(torch.isinf(logits), -1e4)
-    return F.cross_entropy(logits.reshape(-1, logits.shape[-1]), gold.reshape(-1), ignore_index=IGNORE)
-
-
-def _losses(lg: StepLogits, t: Targets) -> tuple[torch.Tensor, dict[str, float]]:
-    mask = t.step_mask
-    n = mask.sum().clamp(min=1)
-    steps = mask.shape[1]
-    actions = F.binary_cross_entropy_with_logits(lg.actions[:, :steps], t.actions, reduction="none").sum(-1)
-    actions = (actions * mask).sum() / n
-    objects, targets = _pick(lg.objects, t.objects), _pick(lg.targets, t.targets)
-    relations = _pick(lg.relations, t.relations)
-    stop = (F.binary_cross_entropy_with_logits(lg.stop, t.stop, reduction="none") * t.stop_mask).sum()
-    stop = stop / t.stop_mask.sum().clamp(min=1)
-    total = actions + objects + relations + targets + stop
-    parts = {"actions": actions.item(), "object": objects.item(), "relation": relations.item(),
-             "target": targets.item(), "stop": stop.item()}
-    return total, parts

@@ -14,7 +14,14 @@ from torch import nn
 
 from domains.errors import InvalidInputError, UnknownNameError
 from learned.batch import Targets
-from learned.model import Context, DecoderState, MemoryDecoder, MemoryProposer, ModelConfig, Proposal
+from learned.model import (
+    Context,
+    DecoderState,
+    MemoryDecoder,
+    MemoryProposer,
+    ModelConfig,
+    Proposal,
+)
 
 
 class RNNProposer(Proposal):

@@ -30,8 +30,15 @@ import torch.nn.functional as F
 
 from learned.baselines import UngatedMemoryProposer
 from learned.batch import Inputs
-from learned.model import (Context, DecoderState, MemoryDecoder, MemoryProposer, Proposal, StepLogits,
-                           read_records, write_records)
+from learned.model import (
+    Context,
+    DecoderState,
+    MemoryDecoder,
+    MemoryProposer,
+    Proposal,
+    StepLogits,
+    write_records,
+)
 
 
 def read_row(x: torch.Tensor, readers: torch.Tensor) -> torch.Tensor:
@@ -64,14 +71,14 @@ class CandidateRows:
     pointer_bias: torch.Tensor   # (..., 2, C, 1)
     feeds: torch.Tensor          # (..., 2, C, H + P)
 
-    def then(self, fixed: "CandidateRows") -> "CandidateRows":
+    def then(self, fixed: CandidateRows) -> CandidateRows:
         """These rows, the input ingredients' (B, ..., N, ·), followed in every row of the
         batch by the fixed candidates' (..., F, ·), as the candidate lists order them."""
         def join(own: torch.Tensor, shared: torch.Tensor) -> torch.Tensor:
             return torch.cat([own, shared.expand(*own.shape[:-2], *shared.shape[-2:])], -2)
         return CandidateRows(*(join(getattr(self, f.name), getattr(fixed, f.name)) for f in fields(self)))
 
-    def repeat(self, rows: int) -> "CandidateRows":
+    def repeat(self, rows: int) -> CandidateRows:
         return CandidateRows(*(expand_batch(getattr(self, f.name), rows) for f in fields(self)))
 
 
@@ -102,7 +109,7 @@ class FastContext:
     blocked: torch.Tensor
     gates: torch.Tensor | None = None
 
-    def repeat(self, rows: int) -> "FastContext":
+    def repeat(self, rows: int) -> FastContext:
         """A one-request context as `rows` rows, one per beam hypothesis: views, not copies."""
         plain = Context(*(expand_batch(getattr(self.plain, f.name), rows) for f in fields(self.plain)))
         gates = None if self.gates is None else expand_batch(self.gates, rows)
@@ -118,7 +125,7 @@ class FastDecoder:
         self.model, self.shared, self.hidden = model, shared, model.config.hidden
 
     @classmethod
-    def from_model(cls, model: Proposal, fixed: torch.Tensor) -> "FastDecoder":
+    def from_model(cls, model: Proposal, fixed: torch.Tensor) -> FastDecoder:
         """The fast path of `model` given the fixed candidates' embeddings (F, D): build it
         after the weights are final, as its tables copy what they make of them."""
         kind = _FAST_DECODERS.get(type(model), FastDecoder)

@@ -91,7 +91,7 @@ class DecoderState:
     hidden: torch.Tensor | None = None         # (B, H) the RNN baseline's hidden state
     prefix: torch.Tensor | None = None         # (B, t, H) the transformer baseline's queries so far
 
-    def select(self, rows: torch.Tensor) -> "DecoderState":
+    def select(self, rows: torch.Tensor) -> DecoderState:
         """The states of the hypotheses at `rows` (beam search keeps the best)."""
         chosen = {f.name: getattr(self, f.name)[rows] for f in fields(self) if getattr(self, f.name) is not None}
         return replace(self, **chosen)

@@ -237,7 +237,7 @@ class FastMemoryDecoder(FastDecoder):
     def record(self, state: DecoderState, objects: torch.Tensor, done: torch.Tensor) -> DecoderState:
         if not self.model.config.object_records:
             return state
-        return replace(state, records=write_records(state.records, objects, lambda old: self.update_record(old, done)))
+        return state.with_records(write_records(state.records, objects, lambda old: self.update_record(old, done)))
 
     def update_record(self, old: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
         """MemoryDecoder.update_record given the feedback's row."""

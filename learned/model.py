@@ -16,10 +16,9 @@ object records (`object_records`): when a subgoal acts on input ingredient o,
 r_o = GRU_r(subgoal, r_o), and the object pointer reads every ingredient's record.
 
 Every decoder (ours here, the baselines in learned/baselines.py) has one step interface:
-`start(ctx) -> DecoderState`, `step(ctx, state, prev, t) -> (m_t, state)` given the feedback
-of the subgoal chosen at t - 1 (None at t = 0), `logits(ctx, state, m_t)`, and
-`record(state, object, feedback)` once a subgoal is chosen. Decoding runs the same model
-through lookup tables built from it (learned/fast_decode.py); tests hold the two equal.
+`start(ctx)`, `step(ctx, state, prev, t) -> (m_t, state)` given the feedback of the subgoal
+chosen at t - 1 (None at t = 0), `logits(ctx, state, m_t)`, and `record(state, object,
+feedback)` once a subgoal is chosen. Decoding runs it on tables (learned/fast_decode.py).
 """
 
 from __future__ import annotations
@@ -83,13 +82,20 @@ class Context:
 @dataclass
 class DecoderState:
     """What a decoder carries from one step to the next, batch-first; each decoder fills
-    the fields it uses and leaves the others None."""
+    the fields it uses and leaves the others None. The `with_` methods build the next state
+    directly: dataclasses.replace costs several microseconds, at every step."""
 
     memory_keys: torch.Tensor | None = None    # (B, heads, t + 1, H / heads) M_t through MHA's key map
     memory_values: torch.Tensor | None = None  # (B, heads, t + 1, H / heads) ... and its value map
     records: torch.Tensor | None = None        # (B, N, H) one per input ingredient; zero: untouched
     hidden: torch.Tensor | None = None         # (B, H) the RNN baseline's hidden state
     prefix: torch.Tensor | None = None         # (B, t, H) the transformer baseline's queries so far
+
+    def with_memory(self, keys: torch.Tensor, values: torch.Tensor) -> DecoderState:
+        return DecoderState(keys, values, self.records, self.hidden, self.prefix)
+
+    def with_records(self, records: torch.Tensor) -> DecoderState:
+        return DecoderState(self.memory_keys, self.memory_values, records, self.hidden, self.prefix)
 
     def select(self, rows: torch.Tensor) -> DecoderState:
         """The states of the hypotheses at `rows` (beam search keeps the best)."""
@@ -327,12 +333,12 @@ class MemoryDecoder(Proposal):
     def remember(self, state: DecoderState, m: torch.Tensor) -> DecoderState:
         """M_t = [M_{t-1}; m_t]."""
         keys, values = self.attend.write(state.memory_keys, state.memory_values, m)
-        return replace(state, memory_keys=keys, memory_values=values)
+        return state.with_memory(keys, values)
 
     def record(self, state: DecoderState, objects: torch.Tensor, done: torch.Tensor) -> DecoderState:
         if not self.config.object_records:
             return state
-        return replace(state, records=write_records(state.records, objects, lambda old: self.update_record(old, done)))
+        return state.with_records(write_records(state.records, objects, lambda old: self.update_record(old, done)))
 
     def update_record(self, old: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
         """An ingredient's record after the subgoal `done` (its feedback) acted on it."""

@@ -1,8 +1,9 @@
 """plan_and_verify: propose, compile, validate, repair, (check motion) and report.
 
-The stages are usable on their own; this module only wires them:
-resolve names -> fit the recipe to the ingredients -> compile -> propose -> validate each
-candidate -> repair the best when none is valid -> motion check -> PlanReport.
+The stages are usable on their own; this module only wires them, in one direction:
+check the request -> resolve names and fit the recipe to the ingredients -> refuse a
+kitchen without the recipe's equipment -> propose -> compile -> validate each candidate ->
+repair the best when none is valid -> motion check -> PlanReport.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from domains.errors import UnknownNameError
 from domains.pddl.compile import CompiledProblem, compile_recipe
 from domains.recipe import Recipe
 from hybridplan.report import FAILED, REPAIRED, VERIFIED, PlanReport, StepReport
-from hybridplan.resolve import MIN_RECIPE_SIMILARITY, NameResolver
+from hybridplan.resolve import MIN_RECIPE_SIMILARITY, Match, NameResolver, Resolution
 from learned.decode import Proposer, check_request, load_proposer
 from verify.repair import RepairOptions, repair_plan
 from verify.symbolic import validate
@@ -49,10 +50,14 @@ class FittedRecipe:
 
     recipe: Recipe
     template: str
-    renamed: dict[str, str]      # recipe ingredient -> the given one standing in for it
-    omitted: tuple[str, ...]     # recipe ingredients not at hand, left out
-    extras: tuple[str, ...]      # given ingredients the recipe has no place for
-    resolved: dict
+    extras: tuple[str, ...]  # given ingredients the recipe has no place for
+    resolution: Resolution
+
+    def affordances(self, name: str) -> frozenset[str] | None:
+        """What an ingredient affords; one outside the catalogue affords what its nearest
+        catalogue entry does."""
+        match = self.resolution.typed_by.get(name)
+        return affordances_of(match.name if match else name)
 
 
 def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen | None = None,
@@ -67,7 +72,6 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
     mend the plan; it is off by default because one call takes 5 to 50 s here."""
     check_request(recipe, ingredients, beams)
     kitchen = kitchen or DEFAULT_KITCHEN
-    resolver = resolver or default_resolver()
     timings: dict[str, float] = {}
     clock = time.perf_counter()
 
@@ -77,34 +81,37 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
         timings[stage] = timings.get(stage, 0.0) + now - clock
         clock = now
 
-    fitted = fit_recipe(recipe, list(ingredients), resolver)
+    fitted = fit_recipe(recipe, list(ingredients), resolver or default_resolver())
     lap("resolve")
-    candidates = (proposer or default_proposer()).propose(recipe, list(ingredients), beams=beams)
-    lap("propose")
-    named = {n for c in candidates for s in c.subgoals for n in (s.object, s.target)}
-    compiled = compile_fitted(fitted, kitchen, named & set(kitchen.names()), resolver)
-    lap("compile")
-    report = dict(recipe=recipe, ingredients=tuple(ingredients), resolved=fitted.resolved,
-                  timings=timings, candidates=len(candidates))
-    checks = MotionRequest(motion, snapshots, kitchen)
+    report = dict(recipe=recipe, ingredients=tuple(ingredients), resolved=fitted.resolution.to_dict(),
+                  timings=timings)
     missing = _missing_equipment(fitted.recipe, kitchen)
     if missing:
         return PlanReport(status=FAILED, steps=(), reason=f"the kitchen has no {missing}, "
                           f"which {fitted.template!r} needs", **report)
-    for candidate in candidates:
-        verdict = validate(compiled, candidate.subgoals)
-        if verdict.valid:
-            lap("validate")
-            return _finish(VERIFIED, compiled, candidate.subgoals, verdict, (), checks, report, lap)
-    lap("validate")
+    candidates = (proposer or default_proposer()).propose(recipe, list(ingredients), beams=beams)
+    lap("propose")
+    named = {n for c in candidates for s in c.subgoals for n in (s.object, s.target)}
+    compiled = compile_recipe(fitted.recipe, kitchen, fitted.affordances, fitted.extras,
+                              named & set(kitchen.names()))
+    lap("compile")
+    report["candidates"] = len(candidates)
+    checks = MotionRequest(motion, snapshots, kitchen)
     best = candidates[0].subgoals if candidates else ()
+    verdicts = []
+    for candidate in candidates:
+        verdicts.append(validate(compiled, candidate.subgoals))
+        if verdicts[-1].valid:
+            lap("validate")
+            return _finish(VERIFIED, compiled, candidate.subgoals, verdicts[-1], (), checks, report, lap)
+    lap("validate")
     if not repair:
-        verdict = validate(compiled, best)
+        verdict = verdicts[0] if verdicts else validate(compiled, best)  # no candidate: the empty plan's
         return _finish(FAILED, compiled, best, verdict, (), checks, report, lap)
     result = repair_plan(compiled, best, fitted.recipe.subgoals,
                          RepairOptions(time_limit=max(1.0, time_limit - sum(timings.values())),
                                        planner_seconds=planner_seconds))
-    verdict = validate(compiled, result.subgoals)
+    verdict = validate(compiled, result.subgoals)  # RepairResult does not carry its verdict yet
     lap("repair")
     edits = tuple(edit.to_dict() for edit in result.edits)
     status = REPAIRED if verdict.valid else FAILED
@@ -115,20 +122,11 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
 def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver) -> FittedRecipe:
     """The known recipe `name` names (or the nearest by title), with the given ingredients
     standing in for its own: first by the substitution table, then by similarity."""
-    recipes = {r.name: r for r in load_recipes()}
-    resolved: dict = {}
-    template = recipes.get(name.strip().lower())
-    if template is None:
-        match = resolver.nearest(name, list(recipes))
-        if match.similarity < MIN_RECIPE_SIMILARITY:
-            raise UnknownNameError(f"no known recipe resembles {name!r} (nearest: {match.name!r}, "
-                                   f"similarity {match.similarity:.2f})")
-        template = recipes[match.name]
-        resolved["recipe"] = match.to_dict()
+    template, title_match = _template(name, resolver)
     own = list(template.ingredients)
     missing = [i for i in own if i not in ingredients]
     extras = [i for i in ingredients if i not in own]
-    renamed: dict[str, str] = {}
+    renamed: dict[str, str] = {}  # recipe ingredient -> the given one standing in for it
     roles = ROLES.get(template.name, {})
     for extra in list(extras):
         role = next((m for m in missing if extra in roles.get(m, ()) and m not in renamed), None)
@@ -136,30 +134,32 @@ def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver) -> Fit
             renamed[role] = extra
             extras.remove(extra)
     for extra, match in resolver.pair(extras, [m for m in missing if m not in renamed]).items():
-        if match.similarity >= MIN_STAND_IN_SIMILARITY or "recipe" in resolved:
+        # A recipe matched by title has no ingredient list of the request's to keep to:
+        # every given ingredient takes the place of the most similar missing one.
+        if match.similarity >= MIN_STAND_IN_SIMILARITY or title_match is not None:
             renamed[match.name] = extra
             extras.remove(extra)
     omitted = tuple(m for m in missing if m not in renamed)
-    fitted = omit_ingredients(rename_ingredients(template, renamed), omitted)
-    if renamed:
-        resolved["stand_ins"] = {new: old for old, new in renamed.items()}
-    if omitted:
-        resolved["omitted"] = list(omitted)
     unknown = [i for i in ingredients if i not in CATALOGUE]
-    if unknown:
-        resolved["typed_by"] = {i: resolver.nearest(i, list(CATALOGUE)).to_dict() for i in unknown}
-    return FittedRecipe(fitted, template.name, renamed, omitted, tuple(extras), resolved)
+    resolution = Resolution(recipe=title_match, stand_ins={new: old for old, new in renamed.items()},
+                            omitted=omitted,
+                            typed_by={i: resolver.nearest(i, list(CATALOGUE)) for i in unknown})
+    fitted = omit_ingredients(rename_ingredients(template, renamed), omitted)
+    return FittedRecipe(fitted, template.name, tuple(extras), resolution)
 
 
-def compile_fitted(fitted: FittedRecipe, kitchen: Kitchen, extra_places: set[str],
-                   resolver: NameResolver) -> CompiledProblem:
-    """The fitted recipe's problem; extras must end in the finished dish."""
-    typed_by = {name: match["name"] for name, match in fitted.resolved.get("typed_by", {}).items()}
-
-    def affordances(name: str) -> frozenset[str] | None:
-        return affordances_of(typed_by.get(name, name))
-
-    return compile_recipe(fitted.recipe, kitchen, affordances, fitted.extras, extra_places)
+def _template(name: str, resolver: NameResolver) -> tuple[Recipe, Match | None]:
+    """The known recipe called `name`, or the one whose title is nearest with that match;
+    UnknownNameError when no title is near enough."""
+    recipes = {r.name: r for r in load_recipes()}
+    exact = recipes.get(name.strip().lower())
+    if exact is not None:
+        return exact, None
+    match = resolver.nearest(name, list(recipes))
+    if match.similarity < MIN_RECIPE_SIMILARITY:
+        raise UnknownNameError(f"no known recipe resembles {name!r} (nearest: {match.name!r}, "
+                               f"similarity {match.similarity:.2f})")
+    return recipes[match.name], match
 
 
 def _missing_equipment(recipe: Recipe, kitchen: Kitchen) -> str | None:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import torch
@@ -21,6 +21,30 @@ class Match:
 
     def to_dict(self) -> dict:
         return {"name": self.name, "similarity": round(self.similarity, 3)}
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """How a request's names were matched to the knowledge base; empty when every name
+    was known and every recipe ingredient at hand."""
+
+    recipe: Match | None = None  # the nearest known recipe, when the name is not one
+    stand_ins: dict[str, str] = field(default_factory=dict)  # given ingredient -> the recipe's it replaces
+    omitted: tuple[str, ...] = ()  # recipe ingredients not at hand, left out
+    typed_by: dict[str, Match] = field(default_factory=dict)  # name outside the catalogue -> nearest entry
+
+    def to_dict(self) -> dict:
+        """The report's `resolved` object: only the kinds of matching that happened."""
+        data: dict = {}
+        if self.recipe is not None:
+            data["recipe"] = self.recipe.to_dict()
+        if self.stand_ins:
+            data["stand_ins"] = dict(self.stand_ins)
+        if self.omitted:
+            data["omitted"] = list(self.omitted)
+        if self.typed_by:
+            data["typed_by"] = {name: match.to_dict() for name, match in self.typed_by.items()}
+        return data
 
 
 class NameResolver:

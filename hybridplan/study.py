@@ -9,7 +9,8 @@ from dataclasses import asdict, dataclass
 
 from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.cooking.recipes import load_recipes
-from hybridplan.pipeline import compile_fitted, default_resolver, fit_recipe, plan_and_verify
+from domains.pddl.compile import compile_recipe
+from hybridplan.pipeline import default_resolver, fit_recipe, plan_and_verify
 from verify.planner import SymbolicOptions, plan_symbolic
 from verify.symbolic import validate
 
@@ -38,7 +39,7 @@ def run_study(time_limit: float = 60.0, recipes: Sequence[str] | None = None,
         report = plan_and_verify(recipe.name, ingredients, time_limit=time_limit)
         hybrid_seconds = time.perf_counter() - start
         fitted = fit_recipe(recipe.name, ingredients, default_resolver())
-        compiled = compile_fitted(fitted, DEFAULT_KITCHEN, set(), default_resolver())
+        compiled = compile_recipe(fitted.recipe, DEFAULT_KITCHEN, fitted.affordances, fitted.extras)
         symbolic = plan_symbolic(compiled, SymbolicOptions(time_limit=time_limit))
         valid = bool(symbolic.subgoals) and validate(compiled, symbolic.subgoals).valid
         rows.append(StudyRow(recipe.name, recipe.split, len(recipe.subgoals), report.status, len(report.steps),

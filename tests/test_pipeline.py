@@ -16,7 +16,8 @@ from hypothesis import strategies as st
 from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.cooking.recipes import get_recipe
 from domains.errors import InvalidInputError, UnknownNameError
-from hybridplan.pipeline import compile_fitted, default_resolver, fit_recipe, plan_and_verify
+from domains.pddl.compile import compile_recipe
+from hybridplan.pipeline import default_resolver, fit_recipe, plan_and_verify
 from learned.decode import Candidate
 from verify.symbolic import validate
 
@@ -42,7 +43,8 @@ def independent_verdict(name, ingredients, plan):
     """The validator's verdict on the final plan, computed afresh."""
     fitted = fit_recipe(name, ingredients, default_resolver())
     named = {n for s in plan for n in (s.object, s.target)}
-    compiled = compile_fitted(fitted, DEFAULT_KITCHEN, named & set(DEFAULT_KITCHEN.names()), default_resolver())
+    compiled = compile_recipe(fitted.recipe, DEFAULT_KITCHEN, fitted.affordances, fitted.extras,
+                              named & set(DEFAULT_KITCHEN.names()))
     return validate(compiled, plan)
 
 
@@ -83,14 +85,36 @@ def test_a_valid_lower_ranked_candidate_wins_over_a_broken_best():
     assert final_plan(report) == plan
 
 
-def test_kitchen_without_what_the_recipe_needs_fails():
+class UnwantedProposer:
+    """A proposer the pipeline must not call."""
+
+    def propose(self, recipe, ingredients, beams=1):
+        raise AssertionError("proposed for a request that was already refused")
+
+
+def test_kitchen_without_what_the_recipe_needs_fails_before_proposing():
     from hybridplan.suite import Case
 
-    plan, ingredients = gold()
+    _, ingredients = gold()
     kitchen = Case("x", RECIPE, tuple(ingredients), kitchen_without=("knife",)).kitchen()
-    report = plan_and_verify(RECIPE, ingredients, kitchen=kitchen, proposer=ScriptedProposer(plan))
+    report = plan_and_verify(RECIPE, ingredients, kitchen=kitchen, proposer=UnwantedProposer())
     assert report.status == "failed"
     assert "knife" in report.reason
+    assert report.candidates == 0
+    assert set(report.timings) == {"resolve"}
+
+
+def test_without_repair_each_candidate_is_validated_once(monkeypatch):
+    import hybridplan.pipeline as pipeline
+
+    plan, ingredients = gold()
+    plans = []
+    real_validate = pipeline.validate
+    monkeypatch.setattr(pipeline, "validate", lambda compiled, subgoals: plans.append(tuple(subgoals))
+                        or real_validate(compiled, subgoals))
+    report = plan_and_verify(RECIPE, ingredients, repair=False, proposer=ScriptedProposer(plan[1:], plan[2:]))
+    assert report.status == "failed"
+    assert plans == [tuple(plan[1:]), tuple(plan[2:])]
 
 
 def test_report_serialises_with_the_schema():
@@ -139,6 +163,18 @@ def test_an_unknown_recipe_uses_the_nearest_template():
     report = plan_and_verify("fudgy chocolate brownies", ingredients, proposer=ScriptedProposer(plan))
     assert report.resolved["recipe"]["name"] == "chocolate brownie"
     assert report.ok
+
+
+def test_the_resolution_is_a_record_that_reports_only_what_was_matched():
+    _, ingredients = gold()
+    exact = fit_recipe(RECIPE, ingredients, default_resolver()).resolution
+    assert exact.recipe is None and exact.to_dict() == {}
+    others = [i for i in ingredients if i != "bread"] + ["baguette"]
+    fitted = fit_recipe("peanut butter jelly sandwiches", others, default_resolver())
+    data = fitted.resolution.to_dict()
+    assert data["recipe"]["name"] == RECIPE
+    assert list(data) == ["recipe", "stand_ins"]  # in the order the report has always had them
+    assert data["stand_ins"] == {"baguette": "bread"}
 
 
 def corrupt(plan, data):

@@ -24,8 +24,9 @@ from verify.metrics import score
 ROWS = (("rnn", "RNN"), ("trnsf", "Trnsf"), ("mem", "Mem"), ("ours", "Ours"))
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("evaluate", help="measure a proposer", description=__doc__)
+def register(p: argparse.ArgumentParser) -> None:
+    """Add the options of `hybridplan evaluate` to its parser."""
+    p.description = __doc__
     p.add_argument("--model", type=Path, default=None, help="checkpoint (default: the shipped one)")
     p.add_argument("--json", action="store_true", help="print JSON only")
     p.add_argument("--foon-dir", type=Path, default=None, help="also evaluate on the FOON subgraphs here")

@@ -57,9 +57,11 @@ class RecipeCheck:
         self.failures.append(Failure(self.name, stage, reason))
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("foon", help="check FOON data against the planner", description=__doc__)
-    actions = p.add_subparsers(dest="foon_command", required=True, metavar="ACTION")
+def register(p: argparse.ArgumentParser) -> None:
+    """Add the options of `hybridplan foon` to its parser."""
+    p.description = __doc__
+    actions = p.add_subparsers(dest="foon_command", required=True, metavar="ACTION",
+                              title="actions")
     check = actions.add_parser("check", help="parse, compile, validate and plan every subgraph in DIR",
                                description=__doc__)
     check.add_argument("dir", type=Path, metavar="DIR", help="a folder holding subgraphs/*.txt")

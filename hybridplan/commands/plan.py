@@ -4,17 +4,15 @@ from __future__ import annotations
 
 import argparse
 
-import torch
 
-from hybridplan.pipeline import plan_and_verify
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("plan", help="plan and verify one recipe", description=__doc__)
+def register(p: argparse.ArgumentParser) -> None:
+    """Add the options of `hybridplan plan` to its parser."""
+    p.description = __doc__
     p.add_argument("recipe", help='a recipe name, e.g. "chocolate brownie"; unknown names use the nearest known recipe')
     p.add_argument("--ingredient", "-i", action="append", default=[], metavar="NAME",
                    help="an ingredient at hand (repeat)")
-    p.add_argument("--format", choices=("text", "md", "json"), default="text")
+    p.add_argument("--format", choices=("text", "md", "json"), default="text",
+                   help="text for a terminal, md for Markdown, json for a PlanReport (default text)")
     p.add_argument("--motion", action=argparse.BooleanOptionalAction, default=False,
                    help="also check every step's motion on the simulated UR5e (slower)")
     p.add_argument("--beams", type=int, default=3, help="candidate plans to propose (default 3)")
@@ -26,6 +24,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    import torch
+
+    from hybridplan.pipeline import plan_and_verify
+
     torch.set_num_threads(1)
     report = plan_and_verify(args.recipe, args.ingredient, beams=args.beams, repair=not args.no_repair,
                              motion=args.motion, time_limit=args.time_limit,

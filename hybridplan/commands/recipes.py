@@ -27,8 +27,9 @@ from verify.symbolic import validate
 DEFAULT_TIME_LIMIT = 5.0
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("recipes", help="list the cooking knowledge base", description=__doc__)
+def register(p: argparse.ArgumentParser) -> None:
+    """Add the options of `hybridplan recipes` to its parser."""
+    p.description = __doc__
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--no-plan", action="store_true", help="skip planning (planned is null)")
     p.add_argument("--no-check", action="store_true",
@@ -36,9 +37,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--time-limit", type=float, default=DEFAULT_TIME_LIMIT, metavar="S",
                    help=f"Fast Downward seconds per recipe (default {DEFAULT_TIME_LIMIT:g})")
     p.set_defaults(run=run_list)
-    actions = p.add_subparsers(dest="recipes_command", metavar="ACTION")
-    show = actions.add_parser("show", help="print one recipe's subgoals")
-    show.add_argument("name", metavar="NAME")
+    actions = p.add_subparsers(dest="recipes_command", metavar="ACTION", title="actions",
+                              description="without an action: list every recipe")
+    show = actions.add_parser("show", help="print one recipe's subgoals, numbered")
+    show.add_argument("name", metavar="NAME", help='a known recipe\'s name, e.g. "chocolate brownie"')
     show.set_defaults(run=run_show)
 
 

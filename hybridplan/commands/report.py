@@ -9,16 +9,14 @@ import argparse
 import json
 from pathlib import Path
 
-import torch
 from tqdm import tqdm
 
-from hybridplan.pipeline import plan_and_verify
 from hybridplan.suite import DEFAULT_SUITE, load_suite, run_suite, write_atomic
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("report", help="verify a suite of cases, write Markdown/JUnit/JSON reports",
-                              description=__doc__)
+def register(p: argparse.ArgumentParser) -> None:
+    """Add the options of `hybridplan report` to its parser."""
+    p.description = __doc__
     p.add_argument("suite", nargs="?", default=DEFAULT_SUITE,
                    help=f'a JSON file of cases, or "{DEFAULT_SUITE}" (the built-in suite)')
     p.add_argument("--md", type=Path, help="write the Markdown report here")
@@ -31,6 +29,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    import torch
+
+    from hybridplan.pipeline import plan_and_verify
+
     torch.set_num_threads(1)
     cases = load_suite(args.suite)
     summary = run_suite(cases, plan_and_verify,

@@ -6,16 +6,14 @@ import argparse
 import json
 from pathlib import Path
 
-import torch
 from tqdm import tqdm
 
-from hybridplan.study import run_study, summary, to_markdown
 from hybridplan.suite import write_atomic
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("study", help="compare the hybrid with Fast Downward, recipe by recipe",
-                              description=__doc__)
+def register(p: argparse.ArgumentParser) -> None:
+    """Add the options of `hybridplan study` to its parser."""
+    p.description = __doc__
     p.add_argument("--recipe", action="append", help="only these recipes (repeat); default all")
     p.add_argument("--time-limit", type=float, default=60.0, help="seconds per recipe and planner (default 60)")
     p.add_argument("--md", type=Path, help="write the Markdown table here")
@@ -24,6 +22,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    import torch
+
+    from hybridplan.study import run_study, summary, to_markdown
+
     torch.set_num_threads(1)
     rows = run_study(args.time_limit, args.recipe, progress=lambda items: tqdm(items, desc="recipes"))
     text = to_markdown(rows)

@@ -16,15 +16,21 @@ from learned.knowledge import cooking_knowledge
 from learned.train import TrainOptions, embedding_table, fit
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("train", help="train a subgoal proposer", description=__doc__)
-    p.add_argument("--model", choices=sorted(MODELS), default="ours")
-    p.add_argument("--epochs", type=int, default=TrainOptions.epochs)
-    p.add_argument("--batch-size", type=int, default=TrainOptions.batch_size)
-    p.add_argument("--lr", type=float, default=TrainOptions.lr)
-    p.add_argument("--seed", type=int, default=TrainOptions.seed)
-    p.add_argument("--samples-per-recipe", type=int, default=TrainOptions.samples_per_recipe)
-    p.add_argument("--encoder", default=TrainOptions.encoder, help="minilm, minilm-mean, bert:PATH, ...")
+def register(p: argparse.ArgumentParser) -> None:
+    """Add the options of `hybridplan train` to its parser."""
+    p.description = __doc__
+    p.add_argument("--model", choices=sorted(MODELS), default="ours", help="the architecture (default ours)")
+    p.add_argument("--epochs", type=int, default=TrainOptions.epochs,
+                   help=f"passes over the training set (default {TrainOptions.epochs})")
+    p.add_argument("--batch-size", type=int, default=TrainOptions.batch_size,
+                   help=f"samples per step (default {TrainOptions.batch_size})")
+    p.add_argument("--lr", type=float, default=TrainOptions.lr,
+                   help=f"learning rate (default {TrainOptions.lr:g})")
+    p.add_argument("--seed", type=int, default=TrainOptions.seed,
+                   help=f"seed of the dataset draw and the weights (default {TrainOptions.seed})")
+    p.add_argument("--samples-per-recipe", type=int, default=TrainOptions.samples_per_recipe,
+                   help=f"augmented samples drawn per recipe (default {TrainOptions.samples_per_recipe})")
+    p.add_argument("--encoder", default=TrainOptions.encoder, help=f"text encoder of the names: minilm, minilm-mean, bert:PATH, ... (default {TrainOptions.encoder})")
     p.add_argument("--object-records", action=argparse.BooleanOptionalAction, default=None,
                    help="keep a record per ingredient for the object pointer (ours and mem; "
                         "default: ours does, the paper's baselines do not)")

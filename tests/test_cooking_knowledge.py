@@ -11,8 +11,7 @@ import pytest
 from domains.cooking.catalogue import CATALOGUE, KINDS, PACKAGES, get_ingredient, ingredient_names
 from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.cooking.recipes import RECIPE_DIR, get_recipe, load_recipes
-from domains.cooking.substitutions import (HELD_OUT, ROLES, all_alternatives,
-                                           required_affordances, substitute)
+from domains.cooking.substitutions import HELD_OUT, ROLES, all_alternatives, required_affordances, substitute
 from domains.errors import InvalidInputError, UnknownNameError
 from domains.foon.model import FunctionalUnit, ObjectNode
 from domains.recipe import Recipe

@@ -5,8 +5,7 @@ from __future__ import annotations
 import pytest
 
 from domains.errors import FoonFormatError, InvalidInputError
-from domains.foon.format import (format_subgraph, parse_subgraph, read_subgraph,
-                                 read_subgraphs, write_subgraph)
+from domains.foon.format import format_subgraph, parse_subgraph, read_subgraph, read_subgraphs, write_subgraph
 from domains.foon.model import State
 
 # A made-up two-unit recipe (not FOON data): toast a slice of bread, then butter it.

@@ -3,8 +3,16 @@
 from __future__ import annotations
 
 from domains.foon.format import parse_subgraph, read_subgraphs
-from domains.foon.graph import (build_graph, end_product, goal_nodes, ingredients,
-                                is_container, is_ingredient, is_tool, object_roles)
+from domains.foon.graph import (
+    build_graph,
+    end_product,
+    goal_nodes,
+    ingredients,
+    is_container,
+    is_ingredient,
+    is_tool,
+    object_roles,
+)
 
 # Made-up recipes (not FOON data). Both start by putting a tomato on a board and cutting it.
 SALSA = """O\ttomato\t1

@@ -12,7 +12,8 @@ from learned.decode import load_proposer
 
 @pytest.fixture(scope="module")
 def shipped():
-    assert DEFAULT_CHECKPOINT.is_file(), f"the shipped checkpoint {DEFAULT_CHECKPOINT} is missing: run `hybridplan train`"
+    assert DEFAULT_CHECKPOINT.is_file(), \
+        f"the shipped checkpoint {DEFAULT_CHECKPOINT} is missing: run `hybridplan train`"
     began = time.perf_counter()
     proposer = load_proposer()
     return proposer, time.perf_counter() - began

@@ -40,7 +40,8 @@ def test_table_row_from_a_checkpoint_of_another_budget_is_refused_before_trainin
 def test_train_then_evaluate_json(capsys, tmp_path):
     out = tmp_path / "tiny.pt"
     # a seed of its own, so the default dataset cache (seed 0) is left alone
-    assert main(["train", "--seed", "7", "--samples-per-recipe", "2", "--epochs", "1", "--out", str(out), "--quiet"]) == 0
+    assert main(["train", "--seed", "7", "--samples-per-recipe", "2", "--epochs", "1", "--out", str(out),
+                 "--quiet"]) == 0
     assert out.is_file()
     capsys.readouterr()
     assert main(["evaluate", "--model", str(out), "--json", "--draws", "1"]) == 0

@@ -15,7 +15,7 @@ import torch
 from domains.core import Subgoal
 from domains.errors import InvalidInputError
 from learned.augment import can_swap, choose_replacements, swap_orders
-from learned.dataset import build_dataset, dataset_card, DatasetOptions, load_dataset, save_dataset
+from learned.dataset import DatasetOptions, build_dataset, dataset_card, load_dataset, save_dataset
 
 P, POUR, MIX, HEAT, SW = ("pick-and-place",), ("pour",), ("mix",), ("heat",), ("switch",)
 
@@ -52,7 +52,8 @@ def _toast() -> FakeRecipe:
 
 
 def synthetic_kb() -> tuple[list[FakeRecipe], dict, frozenset[str]]:
-    roles = {"pancake": {"milk": ("oat milk", "soy milk", "almond milk"), "flour": ("rice flour", "spelt flour")},
+    roles = {"pancake": {"milk": ("oat milk", "soy milk", "almond milk"),
+                         "flour": ("rice flour", "spelt flour")},
              "green salad": {"lettuce": ("spinach", "kale", "arugula"), "olive oil": ("canola oil",)},
              "buttered toast": {"butter": ("margarine",)}}
     return [_pancake(), _salad(), _toast()], roles, frozenset({"almond milk", "arugula"})
@@ -127,8 +128,9 @@ def test_replacements_never_pick_held_out_unless_forced():
     roles = {"milk": ("oat milk", "almond milk")}
     rng = random.Random(1)
     for _ in range(100):
-        assert "almond milk" not in choose_replacements(roles, {"milk"}, frozenset({"almond milk"}), rng, False).values()
-        assert choose_replacements(roles, {"milk"}, frozenset({"almond milk"}), rng, True) == {"milk": "almond milk"}
+        forbidden = frozenset({"almond milk"})
+        assert "almond milk" not in choose_replacements(roles, {"milk"}, forbidden, rng, False).values()
+        assert choose_replacements(roles, {"milk"}, forbidden, rng, True) == {"milk": "almond milk"}
 
 
 def test_vocab_holds_products_and_kitchen_but_not_test_names():

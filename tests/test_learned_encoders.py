@@ -37,10 +37,10 @@ def _save_tiny(folder, family: str) -> str:
     else:
         from transformers import CLIPTextConfig, CLIPTextModelWithProjection
 
-        CLIPTextModelWithProjection(CLIPTextConfig(vocab_size=len(WORDS), hidden_size=16, intermediate_size=32,
-                                                   num_hidden_layers=1, num_attention_heads=2, projection_dim=8,
-                                                   max_position_embeddings=32, eos_token_id=3, bos_token_id=2,
-                                                   pad_token_id=0)).save_pretrained(folder)
+        config = CLIPTextConfig(vocab_size=len(WORDS), hidden_size=16, intermediate_size=32,
+                                num_hidden_layers=1, num_attention_heads=2, projection_dim=8,
+                                max_position_embeddings=32, eos_token_id=3, bos_token_id=2, pad_token_id=0)
+        CLIPTextModelWithProjection(config).save_pretrained(folder)
         _bert_tokenizer(folder)
     return str(folder)
 

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import json
 
+from learned.baselines import build_model
 from learned.checkpoint import Checkpoint
 from learned.decode import Proposer
 from learned.embedding_cache import EmbeddingCache
 from learned.evaluate import evaluate, evaluate_draws, foon_recipe_name, foon_samples, generate, save_results
-from learned.baselines import build_model
 from learned.model import ModelConfig
 from learned.train import embedding_table
 from test_learned_dataset import HashEncoder, small_dataset
@@ -17,7 +17,8 @@ from verify.metrics import score
 
 def _proposer(data) -> Proposer:
     cache = EmbeddingCache("hash", root=None, factory=lambda name: HashEncoder())
-    model = build_model(ModelConfig(text_dim=16, hidden=32, ff=64, relations=len(data.vocab.relations))).eval()
+    config = ModelConfig(text_dim=16, hidden=32, ff=64, relations=len(data.vocab.relations))
+    model = build_model(config).eval()
     return Proposer(Checkpoint(model, data.vocab, "hash", embedding_table(data, "hash", cache)), cache)
 
 
@@ -37,7 +38,8 @@ def test_each_draw_is_scored_apart_for_each_model():
     rates = evaluate_draws({"a": proposer, "b": proposer}, [test, test[:2]], score)
     assert set(rates) == {"a", "b"} and rates["a"] == rates["b"]
     assert rates["a"][0] == evaluate(proposer, data, score)["unseen_ingredients"]
-    assert rates["a"][1] == score(zip(generate(proposer, test[:2]), (s.subgoals for s in test[:2]))).success_rate
+    pairs = zip(generate(proposer, test[:2]), [s.subgoals for s in test[:2]], strict=True)
+    assert rates["a"][1] == score(pairs).success_rate
 
 
 def test_batched_greedy_matches_one_at_a_time():
@@ -50,7 +52,8 @@ def test_batched_greedy_matches_one_at_a_time():
 
 
 def test_results_file_records_the_command(tmp_path):
-    path = save_results("table1", {"ours": {"unseen_ingredients": 1.0}}, "hybridplan evaluate --all-models", tmp_path)
+    path = save_results("table1", {"ours": {"unseen_ingredients": 1.0}}, "hybridplan evaluate --all-models",
+                        tmp_path)
     assert json.loads(path.read_text())["command"] == "hybridplan evaluate --all-models"
 
 
@@ -58,7 +61,8 @@ def test_foon_samples_are_read_at_run_time(foon_dir):
     samples, skipped = foon_samples(foon_dir)
     assert len(samples) + skipped == len(list((foon_dir / "subgraphs").glob("*.txt")))
     assert len(samples) > 50
-    assert all(s.subgoals and s.ingredients and len(set(s.ingredients)) == len(s.ingredients) for s in samples)
+    assert all(s.subgoals and s.ingredients for s in samples)
+    assert all(len(set(s.ingredients)) == len(s.ingredients) for s in samples)
     assert foon_recipe_name("0001-whipped_cream") == "whipped cream"
 
 
@@ -95,11 +99,13 @@ def test_records_ablation_trains_ours_and_mem_with_and_without_records(tmp_path)
     from learned.train import TrainOptions
 
     data = small_dataset(6)
-    table = embedding_table(data, "hash", EmbeddingCache("hash", root=None, factory=lambda name: HashEncoder()))
+    cache = EmbeddingCache("hash", root=None, factory=lambda name: HashEncoder())
+    table = embedding_table(data, "hash", cache)
     shipped = {"model": "ours", "unseen_ingredients": 0.5, "checkpoint": True}
     options = TrainOptions(epochs=1, batch_size=16, hidden=32, progress=False, encoder="hash")
     rows = records_ablation(options, data, score, out_dir=tmp_path, table=table, known={"ours": shipped})
     assert list(rows) == ["ours", "ours-no-records", "mem", "mem-records"] and rows["ours"] is shipped
     kept = {name: load_checkpoint(tmp_path / f"{name}.pt").model.config for name in list(rows)[1:]}
-    assert [(c.kind, c.object_records) for c in kept.values()] == [("ours", False), ("mem", False), ("mem", True)]
+    kinds = [(c.kind, c.object_records) for c in kept.values()]
+    assert kinds == [("ours", False), ("mem", False), ("mem", True)]
     assert not (tmp_path / "ours.pt").exists()  # the known row is not trained again

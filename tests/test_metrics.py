@@ -3,7 +3,14 @@
 from __future__ import annotations
 
 from domains.core import Subgoal
-from verify.metrics import plan_exact, progress_lines, score, subgoal_successes, success_rate, whole_plan_exact
+from verify.metrics import (
+    plan_exact,
+    progress_lines,
+    score,
+    subgoal_successes,
+    success_rate,
+    whole_plan_exact,
+)
 
 P, POUR, CUT = ("pick-and-place",), ("pour",), ("cut",)
 GOLD = (Subgoal(P, "onion", "on", "cutting board"), Subgoal(CUT, "onion", "on", "cutting board"),

@@ -44,7 +44,7 @@ def _poses(checker):
 def test_gold_like_plan_is_feasible_step_by_step(checker, tmp_path):
     checker.reset(PLACES)
     verdicts = save_after_steps(checker.check, checker.snapshot, GOLD, tmp_path, {len(GOLD) - 1})
-    failures = [(s.skills, s.object, v.reason) for s, v in zip(GOLD, verdicts) if not v.feasible]
+    failures = [(s.skills, s.object, v.reason) for s, v in zip(GOLD, verdicts, strict=True) if not v.feasible]
     assert failures == []
     scene = checker.scene
     assert scene.rests("bread", "on", "cutting board", 0.02)
@@ -127,7 +127,7 @@ def test_bread_under_a_tall_pile_is_lifted_from_the_side_with_the_pile(checker):
     """A top grasp's palm would crush the six layers on the bread; the side grasp reaches
     under them and the whole sandwich moves."""
     layers = ["ham", "cheese", "turkey", "tomato", "lettuce", "bacon"]
-    places = {"bread": "cutting board", **dict(zip(layers, ["bread", *layers[:-1]]))}
+    places = {"bread": "cutting board", **dict(zip(layers, ["bread", *layers[:-1]], strict=True))}
     checker.reset(places)
     verdict = checker.check(MotionStep(("pick-and-place",), "bread", "cutting board",
                                        "serving plate", "on"))
@@ -154,7 +154,10 @@ def test_a_long_lift_goes_straight_up(checker):
     executor = checker._executor
     low = down(np.array([0.40, -0.15, 0.03]), 0.0)
     executor.q = solve_ik(checker.robot, low, executor.q)
-    valid = lambda q: checker.scene.world.first_collision(q) is None
+
+    def valid(q: np.ndarray) -> bool:
+        return checker.scene.world.first_collision(q) is None
+
     path = executor._linear(raised(low, 0.45), valid)
     assert path is not None
     tcp = np.array([checker.robot.tcp_pose(q).translation for q in path])
@@ -166,7 +169,7 @@ def test_a_long_lift_goes_straight_up(checker):
 def test_a_full_blender_is_switched_at_its_front(checker):
     """The food piled in the blender covers its top; its switch is low on the front."""
     fruit = ["strawberry", "banana", "yogurt", "milk", "honey", "ice"]
-    checker.reset({"strawberry": "blender", **dict(zip(fruit[1:], fruit))})
+    checker.reset({"strawberry": "blender", **dict(zip(fruit[1:], fruit[:-1], strict=True))})
     verdict = checker.check(MotionStep(("switch",), "blender", None, "blender", "on"))
     assert verdict.feasible, verdict.reason
     assert checker.scene.get("blender").state == "on"

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 import numpy as np
 
 from verify.motion.paths import PathOptions, plan_path
@@ -22,4 +24,4 @@ def test_a_path_never_crosses_a_wall_that_ompl_steps_over():
         path = plan_path(start, goal, _outside_thin_wall, -np.ones(2), np.ones(2), options)
         assert path is not None and np.allclose(path[0], start) and np.allclose(path[-1], goal)
         assert all(_outside_thin_wall(q) for q in path)
-        assert all(np.linalg.norm(b - a) <= options.joint_step + 1e-9 for a, b in zip(path, path[1:]))
+        assert all(np.linalg.norm(b - a) <= options.joint_step + 1e-9 for a, b in pairwise(path))

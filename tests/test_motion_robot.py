@@ -74,7 +74,10 @@ def test_collision_world_sees_a_box_and_path_goes_round_a_wall(robot):
     a = solve_ik(robot, down(np.array([0.45, -0.3, 0.1]), 0.0), HOME)
     b = solve_ik(robot, down(np.array([0.45, 0.3, 0.1]), 0.0), a)
     world.add_body("wall", coal.Box(0.3, 0.05, 0.4), pin.SE3(np.eye(3), np.array([0.45, 0, 0.2])))
-    valid = lambda q: world.first_collision(q) is None
+
+    def valid(q: np.ndarray) -> bool:
+        return world.first_collision(q) is None
+
     assert valid(a) and valid(b)
     path = plan_path(a, b, valid, robot.lower, robot.upper, PathOptions(max_seconds=2.0))
     assert path is not None and np.allclose(path[0], a) and np.allclose(path[-1], b)

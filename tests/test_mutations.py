@@ -55,7 +55,7 @@ class Kitchen:
     made: set[str]
 
     @classmethod
-    def initial(cls, world: World) -> "Kitchen":
+    def initial(cls, world: World) -> Kitchen:
         return cls({thing: place for thing, (_, place) in world.locations.items()},
                    set(world.powered), set(world.closed),
                    {thing for thing in world.kinds if thing not in world.products})

@@ -10,10 +10,22 @@ import pytest
 from domains.cooking.catalogue import ingredient_names
 from domains.errors import InvalidInputError
 from domains.foon.format import parse_subgraph, read_subgraph
-from domains.foon.progress import (DIVERGENT, END_PRODUCT, ENDING, MISSING, MOTIONS, PHANTOM,
-                                   ProgressLine, beyond_the_text, classify, compare_progress_lines,
-                                   food_labels, progress_lines, read_gold_progress_lines,
-                                   recipe_places)
+from domains.foon.progress import (
+    DIVERGENT,
+    END_PRODUCT,
+    ENDING,
+    MISSING,
+    MOTIONS,
+    PHANTOM,
+    ProgressLine,
+    beyond_the_text,
+    classify,
+    compare_progress_lines,
+    food_labels,
+    progress_lines,
+    read_gold_progress_lines,
+    recipe_places,
+)
 
 
 def unit(inputs: str, motion: str, outputs: str) -> str:
@@ -34,7 +46,7 @@ def lines_of(*units: str) -> dict[str, ProgressLine]:
 
 
 def entries(line: ProgressLine) -> list[tuple[str, str, str]]:
-    return [(s, loc, m) for (s, loc), m in zip(line.states, line.motions)]
+    return [(s, loc, m) for (s, loc), m in zip(line.states, line.motions, strict=True)]
 
 
 # Peel and slice an apple on a board, tip it into a bowl with water, toss it into a salad.

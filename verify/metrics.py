@@ -16,8 +16,8 @@ equals gold's (so the same steps, in an order that differs only between objects)
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Iterable, Sequence
 
 from domains.core import Subgoal
 

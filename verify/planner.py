@@ -11,16 +11,18 @@ are killed.
 from __future__ import annotations
 
 import multiprocessing
+import multiprocessing.connection
+import multiprocessing.process
 import os
 import signal
 import tempfile
 import time
-from pathlib import Path
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from pathlib import Path
 
 from unified_planning.engines import PlanGenerationResultStatus as Status
-from unified_planning.model import FNode, Problem
+from unified_planning.model import FNode, Problem, State
 from unified_planning.plans import ActionInstance
 from unified_planning.shortcuts import OneshotPlanner
 
@@ -66,7 +68,7 @@ class SymbolicResult:
 
 
 def plan_symbolic(compiled: CompiledProblem, options: SymbolicOptions = SymbolicOptions(),
-                  initial_state: Mapping[FNode, object] | None = None,
+                  initial_state: Mapping[FNode, object] | State | None = None,
                   goals: Iterable[FNode] | None = None) -> SymbolicResult:
     """Plan from `initial_state` (fluent -> value, overriding the recipe's initial values;
     a simulator state works too) to `goals` (boolean expressions over the problem's
@@ -78,7 +80,7 @@ def plan_symbolic(compiled: CompiledProblem, options: SymbolicOptions = Symbolic
     return SymbolicResult(status, subgoals, time.monotonic() - start, reason)
 
 
-def planning_problem(compiled: CompiledProblem, initial_state: Mapping[FNode, object] | None = None,
+def planning_problem(compiled: CompiledProblem, initial_state: Mapping[FNode, object] | State | None = None,
                      goals: Iterable[FNode] | None = None, compounds: bool = False) -> Problem:
     """The problem the planner gets: the compiled one with `initial_state` over its initial
     values and `goals` for its goal, and two reductions that lose no plan for the goal:
@@ -114,11 +116,11 @@ def _objects_in(expression: FNode) -> set:
     return set().union(set(), *(_objects_in(a) for a in expression.args))
 
 
-def _is_true(value) -> bool:
+def _is_true(value: object) -> bool:
     return value is True or (isinstance(value, FNode) and value.is_true())
 
 
-def _values(problem: Problem, state) -> dict[FNode, object]:
+def _values(problem: Problem, state: Mapping[FNode, object] | State) -> dict[FNode, object]:
     """A dict as it is; a simulator state read at every fluent the problem starts with."""
     if isinstance(state, Mapping):
         return dict(state)
@@ -149,7 +151,8 @@ def _run_in_child(problem: Problem, options: SymbolicOptions) -> tuple[str, RawP
             receiver.close()
 
 
-def _child(problem: Problem, options: SymbolicOptions, sender, folder: str) -> None:
+def _child(problem: Problem, options: SymbolicOptions, sender: multiprocessing.connection.Connection,
+           folder: str) -> None:
     os.chdir(folder)
     try:
         sender.send(_solve(problem, options))
@@ -172,10 +175,10 @@ def _solve(problem: Problem, options: SymbolicOptions) -> tuple[str, RawPlan, st
     return status, [], f"{options.planner}: {result.status.name.lower()}"
 
 
-def _kill_tree(child) -> None:
+def _kill_tree(child: multiprocessing.process.BaseProcess) -> None:
     """End the child and every process under it: the planner drivers start sessions of
     their own, so killing the child alone would leave them running."""
-    if child.is_alive():
+    if child.is_alive() and child.pid is not None:  # a live child has a pid
         for pid in [*_descendants(child.pid), child.pid]:
             try:
                 os.kill(pid, signal.SIGKILL)

@@ -17,10 +17,11 @@ caller checks.
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from unified_planning.exceptions import UPInvalidActionError
+from unified_planning.model import FNode, State
 
 from domains.core import Subgoal
 from domains.pddl.compile import CompiledProblem
@@ -64,7 +65,7 @@ class _Walker:
         self.simulator = compiled.simulator()  # shared: what it grounded stays grounded
         self.state = self.simulator.get_initial_state()
 
-    def applicable(self, subgoal: Subgoal, state=None) -> bool:
+    def applicable(self, subgoal: Subgoal, state: State | None = None) -> bool:
         grounding = self.compiled.ground(subgoal)
         if grounding.action is None:
             return False
@@ -73,7 +74,7 @@ class _Walker:
         except UPInvalidActionError:
             return False
 
-    def after(self, subgoal: Subgoal, state=None):
+    def after(self, subgoal: Subgoal, state: State | None = None) -> State:
         return self.simulator.apply(state or self.state, self.compiled.ground(subgoal).action)
 
     def goals_met(self) -> bool:
@@ -154,17 +155,18 @@ def _drop_waiting(waiting: list[tuple[Subgoal, Subgoal]], edits: list[Edit], at:
     waiting.clear()
 
 
-def _preconditions(compiled: CompiledProblem, subgoal: Subgoal) -> list | None:
+def _preconditions(compiled: CompiledProblem, subgoal: Subgoal) -> list[FNode] | None:
     """The grounded preconditions of a subgoal's action, as planner goals."""
     action = compiled.ground(subgoal).action
     if action is None:
         return None
     substitute = compiled.problem.environment.substituter.substitute
-    bindings = dict(zip(action.action.parameters, action.actual_parameters))
+    bindings = dict(zip(action.action.parameters, action.actual_parameters, strict=True))
     return [substitute(condition, bindings) for condition in action.action.preconditions]
 
 
-def _planned(walker: _Walker, goals, options: RepairOptions, deadline: float) -> list[Subgoal]:
+def _planned(walker: _Walker, goals: list[FNode] | None, options: RepairOptions,
+             deadline: float) -> list[Subgoal]:
     """Fast Downward's steps from the current state to `goals` (None: the recipe's goal),
     when the options give it time; each step is checked as it is taken."""
     seconds = min(options.planner_seconds, deadline - time.monotonic())
@@ -192,7 +194,7 @@ def _enabling_step(walker: _Walker, blocked: Subgoal, suggestions: Sequence[Subg
 
 
 def _complete(walker: _Walker, suggestions: Sequence[Subgoal], repaired: list[Subgoal],
-              edits: list[Edit], budget_left) -> str | None:
+              edits: list[Edit], budget_left: Callable[[], str | None]) -> str | None:
     """While the goal is unmet, append the suggested steps that apply, in their order: first
     those not yet taken, then, in a second pass, any (toasting bread again needs the
     toaster switched on again)."""

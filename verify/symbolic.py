@@ -13,12 +13,14 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from unified_planning.exceptions import UPConflictingEffectsException, UPInvalidActionError
+from unified_planning.model import State
 from unified_planning.model.walkers import StateEvaluator
 from unified_planning.plans import ActionInstance
 
 from domains.core import Subgoal, Verdict
 from domains.pddl.compile import CompiledProblem
 from domains.pddl.environment import quiet_environment
+from domains.pddl.simulator import ExpandingSimulator
 
 
 def validate(compiled: CompiledProblem, subgoals: Sequence[Subgoal]) -> Verdict:
@@ -26,10 +28,11 @@ def validate(compiled: CompiledProblem, subgoals: Sequence[Subgoal]) -> Verdict:
     reach the recipe's goal. A subgoal that cannot even be grounded (an object the problem
     lacks) is the failing step."""
     quiet_environment()
-    instances = []
+    instances: list[ActionInstance] = []
     for index, subgoal in enumerate(subgoals):
         grounding = compiled.ground(subgoal)
         if grounding.action is None:
+            assert grounding.error is not None  # a subgoal that grounds to nothing says why
             return _walk(compiled, instances, failing=(index, str(subgoal), grounding.error))
         instances.append(grounding.action)
     return _walk(compiled, instances)
@@ -54,7 +57,8 @@ def _walk(compiled: CompiledProblem, instances: list[ActionInstance],
     return Verdict(not goals, unsatisfied_goals=goals, steps=steps)
 
 
-def _unsatisfied(simulator, compiled: CompiledProblem, state, instance) -> tuple[str, ...]:
+def _unsatisfied(simulator: ExpandingSimulator, compiled: CompiledProblem, state: State,
+                 instance: ActionInstance) -> tuple[str, ...]:
     try:
         conditions, _ = simulator.get_unsatisfied_conditions(state, instance)
     except UPInvalidActionError:
@@ -63,7 +67,8 @@ def _unsatisfied(simulator, compiled: CompiledProblem, state, instance) -> tuple
     return tuple(str(c) for c in conditions)
 
 
-def _applied(simulator, state, instance):
+def _applied(simulator: ExpandingSimulator, state: State,
+             instance: ActionInstance) -> tuple[State, tuple[str, ...]]:
     """The state after `instance`, or, as the validator has it, why it cannot be applied
     though its conditions hold (conflicting effects)."""
     try:
@@ -72,11 +77,11 @@ def _applied(simulator, state, instance):
         return state, (f"{instance} cannot be applied: {error}",)
 
 
-def _static_failures(compiled: CompiledProblem, instance, state) -> tuple[str, ...]:
+def _static_failures(compiled: CompiledProblem, instance: ActionInstance, state: State) -> tuple[str, ...]:
     problem = compiled.problem
     substitute = problem.environment.substituter.substitute
     evaluator = StateEvaluator(problem)
-    bindings = dict(zip(instance.action.parameters, instance.actual_parameters))
+    bindings = dict(zip(instance.action.parameters, instance.actual_parameters, strict=True))
     failed = []
     for condition in instance.action.preconditions:
         grounded = substitute(condition, {p: v for p, v in bindings.items()})

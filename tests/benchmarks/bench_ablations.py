@@ -23,14 +23,16 @@ from verify.metrics import score
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--epochs", type=int, default=1)
-    parser.add_argument("--train-size", type=int, default=None, help="training samples per model (table1, encoder)")
+    parser.add_argument("--train-size", type=int, default=None,
+                        help="training samples per model (table1, encoder)")
     parser.add_argument("--what", default="table1,size,encoder")
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
     recipes, roles, held_out = cooking_knowledge()
     dataset = build_dataset(recipes, roles, held_out, DatasetOptions())
     options = TrainOptions(epochs=args.epochs, train_size=args.train_size, progress=False)
-    command = "python tests/benchmarks/bench_ablations.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    arguments = argv if argv is not None else sys.argv[1:]
+    command = "python tests/benchmarks/bench_ablations.py " + " ".join(arguments)
     runs = {"table1": lambda: compare_models(options, dataset, score),
             "size": lambda: size_ablation(TrainOptions(epochs=args.epochs, progress=False), dataset, score),
             "encoder": lambda: encoder_ablation(options, dataset, score)}

@@ -40,7 +40,7 @@ def bench_steps(checker: MotionChecker, count: int = 20) -> None:
     print(f"{RECIPE}, first {len(steps)} gold steps: {sum(v.feasible for v in verdicts)} "
           f"feasible, total {total:.2f} s, median {1000 * statistics.median(times):.0f} ms, "
           f"max {1000 * max(times):.0f} ms")
-    for step, verdict in zip(steps, verdicts):
+    for step, verdict in zip(steps, verdicts, strict=True):
         if not verdict.feasible:
             print(f"  infeasible: {step.skills} {step.object}: {verdict.reason}")
 

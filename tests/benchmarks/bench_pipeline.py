@@ -25,7 +25,8 @@ def main(recipe_name: str = "chocolate chip cookies", repeats: int = 7) -> None:
         totals.append(time.perf_counter() - start)
         for stage, seconds in report.timings.items():
             stages.setdefault(stage, []).append(seconds)
-    print(f"{recipe_name}: {len(recipe.subgoals)} gold steps, status {report.status}, {len(report.steps)} steps")
+    print(f"{recipe_name}: {len(recipe.subgoals)} gold steps, status {report.status}, "
+          f"{len(report.steps)} steps")
     print(f"median plan_and_verify: {statistics.median(totals) * 1000:.0f} ms over {repeats} runs")
     for stage, values in stages.items():
         print(f"  {stage:9s} median {statistics.median(values) * 1000:7.1f} ms")

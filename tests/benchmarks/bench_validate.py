@@ -61,8 +61,9 @@ def bench_long_plan(name: str = "chicken noodle soup", repeats: int = 5) -> None
     plan = padded_plan(compiled, get_recipe(name).subgoals, LONG_PLAN)
     first, again = timed_validations(compiled, plan, repeats)
     print(f"validate a {len(plan)}-step plan ({name}, padded, {len(compiled.world.kinds)} things; "
-          f"compile {compile_seconds:.3f} s): first {first:.3f} s ({1000 * first / len(plan):.2f} ms a step), "
-          f"again {again:.3f} s ({1000 * again / len(plan):.2f} ms a step)")
+          f"compile {compile_seconds:.3f} s): first {first:.3f} s "
+          f"({1000 * first / len(plan):.2f} ms a step), again {again:.3f} s "
+          f"({1000 * again / len(plan):.2f} ms a step)")
 
 
 def bench_gold_plans() -> None:
@@ -73,7 +74,8 @@ def bench_gold_plans() -> None:
         cold, warm = timed_validations(compiled, list(recipe.subgoals), repeats=1)
         first, again, steps = first + cold, again + warm, steps + len(recipe.subgoals)
     print(f"validate {len(recipes)} gold plans, {steps} steps: first {first:.2f} s "
-          f"({1000 * first / steps:.2f} ms a step), again {again:.2f} s ({1000 * again / steps:.2f} ms a step)")
+          f"({1000 * first / steps:.2f} ms a step), again {again:.2f} s "
+          f"({1000 * again / steps:.2f} ms a step)")
 
 
 def bench_planning(names: list[str], time_limit: float) -> None:

@@ -11,15 +11,14 @@ A feasible step leaves the scene in its after-state; an infeasible one changes n
 from __future__ import annotations
 
 import time
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Collection, Mapping
-
-from verify.motion.bullet import p
 
 from domains.cooking.kitchen import DEFAULT_KITCHEN, Kitchen
 from domains.errors import InvalidInputError, UnknownNameError
 from domains.skills import SKILLS
+from verify.motion.bullet import p
 from verify.motion.collision import CollisionWorld
 from verify.motion.execute import Executor
 from verify.motion.ik import IKOptions
@@ -50,7 +49,7 @@ class MotionChecker:
         self.options = options
         self.robot = load_pin_robot()
         self.client = p.connect(p.DIRECT)
-        self._executor: Executor | None = None
+        self._executor: Executor  # made by reset, just below
         self.reset({})
 
     @property
@@ -123,7 +122,7 @@ class MotionChecker:
             p.disconnect(self.client)
         self.client = None
 
-    def __enter__(self) -> "MotionChecker":
+    def __enter__(self) -> MotionChecker:
         return self
 
     def __exit__(self, *exc: object) -> None:

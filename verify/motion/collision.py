@@ -57,13 +57,14 @@ class CollisionWorld:
 
     def _add_self_pairs(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         objects = self.geom_model.geometryObjects
-        pairs = []
+        pairs: list[tuple[int, int, int]] = []
         for a, i in enumerate(self._moving):
             for b, j in enumerate(self._moving[a + 1:], start=a + 1):
                 if abs(objects[i].parentJoint - objects[j].parentJoint) > 1:
                     self.geom_model.addCollisionPair(pin.CollisionPair(i, j))
                     pairs.append((a, b, len(self.geom_model.collisionPairs) - 1))
-        return tuple(np.array(column) for column in zip(*pairs))
+        a_side, b_side, pair_index = zip(*pairs, strict=True)
+        return np.array(a_side), np.array(b_side), np.array(pair_index)
 
     def add_body(self, name: str, shape: coal.CollisionGeometry, pose: pin.SE3) -> None:
         """A body fixed in the world (until `set_pose` moves it)."""
@@ -112,8 +113,8 @@ class CollisionWorld:
         gdata = self._geometry_data()
         pin.forwardKinematics(model, data, q)
         pin.updateGeometryPlacements(model, data, self.geom_model, gdata)
-        centres = np.array([gdata.oMg[i].act(c) for i, c in zip(self._moving,
-                                                                  self._local_centres)])
+        centres = np.array([gdata.oMg[i].act(c)
+                            for i, c in zip(self._moving, self._local_centres, strict=True)])
         a, b, k = self._self_pairs
         close = np.linalg.norm(centres[a] - centres[b], axis=1) < self._radii[a] + self._radii[b]
         for pair in k[close]:
@@ -123,11 +124,11 @@ class CollisionWorld:
         if self.held is not None:
             skip.update({self.held.name, *self.held.carried})
         near = self._near(centres, self._radii, skip)
-        for a, column in zip(*near):
+        for a, column in zip(*near, strict=True):
             if pin.computeCollision(self.geom_model, gdata, int(self._pair[a, column])):
                 return self._bodies[column]
         if self.held is not None:
-            return self._held_collision(q, skip)
+            return self._held_collision(self.held, q, skip)
         return None
 
     def _near(self, centres: np.ndarray, radii: np.ndarray,
@@ -137,10 +138,10 @@ class CollisionWorld:
         for name in skip:
             if name in self._body_index:
                 close[:, self._bodies.index(name)] = False
-        return np.nonzero(close)
+        rows, columns = np.nonzero(close)
+        return rows, columns
 
-    def _held_collision(self, q: np.ndarray, skip: set[str]) -> str | None:
-        held = self.held
+    def _held_collision(self, held: Held, q: np.ndarray, skip: set[str]) -> str | None:
         geom = self.geom_model.geometryObjects[self._body_index[held.name]]
         pose = self.robot.tcp_pose(q) * held.tcp_to_body
         centre, radius = _bounds(geom.geometry)

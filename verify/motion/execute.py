@@ -9,17 +9,30 @@ surface below.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
-from verify.motion.bullet import p
 
+from verify.motion.bullet import p
 from verify.motion.collision import CollisionWorld, Held
 from verify.motion.ik import IKOptions, solve_ik
 from verify.motion.paths import PathOptions, densify, plan_path
-from verify.motion.primitives import (Choice, Empty, Grasp, Move, Op, Release, SetState, Stir, Take,
-                                      Tilt, raised, tilted)
+from verify.motion.primitives import (
+    Choice,
+    Empty,
+    Grasp,
+    Move,
+    Op,
+    Release,
+    SetState,
+    Stir,
+    Take,
+    Tilt,
+    raised,
+    tilted,
+)
 from verify.motion.robot import BulletRobot, PinRobot
 from verify.motion.scene import MERGED, Scene, SceneState
 from verify.motion.step import COLLISION, NO_IK, NO_PATH, Failure
@@ -58,7 +71,7 @@ class Executor:
                 return failure
         return None
 
-    def _valid(self, touch: frozenset[str]):
+    def _valid(self, touch: frozenset[str]) -> Callable[[np.ndarray], bool]:
         return lambda q: self.world.first_collision(q, touch) is None
 
     def _move(self, move: Move) -> Failure | None:
@@ -125,7 +138,7 @@ class Executor:
         return self.run([Move("shake", raised(tip, tilt.shake), tilt.touch),
                          Move("shake", tip, tilt.touch)])
 
-    def _linear(self, pose: pin.SE3, valid) -> list[np.ndarray] | None:
+    def _linear(self, pose: pin.SE3, valid: Callable[[np.ndarray], bool]) -> list[np.ndarray] | None:
         """A short or vertical move as a Cartesian straight line (IK every few cm from the
         last solution), so approaches and lifts near a surface slide along it instead of
         leaving RRTConnect a narrow passage (a spoon lifted off the table to above a full
@@ -137,10 +150,10 @@ class Executor:
         if length > LINEAR_MOVE and float(np.linalg.norm(shift[:2])) > LINEAR_STEP:
             return None
         count = max(1, int(np.ceil(length / LINEAR_STEP)))
-        configs, q = [self.q], self.q
+        configs = [self.q]
         along = replace(self.ik, limit_margin=0.0)   # continuity first along the line
         for t in np.linspace(0.0, 1.0, count + 1)[1:]:
-            q = solve_ik(self.robot, pin.SE3.Interpolate(start, pose, float(t)), q, None,
+            q = solve_ik(self.robot, pin.SE3.Interpolate(start, pose, float(t)), configs[-1], None,
                          along)
             if q is None or np.linalg.norm(q - configs[-1]) > 0.5:
                 return None
@@ -248,9 +261,10 @@ class Executor:
         """The held tool picks up `name` when it lies in the body under the tool."""
         body = self.scene.bodies.get(name)
         surface = self._tool_surface()
-        if body is None or surface is None or body.support != surface:
+        held = self.world.held
+        if body is None or surface is None or held is None or body.support != surface:
             return
-        tool = self.scene.get(self.world.held.name)
+        tool = self.scene.get(held.name)
         self.scene.move(name, pin.SE3(np.eye(3), tool.pose.translation
                                       + [0.0, 0.0, (tool.size[2] + body.size[2]) / 2]))
         body.support, body.relation = tool.name, "on"

@@ -10,8 +10,9 @@ clip a 5 cm wall).
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
+from itertools import pairwise
 
 import numpy as np
 from ompl import base as ob
@@ -36,7 +37,7 @@ def interpolate(q0: np.ndarray, q1: np.ndarray, step: float) -> list[np.ndarray]
 
 def densify(waypoints: list[np.ndarray], step: float) -> list[np.ndarray]:
     path = [waypoints[0]]
-    for a, b in zip(waypoints, waypoints[1:]):
+    for a, b in pairwise(waypoints):
         path.extend(interpolate(a, b, step)[1:])
     return path
 
@@ -62,7 +63,7 @@ def rrt_connect(q0: np.ndarray, q1: np.ndarray, valid: Validity, lower: np.ndarr
     for again in the time left."""
     space = ob.RealVectorStateSpace(len(q0))
     bounds = ob.RealVectorBounds(len(q0))
-    for i, (lo, hi) in enumerate(zip(lower, upper)):
+    for i, (lo, hi) in enumerate(zip(lower, upper, strict=True)):
         bounds.setLow(i, float(lo))
         bounds.setHigh(i, float(hi))
     space.setBounds(bounds)

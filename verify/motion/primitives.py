@@ -57,7 +57,7 @@ class Choice:
     """Ways to do the same thing (a blade held along the arm's swing, or turned radial),
     tried in turn: the first that finds IK and paths throughout is kept."""
     label: str
-    options: tuple[tuple["Op", ...], ...]
+    options: tuple[tuple[Op, ...], ...]
 
 
 @dataclass(frozen=True)

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import airo_models
 import numpy as np
 import pinocchio as pin
+
 from verify.motion.bullet import p, quiet
 
 ARM_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
@@ -114,7 +115,7 @@ class BulletRobot:
     constraint: int
 
     def set_configuration(self, q: np.ndarray) -> None:
-        for index, value in zip(self.joints, q):
+        for index, value in zip(self.joints, q, strict=True):
             p.resetJointState(self.arm, index, float(value), physicsClientId=self.client)
         pos, orn = self.tool0_pose()
         p.resetBasePositionAndOrientation(self.gripper, pos, orn, physicsClientId=self.client)

@@ -13,14 +13,15 @@ from __future__ import annotations
 
 from collections.abc import Collection
 from dataclasses import dataclass, replace
+from typing import Any
 
 import coal
 import numpy as np
 import pinocchio as pin
-from verify.motion.bullet import p
 
 from domains.cooking.kitchen import APPLIANCE, Kitchen
 from domains.errors import InvalidInputError, UnknownNameError
+from verify.motion.bullet import p
 from verify.motion.collision import CollisionWorld
 
 TABLE = "table"
@@ -135,7 +136,8 @@ class Scene:
         if len(standing) > len(slots):
             raise InvalidInputError(f"{len(standing)} packages and loose items but only "
                                     f"{len(slots)} pantry slots: {standing}")
-        for (name, role), slot in zip(standing.items(), slots):
+        # Slots may outnumber what stands in them (checked above); the spare ones stay empty.
+        for (name, role), slot in zip(standing.items(), slots, strict=False):
             size = np.array(PACKAGE_SIZES.get(package_category(name), DEFAULT_PACKAGE)
                             if role == "package" else INGREDIENT_SIZE)
             self._add(Body(name, role, size, _centre(slot[0], slot[1], slot[2], size),
@@ -355,7 +357,7 @@ def _grid(centre: np.ndarray, area: np.ndarray, size: np.ndarray,
     """Spots for bodies of `size`, `gap` apart, within a footprint `area` around `centre`."""
     step = float(size.max()) + gap
     axes = []
-    for extent, width in zip(area, size):
+    for extent, width in zip(area, size, strict=True):
         count = max(1, int((extent - width) / step + 1e-9) + 1)
         axes.append((np.arange(count) - (count - 1) / 2) * step)
     return [centre + np.array([dx, dy]) for dx in axes[0] for dy in axes[1]]
@@ -382,7 +384,7 @@ def _support_order(initial_places: dict[str, str]) -> list[str]:
     return order
 
 
-def with_object(kitchen: Kitchen, name: str, **changes) -> Kitchen:
+def with_object(kitchen: Kitchen, name: str, **changes: Any) -> Kitchen:
     """A copy of `kitchen` with one object's fields changed (tests move objects out of reach)."""
     objects = tuple(replace(o, **changes) if o.name == name else o for o in kitchen.objects)
     return replace(kitchen, objects=objects)

@@ -7,16 +7,36 @@ switch).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
-from typing import Callable
 
 import numpy as np
 import pinocchio as pin
 
 from domains.cooking.kitchen import APPLIANCE, TOOL
-from verify.motion.primitives import (APPROACH, POUR_TILTS, SCOOP_TILTS, SHAKE_TILTS, SIDE_PITCH,
-                                      Choice, Empty, Move, Op, Planner, SetState, Stir, Take,
-                                      Tilt, at, backed, down, expected_pose, pitched, raised)
+from domains.errors import UnknownNameError
+from verify.motion.primitives import (
+    APPROACH,
+    POUR_TILTS,
+    SCOOP_TILTS,
+    SHAKE_TILTS,
+    SIDE_PITCH,
+    Choice,
+    Empty,
+    Move,
+    Op,
+    Planner,
+    SetState,
+    Stir,
+    Take,
+    Tilt,
+    at,
+    backed,
+    down,
+    expected_pose,
+    pitched,
+    raised,
+)
 from verify.motion.robot import FINGERTIP_BELOW_TCP
 from verify.motion.scene import FOOD, Scene
 from verify.motion.step import EFFECT, Failure, MotionStep
@@ -44,6 +64,14 @@ def default_tool(scene: Scene, skill: str) -> str | None:
     return None
 
 
+def _tool(plan: Planner, step: MotionStep, skill: str) -> str:
+    """The step's tool, else the scene's first tool of a category that does `skill`."""
+    tool = step.tool or default_tool(plan.scene, skill)
+    if tool is None:
+        raise UnknownNameError(f"no tool in the scene to {skill} with")
+    return tool
+
+
 def pick_and_place(plan: Planner, step: MotionStep, shake: bool = False) -> list[Op]:
     """Pick the object, put it on a free spot of the target (shaking it over the target
     first for a pinch sprinkled from a board)."""
@@ -55,7 +83,9 @@ def pick_and_place(plan: Planner, step: MotionStep, shake: bool = False) -> list
     surface = scene.surface_at(step.target, spot, size, step.object)
     put = plan.put(hold, step.object, spot, surface, step.target)
     if shake:
-        over = raised(put[1].pose, 0.06)
+        place = put[1]
+        assert isinstance(place, Move)  # put is transfer, place, release, retreat
+        over = raised(place.pose, 0.06)
         ops += [put[0], Move("over target", over), Move("shake", raised(over, 0.02)),
                 Move("shake", over)]
     return ops + put
@@ -124,7 +154,7 @@ def _clear_above(plan: Planner, pose: pin.SE3, name: str) -> pin.SE3:
 
 
 def scoop(plan: Planner, step: MotionStep) -> list[Op]:
-    tool = step.tool or default_tool(plan.scene, "scoop")
+    tool = _tool(plan, step, "scoop")
     source = _container_of(plan, step)
     dip = _tool_over(plan, tool, source, 0.01)
     over = _tool_over(plan, tool, step.target, _clear_of_drop(plan, step.object, 0.06),
@@ -141,7 +171,7 @@ def scoop(plan: Planner, step: MotionStep) -> list[Op]:
     return plan.use_tool(tool, middle)
 
 
-def _strokes(pose, touch: frozenset[str], reach: float, count: int = 2) -> list[Op]:
+def _strokes(pose: pin.SE3, touch: frozenset[str], reach: float, count: int = 2) -> list[Op]:
     """Back-and-forth strokes `reach` either side along x, ending over the centre, so
     what the tool leaves lands on the target and not beside it."""
     ops: list[Op] = []
@@ -157,7 +187,7 @@ def _stroke_reach(plan: Planner, target: str) -> float:
 
 
 def spread(plan: Planner, step: MotionStep) -> list[Op]:
-    tool = step.tool or default_tool(plan.scene, "spread")
+    tool = _tool(plan, step, "spread")
     source = _container_of(plan, step)
     dip = _tool_over(plan, tool, source, 0.01)
     onto = _tool_over(plan, tool, step.target, 0.01)
@@ -191,7 +221,7 @@ def _cut_strokes(plan: Planner, step: MotionStep, tool: str, radial: bool,
 def cut(plan: Planner, step: MotionStep) -> list[Op]:
     """Three strokes across the food: the blade as it swings with the arm, or, where
     that clips a neighbour of the board, turned to point at the base, across, or aslant."""
-    tool = step.tool or default_tool(plan.scene, "cut")
+    tool = _tool(plan, step, "cut")
     options = tuple(_cut_strokes(plan, step, tool, radial, aim)
                     for radial, aim in ((False, 0.0), (True, 0.0), (True, np.pi / 2),
                                         (True, np.pi / 4), (True, -np.pi / 4)))
@@ -199,7 +229,7 @@ def cut(plan: Planner, step: MotionStep) -> list[Op]:
 
 
 def mix(plan: Planner, step: MotionStep) -> list[Op]:
-    tool = step.tool or default_tool(plan.scene, "mix")
+    tool = _tool(plan, step, "mix")
     vessel = plan.scene.get(step.target)
     inside = _tool_over(plan, tool, step.target, 0.01)
     radius = min(0.03, float(vessel.size[:2].min()) / 4)

@@ -9,10 +9,11 @@ import os
 import struct
 import tempfile
 import zlib
+from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Callable, Iterable
 
 import numpy as np
+
 from verify.motion.bullet import p
 
 WIDTH, HEIGHT = 480, 360

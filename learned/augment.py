@@ -9,7 +9,7 @@ on the board, put the carrot on the board), so the model does not learn one arbi
 from __future__ import annotations
 
 import random
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 from domains.core import Subgoal
 

@@ -8,8 +8,8 @@ the candidates' keys is what lets the model choose a name it never trained on.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Callable, Sequence
 
 import torch
 
@@ -32,7 +32,7 @@ class Inputs:
     candidate_mask: torch.Tensor
     names: list[list[str]]
 
-    def to_dtype(self, dtype: torch.dtype) -> "Inputs":
+    def to_dtype(self, dtype: torch.dtype) -> Inputs:
         return Inputs(self.ingredients.to(dtype), self.ingredient_mask, self.recipe.to(dtype),
                       self.candidates.to(dtype), self.candidate_mask, self.names)
 

@@ -14,9 +14,10 @@ from __future__ import annotations
 
 import json
 import random
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Iterable, Mapping, Protocol, Sequence
+from typing import Protocol
 
 from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.core import Subgoal
@@ -56,7 +57,7 @@ class Sample:
                            "substitutions": [list(p) for p in self.substitutions]})
 
     @classmethod
-    def from_json(cls, line: str) -> "Sample":
+    def from_json(cls, line: str) -> Sample:
         d = json.loads(line)
         return cls(d["recipe"], tuple(d["ingredients"]),
                    tuple(Subgoal.from_dict(s) for s in d["subgoals"]), d["split"],
@@ -87,7 +88,7 @@ class Vocab:
         return {k: [list(x) if isinstance(x, tuple) else x for x in v] for k, v in asdict(self).items()}
 
     @classmethod
-    def from_dict(cls, d: dict) -> "Vocab":
+    def from_dict(cls, d: dict) -> Vocab:
         return cls(tuple(d["skills"]), tuple(tuple(a) for a in d["action_sets"]),
                    tuple(d["relations"]), tuple(d["fixed"]))
 

@@ -24,8 +24,8 @@ feedback)` once a subgoal is chosen. Decoding runs it on tables (learned/fast_de
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, fields, replace
-from typing import Callable
 
 import torch
 import torch.nn.functional as F

@@ -8,18 +8,25 @@ from __future__ import annotations
 
 import random
 import time
+from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Iterable, Sequence
 
 import torch
 from tqdm import tqdm
 
 from domains.errors import InvalidInputError
-from learned.batch import collate
 from learned.baselines import MODELS, build_model, records_refusal
+from learned.batch import collate
 from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, resume_path, save_checkpoint
-from learned.dataset import Dataset, DatasetOptions, SubstitutionRoles, RecipeLike, build_dataset, save_dataset
+from learned.dataset import (
+    Dataset,
+    DatasetOptions,
+    RecipeLike,
+    SubstitutionRoles,
+    build_dataset,
+    save_dataset,
+)
 from learned.embedding_cache import EmbeddingCache, atomic_save
 from learned.model import ModelConfig, config_from_dict
 

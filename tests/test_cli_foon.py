@@ -10,7 +10,6 @@ import pytest
 from foon_samples import TWO_SHAKERS as SPRINKLES
 from hybridplan.cli import main
 
-
 GOLD_LINES = [  # salt as derived; pepper with another motion
     {"ingredient": "salt", "state": [{"physical_state": "", "location": "shaker"},
                                      {"physical_state": "", "location": "pot"}],

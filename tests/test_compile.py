@@ -20,8 +20,6 @@ from domains.recipe import Recipe
 from foon_samples import TWO_SHAKERS
 
 
-
-
 def handmade(text: str, name: str = "handmade") -> Recipe:
     return Recipe(name, parse_subgraph(text, source=f"<{name}>", name=name))
 

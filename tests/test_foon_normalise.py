@@ -12,8 +12,8 @@ from domains.foon.reading import read
 from domains.foon.subgoals import derive_annotated_subgoals, derive_subgoals
 from domains.kinds import is_appliance_label
 from domains.pddl.compile import compile_recipe
-from domains.pddl.world import build_world
 from domains.pddl.environment import quiet_environment
+from domains.pddl.world import build_world
 from domains.recipe import Recipe
 from verify.symbolic import validate
 

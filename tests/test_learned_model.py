@@ -14,8 +14,8 @@ import torch.nn.functional as F
 from domains.errors import InvalidInputError, UnknownNameError
 from learned.baselines import MODELS, build_model
 from learned.batch import IGNORE, collate
-from learned.dataset import DatasetOptions, build_dataset
 from learned.checkpoint import Checkpoint
+from learned.dataset import DatasetOptions, build_dataset
 from learned.decode import Proposer, load_proposer
 from learned.embedding_cache import EmbeddingCache
 from learned.fast_decode import FastDecoder, gru_from_gates

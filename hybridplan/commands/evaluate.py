@@ -15,8 +15,18 @@ from domains.errors import InvalidInputError
 from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, load_checkpoint
 from learned.dataset import DatasetOptions, build_dataset
 from learned.decode import Proposer, load_proposer
-from learned.evaluate import (CHECKPOINTS, RECORDS_VARIANTS, compare_models, encoder_ablation, evaluate,
-                              evaluate_draws, evaluate_foon, records_ablation, save_results, size_ablation)
+from learned.evaluate import (
+    CHECKPOINTS,
+    RECORDS_VARIANTS,
+    compare_models,
+    encoder_ablation,
+    evaluate,
+    evaluate_draws,
+    evaluate_foon,
+    records_ablation,
+    save_results,
+    size_ablation,
+)
 from learned.knowledge import cooking_knowledge
 from learned.train import TrainOptions
 from verify.metrics import score

@@ -22,8 +22,7 @@ from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.errors import HybridPlanError, InvalidInputError
 from domains.foon.format import read_subgraph
 from domains.foon.model import Subgraph
-from domains.foon.progress import (Agreement, compare_progress_lines, progress_lines,
-                                   read_gold_progress_lines)
+from domains.foon.progress import Agreement, compare_progress_lines, progress_lines, read_gold_progress_lines
 from domains.pddl.compile import CompiledProblem, compile_recipe
 from domains.pddl.environment import quiet_environment
 from domains.recipe import Recipe

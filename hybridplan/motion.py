@@ -50,7 +50,8 @@ def initial_scene(compiled: CompiledProblem, kitchen: Kitchen) -> tuple[dict[str
 
 
 def check_motion(compiled: CompiledProblem, plan: Sequence[Subgoal], steps: tuple[StepReport, ...],
-                 kitchen: Kitchen, snapshots: Path | None = None) -> tuple[tuple[StepReport, ...], str | None]:
+                 kitchen: Kitchen, snapshots: Path | None = None
+                 ) -> tuple[tuple[StepReport, ...], str | None]:
     """Every step's motion verdict; the first infeasible step's reason, if any. Steps after
     an infeasible one are not checked (the scene would not be where the plan says)."""
     checked = list(steps)

@@ -69,7 +69,9 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
     With `motion`, every step is also run on the simulated arm, and with `snapshots` a
     picture of the scene after each step is saved in that folder. `planner_seconds` lets
     repair call Fast Downward (for that long a call) where the recipe's own steps cannot
-    mend the plan; it is off by default because one call takes 5 to 50 s here."""
+    mend the plan; it is off by default because one call takes 5 to 50 s here. A custom
+    `proposer` needs `candidates(recipe, ingredients, beams=...)`, called with the request
+    already checked."""
     check_request(recipe, ingredients, beams)
     kitchen = kitchen or DEFAULT_KITCHEN
     timings: dict[str, float] = {}
@@ -89,7 +91,7 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
     if missing:
         return PlanReport(status=FAILED, steps=(), reason=f"the kitchen has no {missing}, "
                           f"which {fitted.template!r} needs", **report)
-    candidates = (proposer or default_proposer()).propose(recipe, list(ingredients), beams=beams)
+    candidates = (proposer or default_proposer()).candidates(recipe, list(ingredients), beams=beams)
     lap("propose")
     named = {n for c in candidates for s in c.subgoals for n in (s.object, s.target)}
     compiled = compile_recipe(fitted.recipe, kitchen, fitted.affordances, fitted.extras,
@@ -111,7 +113,7 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
     result = repair_plan(compiled, best, fitted.recipe.subgoals,
                          RepairOptions(time_limit=max(1.0, time_limit - sum(timings.values())),
                                        planner_seconds=planner_seconds))
-    verdict = validate(compiled, result.subgoals)  # RepairResult does not carry its verdict yet
+    verdict = result.verdict
     lap("repair")
     edits = tuple(edit.to_dict() for edit in result.edits)
     status = REPAIRED if verdict.valid else FAILED
@@ -187,7 +189,8 @@ def _finish(status: str, compiled: CompiledProblem, plan: Sequence[Subgoal], ver
         # Imported here: pybullet and Pinocchio load only when motion is asked for.
         from hybridplan.motion import check_motion
 
-        steps, motion_failure = check_motion(compiled, plan, steps, motion.kitchen, snapshots=motion.snapshots)
+        steps, motion_failure = check_motion(compiled, plan, steps, motion.kitchen,
+                                             snapshots=motion.snapshots)
         lap("motion")
         if motion_failure:
             status, reason = FAILED, motion_failure

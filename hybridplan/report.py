@@ -65,7 +65,8 @@ class PlanReport:
         lines += ["", "| # | subgoal | action | symbolic | motion |", "|---|---|---|---|---|"]
         for index, step in enumerate(self.steps):
             s = step.subgoal
-            motion = "-" if step.motion is None else ("ok" if step.motion["feasible"] else step.motion["reason"])
+            motion = "-" if step.motion is None else (
+                "ok" if step.motion["feasible"] else step.motion["reason"])
             symbolic = "ok" if step.valid else "; ".join(step.unsatisfied) or "invalid"
             lines.append(f"| {index} | ({'+'.join(s['actions'])}, {s['object']}, {s['relation']}, "
                          f"{s['target']}) | `{step.pddl}` | {symbolic} | {motion} |")
@@ -86,7 +87,8 @@ def suite_to_junit_xml(name: str, reports: list[tuple[str, PlanReport | None, st
         body = ""
         if failure:
             failures += 1
-            body = f"<failure message={quoteattr(failure)}>{escape(report.to_markdown() if report else failure)}</failure>"
+            detail = escape(report.to_markdown() if report else failure)
+            body = f"<failure message={quoteattr(failure)}>{detail}</failure>"
         cases.append(f'  <testcase classname={quoteattr(name)} name={quoteattr(case_name)} '
                      f'time="{seconds:.3f}">{body}</testcase>')
     return (f'<?xml version="1.0" encoding="utf-8"?>\n<testsuite name={quoteattr(name)} '

@@ -67,7 +67,7 @@ class NameResolver:
         new = list(dict.fromkeys(p for p in phrases if p not in self._vectors))
         if new:
             encoded = torch.nn.functional.normalize(self.encoder.encode(new), dim=-1)
-            self._vectors.update(zip(new, encoded))
+            self._vectors.update(zip(new, encoded, strict=True))
         return torch.stack([self._vectors[p] for p in phrases])
 
     def nearest(self, phrase: str, choices: Sequence[str]) -> Match:

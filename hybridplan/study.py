@@ -42,7 +42,8 @@ def run_study(time_limit: float = 60.0, recipes: Sequence[str] | None = None,
         compiled = compile_recipe(fitted.recipe, DEFAULT_KITCHEN, fitted.affordances, fitted.extras)
         symbolic = plan_symbolic(compiled, SymbolicOptions(time_limit=time_limit))
         valid = bool(symbolic.subgoals) and validate(compiled, symbolic.subgoals).valid
-        rows.append(StudyRow(recipe.name, recipe.split, len(recipe.subgoals), report.status, len(report.steps),
+        rows.append(StudyRow(recipe.name, recipe.split, len(recipe.subgoals), report.status,
+                             len(report.steps),
                              len(report.repairs), round(hybrid_seconds, 3), symbolic.status, valid,
                              len(symbolic.subgoals), round(symbolic.seconds, 3)))
     return rows
@@ -72,8 +73,11 @@ def to_markdown(rows: Sequence[StudyRow]) -> str:
     for r in rows:
         fd = "valid plan" if r.symbolic_valid else r.symbolic_status
         lines.append(f"| {r.recipe} | {r.split} | {r.gold_steps} | {r.hybrid_status} | {r.hybrid_steps} | "
-                     f"{r.hybrid_edits} | {r.hybrid_seconds:.2f} | {fd} | {r.symbolic_steps} | {r.symbolic_seconds:.2f} |")
+                     f"{r.hybrid_edits} | {r.hybrid_seconds:.2f} | {fd} | {r.symbolic_steps} | "
+                     f"{r.symbolic_seconds:.2f} |")
     lines += ["", f"Hybrid verified {s['hybrid_verified']:.0%}, verified or repaired "
-                  f"{s['hybrid_verified_or_repaired']:.0%}; Fast Downward valid plans {s['symbolic_solved_valid']:.0%}. "
-                  f"Median seconds: hybrid {s['hybrid_median_seconds']:.2f}, Fast Downward {s['symbolic_median_seconds']:.2f}."]
+                  f"{s['hybrid_verified_or_repaired']:.0%}; Fast Downward valid plans "
+                  f"{s['symbolic_solved_valid']:.0%}. "
+                  f"Median seconds: hybrid {s['hybrid_median_seconds']:.2f}, "
+                  f"Fast Downward {s['symbolic_median_seconds']:.2f}."]
     return "\n".join(lines) + "\n"

@@ -72,7 +72,8 @@ class SuiteSummary:
         ok = [r for r in makeable if r.report is not None and r.report.ok]
         repaired = [r for r in ok if r.report.status == "repaired"]
         return {
-            "cases": len(self.results), "makeable": len(makeable), "passed": sum(r.passed for r in self.results),
+            "cases": len(self.results), "makeable": len(makeable),
+            "passed": sum(r.passed for r in self.results),
             "verified_or_repaired_rate": len(ok) / len(makeable) if makeable else None,
             "verified": sum(r.report.status == "verified" for r in ok),
             "repaired": len(repaired),
@@ -89,7 +90,8 @@ class SuiteSummary:
         rate = s["verified_or_repaired_rate"]
         lines = ["# hybridplan verification report", "",
                  f"- cases: {s['cases']} ({s['makeable']} makeable, {s['unmakeable']} that cannot be made)",
-                 f"- verified or repaired: {rate:.1%} of makeable cases" if rate is not None else "- no makeable cases",
+                 f"- verified or repaired: {rate:.1%} of makeable cases" if rate is not None
+                 else "- no makeable cases",
                  f"- verified {s['verified']}, repaired {s['repaired']}, mean edits per repair "
                  f"{s['mean_edits_when_repaired'] or 0:.1f}",
                  f"- cannot-be-made cases rejected: {s['unmakeable_rejected']} of {s['unmakeable']}", "",
@@ -101,7 +103,8 @@ class SuiteSummary:
         return "\n".join(lines) + "\n"
 
     def to_junit_xml(self) -> str:
-        return suite_to_junit_xml("hybridplan.suite", [(r.case.name, r.report, r.failure) for r in self.results])
+        cases = [(r.case.name, r.report, r.failure) for r in self.results]
+        return suite_to_junit_xml("hybridplan.suite", cases)
 
 
 def default_suite() -> list[Case]:
@@ -119,7 +122,8 @@ def default_suite() -> list[Case]:
         if role:
             cases.append(Case(f"{recipe.name}: {role} -> {training[role][0]}", recipe.name,
                               tuple(training[role][0] if i == role else i for i in own)))
-        held = next(((r, a) for r in own for a in ROLES.get(recipe.name, {}).get(r, ()) if a in HELD_OUT), None)
+        roles = ROLES.get(recipe.name, {})
+        held = next(((r, a) for r in own for a in roles.get(r, ()) if a in HELD_OUT), None)
         if held:
             cases.append(Case(f"{recipe.name}: held-out {held[0]} -> {held[1]}", recipe.name,
                               tuple(held[1] if i == held[0] else i for i in own)))
@@ -154,7 +158,8 @@ def load_suite(source: str) -> list[Case]:
 def _case(source: str, index: int, item: object) -> Case:
     if not isinstance(item, dict) or not isinstance(item.get("recipe"), str) \
             or not isinstance(item.get("ingredients"), list):
-        raise InvalidInputError(f"suite {source!r}, case {index}: needs \"recipe\" (text) and \"ingredients\" (a list)")
+        raise InvalidInputError(f"suite {source!r}, case {index}: needs \"recipe\" (text) and "
+                                "\"ingredients\" (a list)")
     return Case(str(item.get("name", f"case {index}")), item["recipe"], tuple(item["ingredients"]),
                 bool(item.get("makeable", True)), tuple(item.get("kitchen_without", ())))
 

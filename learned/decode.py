@@ -191,8 +191,13 @@ class Proposer:
     def propose(self, recipe_name: str, ingredients: Sequence[str], beams: int = 1,
                 max_steps: int = 60) -> list[Candidate]:
         """Up to `beams` candidate plans, best first, each with its log-probability;
-        beams=1 is greedy decoding."""
+        beams=1 is greedy decoding. Raises InvalidInputError for a bad request."""
         check_request(recipe_name, ingredients, beams, max_steps)
+        return self.candidates(recipe_name, ingredients, beams, max_steps)
+
+    def candidates(self, recipe_name: str, ingredients: Sequence[str], beams: int = 1,
+                   max_steps: int = 60) -> list[Candidate]:
+        """`propose` for a request its caller has checked (`check_request`)."""
         inputs = self.inputs([recipe_name], [list(ingredients)])
         return self.greedy(inputs, max_steps) if beams == 1 else self.beam(inputs, beams, max_steps)
 

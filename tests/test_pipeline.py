@@ -30,7 +30,7 @@ class ScriptedProposer:
     def __init__(self, *plans) -> None:
         self.plans = plans
 
-    def propose(self, recipe, ingredients, beams=1):
+    def candidates(self, recipe, ingredients, beams=1):
         return [Candidate(tuple(plan), -float(i)) for i, plan in enumerate(self.plans)]
 
 
@@ -88,7 +88,7 @@ def test_a_valid_lower_ranked_candidate_wins_over_a_broken_best():
 class UnwantedProposer:
     """A proposer the pipeline must not call."""
 
-    def propose(self, recipe, ingredients, beams=1):
+    def candidates(self, recipe, ingredients, beams=1):
         raise AssertionError("proposed for a request that was already refused")
 
 

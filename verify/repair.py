@@ -23,10 +23,10 @@ from dataclasses import dataclass
 from unified_planning.exceptions import UPInvalidActionError
 from unified_planning.model import FNode, State
 
-from domains.core import Subgoal
+from domains.core import Subgoal, Verdict
 from domains.pddl.compile import CompiledProblem
-from domains.pddl.environment import quiet_environment
 from verify.planner import SymbolicOptions, plan_symbolic
+from verify.symbolic import validate
 
 
 @dataclass(frozen=True)
@@ -55,6 +55,7 @@ class RepairResult:
     subgoals: tuple[Subgoal, ...]
     edits: tuple[Edit, ...]
     exhausted: str | None  # why repair stopped early: edit or time budget; None if it ran out of work
+    verdict: Verdict       # the validator's verdict on `subgoals`
 
 
 class _Walker:
@@ -88,7 +89,8 @@ class _Walker:
 
 def repair_plan(compiled: CompiledProblem, plan: Sequence[Subgoal], suggestions: Sequence[Subgoal],
                 options: RepairOptions = RepairOptions()) -> RepairResult:
-    quiet_environment()
+    """`plan` mended with `suggestions` (the recipe's own steps) and, with
+    `options.planner_seconds`, Fast Downward; the result carries the final plan's verdict."""
     deadline = time.monotonic() + options.time_limit
     repaired: list[Subgoal] = []
     edits: list[Edit] = []
@@ -106,7 +108,7 @@ def repair_plan(compiled: CompiledProblem, plan: Sequence[Subgoal], suggestions:
         stop = budget_left()
         if stop:
             _drop_waiting(waiting, edits, len(repaired), "when repair stopped")
-            return RepairResult(tuple(repaired), tuple(edits), stop)
+            return _result(compiled, repaired, edits, stop)
         if not walker.applicable(subgoal):
             inserted = _enabling_step(walker, subgoal, suggestions, repaired)
             if inserted is not None and inserted in plan[index + 1:]:
@@ -130,7 +132,12 @@ def repair_plan(compiled: CompiledProblem, plan: Sequence[Subgoal], suggestions:
         for step in _planned(walker, None, options, deadline):
             edits.append(Edit("complete", len(repaired), step, "towards the unmet goal (Fast Downward)"))
             walker.take(step, repaired)
-    return RepairResult(tuple(repaired), tuple(edits), stop)
+    return _result(compiled, repaired, edits, stop)
+
+
+def _result(compiled: CompiledProblem, repaired: list[Subgoal], edits: list[Edit],
+            stop: str | None) -> RepairResult:
+    return RepairResult(tuple(repaired), tuple(edits), stop, validate(compiled, repaired))
 
 
 def _take_waiting(walker: _Walker, waiting: list[tuple[Subgoal, Subgoal]], repaired: list[Subgoal],

@@ -19,7 +19,6 @@ from unified_planning.plans import ActionInstance
 
 from domains.core import Subgoal, Verdict
 from domains.pddl.compile import CompiledProblem
-from domains.pddl.environment import quiet_environment
 from domains.pddl.simulator import ExpandingSimulator
 
 
@@ -27,7 +26,6 @@ def validate(compiled: CompiledProblem, subgoals: Sequence[Subgoal]) -> Verdict:
     """Whether `subgoals`, executed in order from the initial state, are applicable and
     reach the recipe's goal. A subgoal that cannot even be grounded (an object the problem
     lacks) is the failing step."""
-    quiet_environment()
     instances: list[ActionInstance] = []
     for index, subgoal in enumerate(subgoals):
         grounding = compiled.ground(subgoal)

@@ -19,6 +19,7 @@ from domains.core import Subgoal
 from domains.errors import CompileError
 from domains.kinds import APPLIANCE, CONTAINER, ITEM, TOOL
 from domains.motions import MOTION_SKILLS, unit_skills
+from domains.pddl.environment import quiet_environment
 from domains.pddl.schemas import (
     Facts,
     Vocabulary,
@@ -30,6 +31,9 @@ from domains.pddl.simulator import ExpandingSimulator
 from domains.pddl.world import AffordanceLookup, World, build_world
 from domains.recipe import Recipe
 from domains.skills import SKILLS
+
+# unified-planning's environment is set once, for every problem this process compiles.
+quiet_environment()
 
 # Every type name, so that no object takes one (the problem names only the types it uses).
 TYPE_NAMES = frozenset({"thing", "body", "food", "vessel", "machine", "utensil", "relation",

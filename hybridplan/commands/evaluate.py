@@ -207,11 +207,13 @@ def _command(args: argparse.Namespace) -> str:
         words += ["--sizes", ",".join(map(str, args.sizes))]
     if args.draws:
         words += ["--draws", str(args.draws)]
-    words += ["--all-models"] * args.all_models + ["--resume"] * args.resume + ["--save"] * args.save + [w for kind in args.ablation for w in ("--ablation", kind)]
+    words += ["--all-models"] * args.all_models + ["--resume"] * args.resume + ["--save"] * args.save
+    words += [w for kind in args.ablation for w in ("--ablation", kind)]
     return shlex.join(words)
 
 
-def _train_options(meta: dict, epochs: int | None, train_size: int | None, resume: bool = False) -> TrainOptions:
+def _train_options(meta: dict, epochs: int | None, train_size: int | None,
+                   resume: bool = False) -> TrainOptions:
     """The shipped model's training options, so comparisons run under the same budget."""
     saved = meta.get("options", {})
     base = TrainOptions()

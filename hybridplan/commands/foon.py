@@ -24,7 +24,6 @@ from domains.foon.format import read_subgraph
 from domains.foon.model import Subgraph
 from domains.foon.progress import Agreement, compare_progress_lines, progress_lines, read_gold_progress_lines
 from domains.pddl.compile import CompiledProblem, compile_recipe
-from domains.pddl.environment import quiet_environment
 from domains.recipe import Recipe
 from verify.symbolic import validate
 
@@ -75,7 +74,6 @@ def run_check(args: argparse.Namespace) -> int:
     if args.time_limit <= 0:
         raise InvalidInputError(f"--time-limit must be positive, not {args.time_limit}")
     paths = subgraph_paths(args.dir)
-    quiet_environment()
     checks = [check_file(path, args.dir / "progress_lines", None if args.no_plan else args.time_limit)
               for path in tqdm(paths, desc="foon check", unit="recipe", file=sys.stderr)]
     summary = summarise(checks, planning=not args.no_plan)

@@ -8,7 +8,8 @@ import argparse
 def register(p: argparse.ArgumentParser) -> None:
     """Add the options of `hybridplan plan` to its parser."""
     p.description = __doc__
-    p.add_argument("recipe", help='a recipe name, e.g. "chocolate brownie"; unknown names use the nearest known recipe')
+    p.add_argument("recipe", help='a recipe name, e.g. "chocolate brownie"; unknown names use '
+                                  'the nearest known recipe')
     p.add_argument("--ingredient", "-i", action="append", default=[], metavar="NAME",
                    help="an ingredient at hand (repeat)")
     p.add_argument("--format", choices=("text", "md", "json"), default="text",

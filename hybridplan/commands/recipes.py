@@ -18,7 +18,6 @@ from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.cooking.recipes import get_recipe, load_recipes
 from domains.errors import InvalidInputError
 from domains.pddl.compile import compile_recipe
-from domains.pddl.environment import quiet_environment
 from domains.recipe import Recipe
 from domains.skills import SKILLS
 from hybridplan.commands.foon import mark, plan_check
@@ -55,7 +54,6 @@ def run_show(args: argparse.Namespace) -> int:
 def run_list(args: argparse.Namespace) -> int:
     if args.time_limit <= 0:
         raise InvalidInputError(f"--time-limit must be positive, not {args.time_limit}")
-    quiet_environment()
     recipes = load_recipes()
     time_limit = None if args.no_plan or args.no_check else args.time_limit
     entries = [entry(recipe, check=not args.no_check, time_limit=time_limit)

@@ -12,7 +12,8 @@ from hybridplan.suite import write_atomic
 def register(p: argparse.ArgumentParser) -> None:
     """Add the options of `hybridplan simulate` to its parser."""
     p.description = __doc__
-    p.add_argument("recipe", help='a recipe name, e.g. "chocolate brownie"; unknown names use the nearest known recipe')
+    p.add_argument("recipe", help='a recipe name, e.g. "chocolate brownie"; unknown names use '
+                                  'the nearest known recipe')
     p.add_argument("--ingredient", "-i", action="append", default=[], metavar="NAME",
                    help="an ingredient at hand (repeat)")
     p.add_argument("--out", type=Path, required=True, help="folder for step_NN.png and report.md/json")

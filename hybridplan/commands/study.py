@@ -15,7 +15,8 @@ def register(p: argparse.ArgumentParser) -> None:
     """Add the options of `hybridplan study` to its parser."""
     p.description = __doc__
     p.add_argument("--recipe", action="append", help="only these recipes (repeat); default all")
-    p.add_argument("--time-limit", type=float, default=60.0, help="seconds per recipe and planner (default 60)")
+    p.add_argument("--time-limit", type=float, default=60.0,
+                   help="seconds per recipe and planner (default 60)")
     p.add_argument("--md", type=Path, help="write the Markdown table here")
     p.add_argument("--json", type=Path, help="write the JSON results here")
     p.set_defaults(run=run)

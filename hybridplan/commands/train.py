@@ -30,11 +30,14 @@ def register(p: argparse.ArgumentParser) -> None:
                    help=f"seed of the dataset draw and the weights (default {TrainOptions.seed})")
     p.add_argument("--samples-per-recipe", type=int, default=TrainOptions.samples_per_recipe,
                    help=f"augmented samples drawn per recipe (default {TrainOptions.samples_per_recipe})")
-    p.add_argument("--encoder", default=TrainOptions.encoder, help=f"text encoder of the names: minilm, minilm-mean, bert:PATH, ... (default {TrainOptions.encoder})")
+    p.add_argument("--encoder", default=TrainOptions.encoder,
+                   help="text encoder of the names: minilm, minilm-mean, bert:PATH, ... "
+                        f"(default {TrainOptions.encoder})")
     p.add_argument("--object-records", action=argparse.BooleanOptionalAction, default=None,
                    help="keep a record per ingredient for the object pointer (ours and mem; "
                         "default: ours does, the paper's baselines do not)")
-    p.add_argument("--out", type=Path, default=None, help=f"checkpoint path (default {DEFAULT_CHECKPOINT} for ours)")
+    p.add_argument("--out", type=Path, default=None,
+                   help=f"checkpoint path (default {DEFAULT_CHECKPOINT} for ours)")
     p.add_argument("--resume", action="store_true", help="continue from the last finished epoch")
     p.add_argument("--write-card", action="store_true", help=f"also rewrite {CARD_PATH.name}")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -44,7 +47,8 @@ def register(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     torch.set_num_threads(args.threads)  # two threads on a shared machine ran many times slower
-    out = args.out or (DEFAULT_CHECKPOINT if args.model == "ours" else DEFAULT_CHECKPOINT.with_name(f"{args.model}.pt"))
+    own = DEFAULT_CHECKPOINT.with_name(f"{args.model}.pt")
+    out = args.out or (DEFAULT_CHECKPOINT if args.model == "ours" else own)
     options = TrainOptions(model=args.model, epochs=args.epochs, batch_size=args.batch_size, lr=args.lr,
                            seed=args.seed, samples_per_recipe=args.samples_per_recipe, out=out,
                            resume=args.resume, encoder=args.encoder, progress=not args.quiet,

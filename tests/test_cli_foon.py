@@ -40,7 +40,10 @@ def run_json(capsys, *argv: str) -> dict:
 def test_check_counts_each_stage(foon_folder, capsys):
     summary = run_json(capsys, str(foon_folder), "--no-plan")
     assert set(summary) == {"recipes", "parsed", "compiled", "gold_valid", "planned",
-                            "progress_line_agreement", "failures"}
+                            "progress_line_agreement", "warnings", "unsupported", "waits",
+                            "nearest", "parts", "failures"}
+    assert summary["unsupported"] == {"levitate": 1}
+    assert sum(part["recipes"] for part in summary["parts"].values()) == 3
     assert (summary["recipes"], summary["parsed"], summary["compiled"], summary["gold_valid"]) == (3, 2, 1, 1)
     assert summary["planned"] is None
     assert summary["progress_line_agreement"] == 0.5
@@ -75,3 +78,22 @@ def test_bad_folder_is_one_line_and_exit_2(tmp_path, capsys, make):
     assert captured.out == ""
     assert captured.err.count("\n") == 1 and str(folder) in captured.err
     assert captured.err.startswith("hybridplan foon: error:")
+
+
+def test_repaired_slips_are_warnings_and_strict_failures(tmp_path, capsys):
+    (tmp_path / "subgraphs").mkdir()
+    missing_end = SPRINKLES.replace("//\n", "", 1)
+    (tmp_path / "subgraphs" / "torn.txt").write_text(missing_end)
+    summary = run_json(capsys, str(tmp_path), "--no-plan")
+    assert summary["parsed"] == 1 and len(summary["warnings"]) == 1
+    assert "torn.txt:" in summary["warnings"][0] and "second M line" in summary["warnings"][0]
+    assert main(["foon", "check", str(tmp_path), "--no-plan", "--strict", "--json"]) == 1
+    [failure] = json.loads(capsys.readouterr().out)["failures"]
+    assert failure["stage"] == "parse" and "torn.txt:" in failure["reason"]
+
+
+def test_exit_1_only_when_nothing_could_be_read(tmp_path, capsys):
+    (tmp_path / "subgraphs").mkdir()
+    (tmp_path / "subgraphs" / "junk.txt").write_text("X\tnonsense\n")
+    assert main(["foon", "check", str(tmp_path), "--no-plan", "--json"]) == 1
+    assert json.loads(capsys.readouterr().out)["parsed"] == 0

@@ -32,6 +32,12 @@ from domains.pddl.compile import CompiledProblem
 from domains.pddl.environment import quiet_environment
 
 PLANNERS = ("fast-downward", "pyperplan")
+# Fast Downward's search: greedy best-first on h^FF with preferred operators, eager. On these
+# problems a state has thousands of applicable moves (any thing to any place), and the lazy
+# search of LAMA's first iteration generates all of them for every state it reaches: on the
+# club sandwich it searched 20 s where this searches 0.7 s, for a valid plan either way
+# (docs/performance.md). "lama-first" stays one option away.
+SEARCHES = {"ff-greedy": "eager_greedy([ff()],preferred=[ff()])", "lama-first": None}
 SOLVED, UNSOLVABLE, TIMEOUT, ERROR = "solved", "unsolvable", "timeout", "error"
 _STATUS = {Status.SOLVED_SATISFICING: SOLVED, Status.SOLVED_OPTIMALLY: SOLVED,
            Status.UNSOLVABLE_PROVEN: UNSOLVABLE, Status.UNSOLVABLE_INCOMPLETELY: UNSOLVABLE,
@@ -47,10 +53,13 @@ class SymbolicOptions:
     planner: str = "fast-downward"
     time_limit: float = 60.0  # seconds, wall clock, for the whole call
     compounds: bool = False   # offer the planner the compound skills too (a larger grounding)
+    search: str = "ff-greedy"  # Fast Downward's search configuration, a key of SEARCHES
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
             raise InvalidInputError(f"planner {self.planner!r} is not one of {', '.join(PLANNERS)}")
+        if self.search not in SEARCHES:
+            raise InvalidInputError(f"search {self.search!r} is not one of {', '.join(SEARCHES)}")
         if not self.time_limit > 0:
             raise InvalidInputError(f"time limit {self.time_limit!r} must be a positive number of seconds")
 
@@ -165,6 +174,11 @@ def _solve(problem: Problem, options: SymbolicOptions) -> tuple[str, RawPlan, st
     params = {}
     if options.planner == "fast-downward":
         params["fast_downward_search_time_limit"] = f"{max(1, int(options.time_limit))}s"
+        search = SEARCHES[options.search]
+        if search is None:
+            params["fast_downward_alias"] = options.search
+        else:
+            params["fast_downward_search_config"] = search
     with OneshotPlanner(name=options.planner, params=params) as planner:
         result = planner.solve(problem, timeout=options.time_limit)
     status = _STATUS.get(result.status, ERROR)

@@ -10,6 +10,7 @@ The 100-step plan is a recipe's gold plan padded with switch on / switch off pai
 appliance the goal does not mention, so it stays valid and exercises the simulator.
 
 Run: python tests/benchmarks/bench_validate.py [--time-limit 60] [--recipe NAME ...] [--no-plan]
+     [--search ff-greedy|lama-first]
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from domains.cooking.recipes import get_recipe, load_recipes
 from domains.core import Subgoal
 from domains.pddl.compile import CompiledProblem, compile_recipe
 from domains.pddl.environment import quiet_environment
-from verify.planner import SymbolicOptions, plan_symbolic
+from verify.planner import SEARCHES, SymbolicOptions, plan_symbolic
 from verify.symbolic import validate
 
 LONG_PLAN = 100
@@ -78,8 +79,8 @@ def bench_gold_plans() -> None:
           f"({1000 * again / steps:.2f} ms a step)")
 
 
-def bench_planning(names: list[str], time_limit: float) -> None:
-    options = SymbolicOptions("fast-downward", time_limit)
+def bench_planning(names: list[str], time_limit: float, search: str) -> None:
+    options = SymbolicOptions("fast-downward", time_limit, search=search)
     solved, times = 0, []
     for name in names:
         recipe = get_recipe(name)
@@ -92,7 +93,7 @@ def bench_planning(names: list[str], time_limit: float) -> None:
               f"{result.seconds:6.1f} s  {len(result.subgoals):3d} steps (gold {len(recipe.subgoals)})"
               f"  {'valid' if valid else result.reason or 'INVALID'}", flush=True)
     times.sort()
-    print(f"fast-downward: {solved}/{len(names)} solved and valid within {time_limit:g} s; "
+    print(f"fast-downward ({search}): {solved}/{len(names)} solved and valid within {time_limit:g} s; "
           f"median {times[len(times) // 2]:.1f} s, max {times[-1]:.1f} s")
 
 
@@ -101,12 +102,15 @@ def main() -> None:
     parser.add_argument("--time-limit", type=float, default=60.0)
     parser.add_argument("--recipe", action="append", help="plan only these (repeatable)")
     parser.add_argument("--no-plan", action="store_true", help="validation figures only")
+    parser.add_argument("--search", choices=sorted(SEARCHES), default=SymbolicOptions.search)
+    parser.add_argument("--no-validate", action="store_true", help="planning figures only")
     args = parser.parse_args()
     quiet_environment()
-    bench_long_plan()
-    bench_gold_plans()
+    if not args.no_validate:
+        bench_long_plan()
+        bench_gold_plans()
     if not args.no_plan:
-        bench_planning(args.recipe or [r.name for r in load_recipes()], args.time_limit)
+        bench_planning(args.recipe or [r.name for r in load_recipes()], args.time_limit, args.search)
 
 
 if __name__ == "__main__":

@@ -95,10 +95,11 @@ def test_a_moving_item_named_only_in_a_holder_goes_into_it():
     assert derive(sprinkle) == [sg("sprinkle", "salt", "in", "bowl")]
 
 
-def test_a_vessel_poured_into_a_namesake_acts_on_what_it_holds():
-    # Two bowls of one label: the output bowl holds what the tipped one held, and more.
+def test_a_pour_between_two_vessels_of_one_name_is_no_step():
+    # Two bowls of one label: the world has one bowl, so the milk already lies in it, and a
+    # move to where a thing lies changes nothing.
     pour = unit(["*bowl; contains {milk}", "bowl; contains {egg}"], "pour", ["bowl; contains {egg,milk}"])
-    assert derive(pour) == [sg("pour", "milk", "in", "bowl")]
+    assert derive(pour) == []
 
 
 def test_what_a_drained_vessel_loses_goes_into_the_sink():
@@ -147,8 +148,9 @@ LETTUCE = [unit(["*packet; contains {lettuce}", "*lettuce; in [packet]"], "remov
 
 
 def test_a_thing_is_put_where_it_is_cut_first():
+    # Taken out of its packet to no place the unit names, the lettuce stays put: no step.
     annotated = annotate(*LETTUCE)
-    assert annotated[1:] == [(sg("pick-and-place", "lettuce", "on", "cutting board"), True),
+    assert annotated == [(sg("pick-and-place", "lettuce", "on", "cutting board"), True),
                              (sg("cut", "lettuce", "on", "cutting board"), False)]
     assert verdict(*LETTUCE).valid
 

@@ -72,7 +72,7 @@ def test_a_step_proposed_too_early_waits_for_the_plans_own_step():
 def test_a_waiting_step_that_changes_nothing_by_then_is_dropped():
     """Moving the brownie batter into the mixing bowl before it is mixed there (the paper's
     example proposes this): once mixed, it is in the bowl, so the move is dropped, not the
-    mix done twice."""
+    mix done twice (the validator refuses a move to where a thing already lies)."""
     compiled, gold = compiled_gold("chocolate brownie")
     mix = next(i for i, s in enumerate(gold) if s.actions == ("mix",))
     batter = gold[mix].object
@@ -82,4 +82,4 @@ def test_a_waiting_step_that_changes_nothing_by_then_is_dropped():
     result = repair_plan(compiled, early, gold)
     assert list(result.subgoals) == gold
     [edit] = result.edits
-    assert edit.kind == "drop" and "changes nothing" in edit.reason and edit.subgoal == move
+    assert edit.kind == "drop" and edit.subgoal == move

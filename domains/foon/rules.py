@@ -156,14 +156,13 @@ def poured_contents(unit: FunctionalUnit, skills: tuple[str, ...], kinds: Kinds,
                     where: Mapping[str, Place]) -> list[Subgoal] | None:
     """A vessel tipped out (FOON flags the bowl, not what is in it) acts on what it holds:
     each item goes to the output that now holds it; what left it for no output goes into
-    the unit's other vessel (water drained into the sink); a same-named output that holds
-    all it held and more is another vessel of that name (milk poured from a bowl into a
-    bowl)."""
+    the unit's other vessel (water drained into the sink). A pour between two vessels of
+    one name is none the world can tell apart from staying put: no step."""
     if not {"pour", "scoop", "sprinkle"} & set(skills):
         return None
     for vessel in (node for node in unit.inputs if node.moves and node.contents):
         items = [c for c in vessel.contents if kinds.is_item(c)]
-        for chooser in (_into_other_holder, _drained, _into_namesake):
+        for chooser in (_into_other_holder, _drained):
             placed = chooser(vessel, items, unit)
             if placed:
                 return [Subgoal(skills, item, "in", holder) for item, holder in placed]
@@ -185,13 +184,6 @@ def _drained(vessel: ObjectNode, items: list[str], unit: FunctionalUnit) -> list
     if after is None or not sinks:
         return []
     return [(c, sinks[0]) for c in items if c not in after.contents]
-
-
-def _into_namesake(vessel: ObjectNode, items: list[str], unit: FunctionalUnit) -> list[tuple[str, str]]:
-    for holder in unit.outputs:
-        if holder.label == vessel.label and set(vessel.contents) < set(holder.contents):
-            return [(c, holder.label) for c in items]
-    return []
 
 
 def power_changed(unit: FunctionalUnit, skills: tuple[str, ...], kinds: Kinds,

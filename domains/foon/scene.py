@@ -8,7 +8,8 @@ from dataclasses import dataclass, field
 
 from domains.core import Subgoal
 from domains.foon.reading import Place, Reading
-from domains.kinds import LID_CLOSED, POWER_OFF, is_heat_source_label, setting_names
+from domains.kinds import LID_CLOSED, POWER_OFF, TABLE, is_heat_source_label, setting_names
+from domains.skills import MOVING_SKILLS
 
 
 @dataclass
@@ -23,6 +24,7 @@ class Scene:
     powered: set[str]
     closed: set[str]
     components: Mapping[str, frozenset[str]]  # each product with what it is made of
+    unplaced: frozenset[str] = frozenset()    # what FOON never places: it lies on the table
     made: set[str] = field(default_factory=set)
 
     def apply(self, subgoal: Subgoal) -> None:
@@ -36,10 +38,16 @@ class Scene:
             self.where[subgoal.object] = (subgoal.relation, subgoal.target)
 
     def already(self, subgoal: Subgoal) -> bool:
-        """A switch to the setting the appliance already has (FOON turns the stove on again
-        for the second pan): no step."""
-        return "switch" in subgoal.actions and subgoal.object in self.appliances \
-            and (subgoal.object in self.powered) == (subgoal.relation == "on")
+        """A step that would change nothing is no step: a switch to the setting the
+        appliance already has (FOON turns the stove on again for the second pan), or a move
+        of a thing to where it already lies (FOON flags the salad greens again as they stay
+        in the bowl)."""
+        if "switch" in subgoal.actions:
+            return subgoal.object in self.appliances \
+                and (subgoal.object in self.powered) == (subgoal.relation == "on")
+        lies = self.where.get(subgoal.object) \
+            or (("on", TABLE) if subgoal.object in self.unplaced else None)
+        return set(subgoal.actions) <= MOVING_SKILLS and lies == (subgoal.relation, subgoal.target)
 
 
 def initial_scene(reading: Reading) -> Scene:
@@ -51,5 +59,8 @@ def initial_scene(reading: Reading) -> Scene:
     closed = {label for label, node in first.items() if label not in appliances
               and not kinds.is_item(label) and set(node.state_names()) & LID_CLOSED}
     heat_sources = frozenset(label for label in appliances if is_heat_source_label(label))
+    unplaced = frozenset(label for label in first if label not in reading.initial_places
+                         and label not in reading.components
+                         and (kinds.is_item(label) or kinds.is_equipment(label)))
     return Scene(dict(reading.initial_places), appliances, heat_sources, powered, closed,
-                 reading.components)
+                 reading.components, unplaced)

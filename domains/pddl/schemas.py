@@ -52,7 +52,7 @@ from unified_planning.shortcuts import (
     UserType,
 )
 
-from domains.skills import TOOL_SKILLS
+from domains.skills import MOVING_SKILLS, TOOL_SKILLS
 
 PRIMARY_ORDER = ("switch", "open", "pour", "scoop", "sprinkle", "pick-and-place", "spread",
                  "mix", "heat", "cut")
@@ -163,6 +163,9 @@ def make_action(skills: tuple[str, ...], v: Vocabulary, facts: Facts) -> Instant
     action = InstantaneousAction(action_name(skills), x=kinds[0], t=kinds[1], r=relation)
     x, t, r = action.parameters
     action.add_precondition(_precondition(primary, x, t, r, v, facts))
+    if set(skills) <= MOVING_SKILLS:
+        # A move changes where the thing is: moving it where it already lies is no step.
+        action.add_precondition(Not(And(v.at(x, t), v.lies(x, r))))
     if "heat" in skills and primary != "heat":
         action.add_precondition(_hot(t, v, facts))  # "cook and stir": stirred in, over the heat
     for skill in skills:
@@ -176,15 +179,16 @@ def make_action(skills: tuple[str, ...], v: Vocabulary, facts: Facts) -> Instant
 
 
 def _precondition(skill: str, x, t, r, v: Vocabulary, facts: Facts):
-    target_ready = And(Not(Equals(x, t)), Implies(v.item(t), v.exists(t)))
     if skill == "switch":
         return And(Equals(x, t),
                    Or(And(Equals(r, v.relations["power_on"]), Not(v.powered(x))),
                       And(Equals(r, v.relations["power_off"]), v.powered(x))))
     if skill == "open":
         return And(Equals(x, t), Not(v.item(x)))
+    target_ready = And(Not(Equals(x, t)), Implies(v.item(t), v.exists(t)))
     if skill == "pick-and-place":
-        return And(target_ready,
+        # Food goes on food (the ham on the bread); a pan, a tool or a machine never does.
+        return And(target_ready, Implies(v.item(t), v.item(x)),
                    Or(And(v.exists(x), _lies_somewhere(x, v)), _creatable(x, None, v, facts)))
     if skill in ("pour", "scoop", "sprinkle"):
         return And(target_ready,

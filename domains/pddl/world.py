@@ -109,7 +109,7 @@ def build_world(reading: Reading, kitchen: Kitchen,
             kinds.setdefault(obj.name, obj.kind)
     kinds.setdefault(TABLE, CONTAINER)
     heat_sources = frozenset(n for n in kinds if is_heat_source(n, kitchen))
-    _place_unplaced(reading, locations, kinds, products, heat_sources)
+    _place_unplaced(locations, kinds, products)
 
     goal_locations, goal_states = goal(reading.last_nodes, products, kinds, place,
                                        merged_later(subgraph), dish_labels(subgraph))
@@ -205,35 +205,15 @@ def _place_labels(reading: Reading) -> set[str]:
             for state in node.states if state.relative and state.name in ("in", "on")}
 
 
-def _place_unplaced(reading: Reading, locations: dict[str, Place], kinds: Mapping[str, str],
-                    products: Mapping[str, set[str]], heat_sources: frozenset[str]) -> None:
-    """FOON leaves some places unsaid. A vessel the recipe heats in without ever placing
-    it starts on a heat source (the first the world has); anything else unplaced starts
-    on the table."""
-    source = min(heat_sources, default=None)
-    for vessel in _heated_in(reading):
-        if vessel not in heat_sources and vessel not in locations and vessel in kinds \
-                and vessel not in reading.kinds.placed and source is not None:
-            locations[vessel] = ("on", source)
+def _place_unplaced(locations: dict[str, Place], kinds: Mapping[str, str],
+                    products: Mapping[str, set[str]]) -> None:
+    """FOON leaves some places unsaid: what it never places starts on the table (a vessel
+    it heats in too: the cook puts it on the heat source first, an implicit step of the
+    gold sequence)."""
     for name, kind in kinds.items():
         if name not in locations and name not in products and name != TABLE \
                 and kind in (ITEM, CONTAINER):
             locations[name] = ("on", TABLE)
-
-
-def _heated_in(reading: Reading) -> list[str]:
-    """The vessels that heating units heat in: where the food they heat lies, and the
-    vessels among their inputs that hold food."""
-    vessels: list[str] = []
-    for unit, skills in _unit_skills(reading):
-        if "heat" not in skills:
-            continue
-        for node in unit.inputs:
-            if node.location and reading.kinds.is_item(node.label):
-                vessels.append(node.location[1])
-            if node.contents and reading.kinds.is_vessel(node.label):
-                vessels.append(node.label)
-    return vessels
 
 
 def _affordance_table(kinds: Mapping[str, str], products: Mapping[str, set[str]],

@@ -145,7 +145,8 @@ def _unseen_samples(recipe: RecipeLike, roles: SubstitutionRoles, held_out: froz
                     options: DatasetOptions, rng: random.Random) -> Iterable[Sample]:
     table = roles.get(recipe.name, {})
     for k in range(options.unseen_per_recipe):
-        mapping = {} if k == 0 else choose_replacements(table, set(recipe.ingredients), frozenset(), rng, False)
+        mapping = {} if k == 0 else choose_replacements(table, set(recipe.ingredients), frozenset(),
+                                                        rng, False)
         mapping = dict(list(mapping.items())[:2])  # a few substitutions, not many
         yield _sample(recipe, mapping, "unseen", rng, options.swap_tries)
 
@@ -222,7 +223,8 @@ def dataset_card(dataset: Dataset, command: str) -> str:
         "Files: `data/cache/datasets/<seed>/{train,test,unseen}.jsonl` and `meta.json` (git-ignored).", "",
         "## Format", "",
         "One JSON object a line: `recipe` (name), `ingredients` (shuffled list of names), `subgoals`",
-        "(list of `{actions, object, relation, target}`), `split`, `substitutions` (pairs role -> alternative).", "",
+        "(list of `{actions, object, relation, target}`), `split`, `substitutions` "
+        "(pairs role -> alternative).", "",
         "## Split rules", "",
         "- train: object replacement (a random subset of each recipe's ingredient roles replaced by",
         "  substitutes) and order replacement (adjacent subgoals with equal actions and relation on",

@@ -32,7 +32,8 @@ class Candidate:
     score: float  # total log-probability
 
 
-def check_request(recipe_name: object, ingredients: object, beams: object = 1, max_steps: object = 60) -> None:
+def check_request(recipe_name: object, ingredients: object, beams: object = 1,
+                  max_steps: object = 60) -> None:
     """InvalidInputError, naming the input, for anything the proposer cannot take."""
     if not isinstance(recipe_name, str) or not recipe_name.strip():
         raise InvalidInputError(f"recipe name must be a non-blank string, got {recipe_name!r}")
@@ -122,7 +123,8 @@ class Proposer:
         for t in range(max_steps):
             m, state = fast.step(ctx, state, prev, t)
             s = self._scores(fast.logits(ctx, state, m), t)
-            (ta, a), (to, o), (tr, r), (tg, g) = (x.max(-1) for x in (s.actions, s.objects, s.relations, s.targets))
+            (ta, a), (to, o), (tr, r), (tg, g) = (x.max(-1) for x in
+                                                  (s.actions, s.objects, s.relations, s.targets))
             # read back once a step and decide in Python: each small tensor operation costs
             # microseconds here, far more than its arithmetic
             odds = torch.stack([s.stop, s.go, ta + to + tr + tg], 1).tolist()
@@ -139,7 +141,7 @@ class Proposer:
                 break
             prev = self._feed(ctx, a, o, r, g)
             state = fast.record(state, o, prev)
-        return [Candidate(tuple(p), sc) for p, sc in zip(plans, scores)]
+        return [Candidate(tuple(p), sc) for p, sc in zip(plans, scores, strict=True)]
 
     @torch.inference_mode()
     def beam(self, inputs: Inputs, beams: int, max_steps: int = 60) -> list[Candidate]:
@@ -174,14 +176,16 @@ class Proposer:
             rows = picks[:, 0]
             a, o = ia[rows, picks[:, 1]], io[rows, picks[:, 2]]
             r, g = ir[rows, picks[:, 3]], ig[rows, picks[:, 4]]
-            plans = [plans[int(p)] + ((int(a[i]), int(o[i]), int(r[i]), int(g[i])),) for i, p in enumerate(rows)]
+            plans = [plans[int(p)] + ((int(a[i]), int(o[i]), int(r[i]), int(g[i])),)
+                     for i, p in enumerate(rows)]
             scores = best.values
             ctx = root.repeat(len(plans))
             state = state.select(rows)
             prev = self._feed(ctx, a, o, r, g)
             state = fast.record(state, o, prev)
         else:
-            done.extend(Candidate(self._decode(names, p), float(sc)) for p, sc in zip(plans, scores))
+            done.extend(Candidate(self._decode(names, p), float(sc))
+                        for p, sc in zip(plans, scores, strict=True))
         done.sort(key=lambda c: -c.score)
         return done[:beams]
 

@@ -72,7 +72,7 @@ class EmbeddingCache:
         missing = sorted({p for p in phrases if p not in self.vectors})
         if missing:
             encoded = self.encoder.encode(missing)
-            self.vectors.update({p: v.clone() for p, v in zip(missing, encoded)})
+            self.vectors.update({p: v.clone() for p, v in zip(missing, encoded, strict=True)})
             if self.path is not None:
                 atomic_save(self.vectors, self.path)
         if not phrases:

@@ -23,7 +23,8 @@ from learned.train import TrainOptions, embedding_table, fit
 RESULTS_DIR = ROOT / "data" / "results"
 CHECKPOINTS = ROOT / "data" / "cache" / "checkpoints"  # comparison and ablation models, git-ignored
 Plan = Sequence[Subgoal]
-Scorer = Callable[[Iterable[tuple[Plan, Plan]]], object]  # returns an object with success_rate, whole_plan_exact
+# returns an object with success_rate, whole_plan_exact
+Scorer = Callable[[Iterable[tuple[Plan, Plan]]], object]
 
 
 def generate(proposer: Proposer, samples: Sequence[Sample], batch: int = 64,
@@ -38,7 +39,7 @@ def generate(proposer: Proposer, samples: Sequence[Sample], batch: int = 64,
 
 
 def evaluate_split(proposer: Proposer, samples: Sequence[Sample], scorer: Scorer) -> object:
-    return scorer(zip(generate(proposer, samples), (s.subgoals for s in samples)))
+    return scorer(zip(generate(proposer, samples), (s.subgoals for s in samples), strict=True))
 
 
 def evaluate(proposer: Proposer, dataset: Dataset, scorer: Scorer, name: str = "ours") -> dict:
@@ -120,7 +121,8 @@ def size_ablation(options: TrainOptions, dataset: Dataset, scorer: Scorer,
     out_dir = Path(out_dir or CHECKPOINTS)
     results = {}
     for size in sizes:
-        path = fit(replace(options, train_size=size, out=out_dir / f"{options.model}-n{size}.pt"), dataset, table)
+        path = fit(replace(options, train_size=size, out=out_dir / f"{options.model}-n{size}.pt"),
+                   dataset, table)
         results[str(size)] = evaluate(load_proposer(path), dataset, scorer, options.model)
     return results
 
@@ -138,7 +140,8 @@ def encoder_ablation(options: TrainOptions, dataset: Dataset, scorer: Scorer,
             continue
         table = embedding_table(dataset, encoder)
         safe = re.sub(r"[^A-Za-z0-9_.-]+", "_", encoder)
-        path = fit(replace(options, encoder=encoder, out=out_dir / f"{options.model}-{safe}.pt"), dataset, table)
+        path = fit(replace(options, encoder=encoder, out=out_dir / f"{options.model}-{safe}.pt"),
+                   dataset, table)
         proposer = load_proposer(path)
         results[encoder] = evaluate(proposer, dataset, scorer, options.model)
     return results
@@ -159,7 +162,8 @@ def records_ablation(options: TrainOptions, dataset: Dataset, scorer: Scorer, ou
     for name, (model, records) in RECORDS_VARIANTS.items():
         if name in results:
             continue
-        path = fit(replace(options, model=model, object_records=records, out=out_dir / f"{name}.pt"), dataset, table)
+        path = fit(replace(options, model=model, object_records=records, out=out_dir / f"{name}.pt"),
+                   dataset, table)
         results[name] = evaluate(load_proposer(path), dataset, scorer, model)
     return results
 

@@ -147,7 +147,8 @@ class FastDecoder:
         keys = model.object_key(fixed), model.target_key(fixed)
         rows = CandidateRows(*_pointer_rows(model, *keys), read_row(_feeds(model, fixed), weights))
         return SharedTables(keys, rows, read_row(model.feed_relation.weight, weights),
-                            read_row(model.feed_actions.weight.T, weights), read_row(model.feed_actions.bias, weights),
+                            read_row(model.feed_actions.weight.T, weights),
+                            read_row(model.feed_actions.bias, weights),
                             read_row(model.begin, weights), None, weights, columns)
 
     def context(self, inputs: Inputs) -> FastContext:
@@ -237,7 +238,8 @@ class FastMemoryDecoder(FastDecoder):
     def record(self, state: DecoderState, objects: torch.Tensor, done: torch.Tensor) -> DecoderState:
         if not self.model.config.object_records:
             return state
-        return state.with_records(write_records(state.records, objects, lambda old: self.update_record(old, done)))
+        return state.with_records(write_records(state.records, objects,
+                                                lambda old: self.update_record(old, done)))
 
     def update_record(self, old: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
         """MemoryDecoder.update_record given the feedback's row."""
@@ -262,7 +264,8 @@ class FastGatedMemory(FastMemoryDecoder):
         fctx = super().context(inputs)
         if self.model.config.gate_reads_query:
             return fctx
-        return replace(fctx, gates=F.linear(fctx.plain.e_tgt, self.model.gru.weight_ih, self.model.gru.bias_ih))
+        gru = self.model.gru
+        return replace(fctx, gates=F.linear(fctx.plain.e_tgt, gru.weight_ih, gru.bias_ih))
 
     def merge(self, fctx: FastContext, query: torch.Tensor, h: torch.Tensor) -> torch.Tensor:
         gru = self.model.gru
@@ -272,7 +275,8 @@ class FastGatedMemory(FastMemoryDecoder):
     def update_record(self, old: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
         cell = self.model.record_gru
         # an untouched record is zero, and W_hh 0 + b_hh is b_hh: no need to read W_hh
-        hidden = F.linear(old, cell.weight_hh, cell.bias_hh) if old.any() else cell.bias_hh.expand(len(old), -1)
+        hidden = (F.linear(old, cell.weight_hh, cell.bias_hh) if old.any()
+                  else cell.bias_hh.expand(len(old), -1))
         return gru_from_gates(self.read(done, "record", cell.bias_ih), hidden, old)
 
 
@@ -312,7 +316,8 @@ def _pointer_rows(model: Proposal, object_keys: torch.Tensor,
     return keys @ weights * heads.scale, keys @ biases * heads.scale
 
 
-def _read_together(feeds: torch.Tensor, e_tgt: torch.Tensor, readers: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+def _read_together(feeds: torch.Tensor, e_tgt: torch.Tensor,
+                   readers: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
     """read_row of the ingredients' feeds (B, 2, N, H) and of e_tgt (B, H) in one product:
     the readers' weights are the largest table, and reading them once saves a pass over it."""
     batch, roles, n, hidden = feeds.shape

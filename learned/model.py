@@ -99,7 +99,8 @@ class DecoderState:
 
     def select(self, rows: torch.Tensor) -> DecoderState:
         """The states of the hypotheses at `rows` (beam search keeps the best)."""
-        chosen = {f.name: getattr(self, f.name)[rows] for f in fields(self) if getattr(self, f.name) is not None}
+        chosen = {f.name: getattr(self, f.name)[rows] for f in fields(self)
+                  if getattr(self, f.name) is not None}
         return replace(self, **chosen)
 
 
@@ -148,9 +149,11 @@ class IncrementalAttention(nn.Module):
         """(B, H) as (B, heads, 1, H / heads)."""
         return x.view(x.shape[0], 1, self.heads, self.width).transpose(1, 2)
 
-    def write(self, keys: torch.Tensor, values: torch.Tensor, entry: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def write(self, keys: torch.Tensor, values: torch.Tensor,
+              entry: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """The memory's keys and values with `entry` (B, H) appended."""
-        return torch.cat([keys, self.split(self.k(entry))], 2), torch.cat([values, self.split(self.v(entry))], 2)
+        return (torch.cat([keys, self.split(self.k(entry))], 2),
+                torch.cat([values, self.split(self.v(entry))], 2))
 
     def forward(self, query: torch.Tensor, keys: torch.Tensor, values: torch.Tensor) -> torch.Tensor:
         return self.attend(self.q(query), keys, values)
@@ -187,8 +190,8 @@ class Heads(nn.Module):
         objects = point(self.object_query, ctx.object_keys)
         if record_logits is not None:
             objects = objects + record_logits
-        return StepLogits(self.actions(z), objects, self.relations(z), point(self.target_query, ctx.target_keys),
-                          self.stop(z).squeeze(-1))
+        return StepLogits(self.actions(z), objects, self.relations(z),
+                          point(self.target_query, ctx.target_keys), self.stop(z).squeeze(-1))
 
 
 class Proposal(nn.Module):
@@ -232,7 +235,8 @@ class Proposal(nn.Module):
         embeddings of its object and target (so an unseen name feeds back sensibly). Every
         index must be a real choice (see `gold_feedback` for padded gold steps)."""
         rows = torch.arange(ctx.candidates.shape[0], device=objects.device)
-        chosen = self.feed_object(ctx.candidates[rows, objects]) + self.feed_target(ctx.candidates[rows, targets])
+        chosen = (self.feed_object(ctx.candidates[rows, objects])
+                  + self.feed_target(ctx.candidates[rows, targets]))
         return self.feed_actions(actions) + self.feed_relation(relations) + chosen
 
     def gold_feedback(self, ctx: Context, targets: Targets, t: int) -> torch.Tensor:
@@ -309,7 +313,8 @@ class MemoryDecoder(Proposal):
     def start(self, ctx: Context) -> DecoderState:
         batch, like = ctx.e_tgt.shape[0], ctx.e_tgt
         empty = like.new_zeros(batch, self.attend.heads, 0, self.attend.width)
-        records = like.new_zeros(batch, ctx.tokens.shape[1] - 1, like.shape[-1]) if self.config.object_records else None
+        records = (like.new_zeros(batch, ctx.tokens.shape[1] - 1, like.shape[-1])
+                   if self.config.object_records else None)
         return self.remember(DecoderState(empty, empty, records), self.memory0.expand(batch, -1))
 
     def step_query(self, ctx: Context, prev: torch.Tensor | None, t: int) -> torch.Tensor:
@@ -338,7 +343,8 @@ class MemoryDecoder(Proposal):
     def record(self, state: DecoderState, objects: torch.Tensor, done: torch.Tensor) -> DecoderState:
         if not self.config.object_records:
             return state
-        return state.with_records(write_records(state.records, objects, lambda old: self.update_record(old, done)))
+        return state.with_records(write_records(state.records, objects,
+                                                lambda old: self.update_record(old, done)))
 
     def update_record(self, old: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
         """An ingredient's record after the subgoal `done` (its feedback) acted on it."""

@@ -32,7 +32,8 @@ def disguise_names(inputs: Inputs, swap: float, noise: float) -> Inputs:
         flat = torch.where(chosen, others, flat)
     if noise > 0:
         jitter = torch.randn_like(flat)
-        flat = flat + jitter / jitter.norm(dim=-1, keepdim=True).clamp(min=1e-6) * flat.norm(dim=-1, keepdim=True) * noise
+        direction = jitter / jitter.norm(dim=-1, keepdim=True).clamp(min=1e-6)
+        flat = flat + direction * flat.norm(dim=-1, keepdim=True) * noise
     disguised = ing.masked_scatter(mask.unsqueeze(-1), flat)
     n = ing.shape[1]
     candidates = torch.cat([disguised, inputs.candidates[:, n:]], dim=1)

@@ -45,7 +45,8 @@ class TrainOptions:
     train_size: int | None = None  # use only this many training samples (the size ablation)
     hidden: int = 512
     progress: bool = True
-    object_records: bool | None = None  # None: the model's own (ours keeps records, the paper's baselines none)
+    # None: the model's own (ours keeps records, the paper's baselines none)
+    object_records: bool | None = None
 
     def check(self) -> None:
         if self.model not in MODELS:
@@ -59,10 +60,11 @@ class TrainOptions:
             raise InvalidInputError(f"--object-records: {records_refusal(self.model)}")
 
 
-def embedding_table(dataset: Dataset, encoder: str, cache: EmbeddingCache | None = None) -> dict[str, torch.Tensor]:
+def embedding_table(dataset: Dataset, encoder: str,
+                    cache: EmbeddingCache | None = None) -> dict[str, torch.Tensor]:
     cache = cache or EmbeddingCache(encoder)
     phrases = dataset.phrases()
-    return dict(zip(phrases, cache.embed(phrases)))
+    return dict(zip(phrases, cache.embed(phrases), strict=True))
 
 
 def _batches(n: int, size: int, rng: random.Random) -> Iterable[list[int]]:
@@ -101,7 +103,10 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
                          object_records=records)
     model = build_model(config)
     optimizer = torch.optim.Adam(model.parameters(), lr=options.lr)
-    embed = lambda names: torch.stack([table[n] for n in names])
+
+    def embed(names: list[str]) -> torch.Tensor:
+        return torch.stack([table[n] for n in names])
+
     start, history, seconds = 0, [], 0.0
     resume = resume_path(options.out)
     if options.resume and resume.is_file():
@@ -120,7 +125,8 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
         model.train()
         rng = random.Random(options.seed * 1000 + epoch)
         total, count = 0.0, 0
-        bar = tqdm(list(_batches(len(train), options.batch_size, rng)), desc=f"{options.model} epoch {epoch + 1}/{options.epochs}",
+        bar = tqdm(list(_batches(len(train), options.batch_size, rng)),
+                   desc=f"{options.model} epoch {epoch + 1}/{options.epochs}",
                    disable=not options.progress, leave=False)
         for idx in bar:
             inputs, targets = collate([train[i] for i in idx], dataset.vocab, embed)

@@ -131,7 +131,8 @@ def test_pddl_export_reads_back(tmp_path):
                                      if o.name not in compiled.names})
     assert {names[a.name] for a in parsed.actions} == {"+".join(s) for s in compiled.actions}
     assert names["exists_"] == "exists"  # PDDL's keyword, renamed by the writer
-    assert names[next(o.name for o in parsed.all_objects if o.name.startswith("shaker"))].startswith("shaker#")
+    shaker = next(o.name for o in parsed.all_objects if o.name.startswith("shaker"))
+    assert names[shaker].startswith("shaker#")
     # The gold plan, spelt in the parsed problem's names, is still valid there.
     gold = compiled.plan(recipe.subgoals)
     spelt = [ActionInstance(parsed.action(a.action.name),

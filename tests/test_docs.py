@@ -38,7 +38,8 @@ def readme_command(label: str) -> str:
 def ci_commands() -> list[str]:
     """The command lines of .ci/run, continuation lines joined, comments dropped."""
     joined = CI_SCRIPT.read_text(encoding="utf-8").replace("\\\n", " ")
-    return [line.strip() for line in joined.splitlines() if line.strip() and not line.lstrip().startswith("#")]
+    return [line.strip() for line in joined.splitlines()
+            if line.strip() and not line.lstrip().startswith("#")]
 
 
 def setup_part(command: str) -> str:

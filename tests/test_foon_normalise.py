@@ -256,7 +256,8 @@ def test_what_goes_onto_a_poured_mixture_goes_once_it_is_made():
 SOUP = [unit(["pot; contains {onion}; on [stove]", "*broth; in [jug]"], "pour",
              ["pot; contains {onion,broth}; on [stove]", "broth; in [pot]"]),
         unit(["pot; contains {onion,broth}; on [stove]", "*flour; in [spoon]", "*whisk"], "pour and mix",
-             ["pot; contains {onion,broth,flour}; on [stove]", "soup; contains {onion,broth,flour}; in [pot]"])]
+             ["pot; contains {onion,broth,flour}; on [stove]",
+              "soup; contains {onion,broth,flour}; in [pot]"])]
 
 
 def test_a_pour_and_mix_that_names_a_mixture_pours_then_mixes():
@@ -406,9 +407,10 @@ DRESSING = unit(["jar; contains {vinegar,honey}", "*spoon"], "stir",
 
 def test_what_a_unit_moves_and_no_output_names_leaves_the_goal():
     # Stirred in, the salt is now part of the pot's "saltwater": it lies on no spoon.
-    salt = [unit(["*spoon; empty", "*salt; in [jar]"], "scoop", ["spoon; contains {salt}", "salt; in [spoon]"]),
-            unit(["pot; contains {water}; on [stove]", "*spoon; contains {salt}", "*salt; in [spoon]"], "stir",
-                 ["pot; contains {saltwater}; on [stove]"])]
+    salt = [unit(["*spoon; empty", "*salt; in [jar]"], "scoop",
+                 ["spoon; contains {salt}", "salt; in [spoon]"]),
+            unit(["pot; contains {water}; on [stove]", "*spoon; contains {salt}", "*salt; in [spoon]"],
+                 "stir", ["pot; contains {saltwater}; on [stove]"])]
     assert "salt" not in world_of(*salt).goal_locations
 
 

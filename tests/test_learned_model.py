@@ -52,7 +52,8 @@ def tiny(tmp_path_factory):
 def untrained():
     """An untrained proposer: decoding and input checks need no training."""
     data = small_dataset(10)
-    model = build_model(ModelConfig(text_dim=16, hidden=32, ff=64, relations=len(data.vocab.relations))).eval()
+    config = ModelConfig(text_dim=16, hidden=32, ff=64, relations=len(data.vocab.relations))
+    model = build_model(config).eval()
     table = embedding_table(data, "hash", _cache())
     return data, Proposer(Checkpoint(model, data.vocab, "hash", table), _cache())
 
@@ -75,7 +76,8 @@ def test_batch_shapes_and_candidate_masks():
     assert (targets.objects != IGNORE).sum() == targets.step_mask.sum()
 
 
-VARIANTS = [(kind, False) for kind in sorted(MODELS)] + [("ours", True), ("mem", True)]  # (kind, object records)
+# (kind, object records)
+VARIANTS = [(kind, False) for kind in sorted(MODELS)] + [("ours", True), ("mem", True)]
 
 
 def _small_model(data, kind: str = "ours", records: bool = False, dropout: float = 0.1):
@@ -137,7 +139,8 @@ def test_decoding_step_by_step_gives_the_teachers_logits_with_object_records(kin
     with torch.no_grad():
         plain = model.context(inputs)
         outputs, records = model.teacher(plain, targets)
-        taught = model.heads(model.heads.norm(torch.stack(outputs, 1)), plain, torch.stack(records, 1)).objects
+        normed = model.heads.norm(torch.stack(outputs, 1))
+        taught = model.heads(normed, plain, torch.stack(records, 1)).objects
         fast = _fast(model, inputs)
         ctx = fast.context(inputs)
         state, prev = fast.start(ctx), None
@@ -212,7 +215,8 @@ def test_fast_decoding_gives_the_reference_models_logits_feedback_and_steps(kind
             assert torch.allclose(prevs[0], fast.vector(prevs[1]), atol=1e-5)
             for reader, weight in type(fast).readers(model).items():
                 bias = torch.randn(weight.shape[0])
-                assert torch.allclose(fast.read(prevs[1], reader, bias), F.linear(prevs[0], weight, bias), atol=1e-5)
+                assert torch.allclose(fast.read(prevs[1], reader, bias), F.linear(prevs[0], weight, bias),
+                                      atol=1e-5)
             states = (model.record(plain_state, targets.objects[:, t], prevs[0]),
                       fast.record(fast_state, targets.objects[:, t], prevs[1]))
             if records:
@@ -317,7 +321,8 @@ def test_bad_recipe_and_beams_are_named(untrained):
 def test_checkpoint_is_fp16_and_resumes(tmp_path):
     data = small_dataset(4)
     table = embedding_table(data, "hash", _cache())
-    options = TrainOptions(epochs=1, batch_size=8, hidden=32, progress=False, encoder="hash", out=tmp_path / "m.pt")
+    options = TrainOptions(epochs=1, batch_size=8, hidden=32, progress=False, encoder="hash",
+                           out=tmp_path / "m.pt")
     fit(options, data, table)
     stored = torch.load(tmp_path / "m.pt", weights_only=True)
     assert all(v.dtype == torch.float16 for v in stored["state_dict"].values() if v.is_floating_point())
@@ -332,7 +337,8 @@ def test_checkpoint_is_fp16_and_resumes(tmp_path):
 def test_a_resume_file_of_another_architecture_is_refused(tmp_path, monkeypatch):
     data = small_dataset(4)
     table = embedding_table(data, "hash", _cache())
-    options = TrainOptions(epochs=1, batch_size=8, hidden=32, progress=False, encoder="hash", out=tmp_path / "m.pt")
+    options = TrainOptions(epochs=1, batch_size=8, hidden=32, progress=False, encoder="hash",
+                           out=tmp_path / "m.pt")
     fit(options, data, table)
     import learned.train
     for changed in ({"step_positions": False}, {"gate_reads_query": False}):  # other shapes; the same
@@ -347,7 +353,8 @@ def test_a_checkpoint_written_before_a_config_field_loads_as_its_model_was(tmp_p
     otherwise."""
     data = small_dataset(4)
     table = embedding_table(data, "hash", _cache())
-    options = TrainOptions(epochs=1, batch_size=8, hidden=32, progress=False, encoder="hash", out=tmp_path / "m.pt")
+    options = TrainOptions(epochs=1, batch_size=8, hidden=32, progress=False, encoder="hash",
+                           out=tmp_path / "m.pt")
     path = fit(options, data, table)
     stored = torch.load(path, weights_only=True)
     fields = ("gate_reads_query", "step_positions", "object_records")

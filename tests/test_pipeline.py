@@ -197,9 +197,11 @@ def corrupt(plan, data):
 @given(data=st.data())
 def test_property_never_verified_or_repaired_unless_the_validator_accepts(data):
     plan, ingredients = gold()
-    extra = data.draw(st.lists(st.sampled_from(["lemon", "honey", "banana", "walnut"]), max_size=2, unique=True))
+    extra = data.draw(st.lists(st.sampled_from(["lemon", "honey", "banana", "walnut"]),
+                               max_size=2, unique=True))
     dropped = data.draw(st.lists(st.sampled_from(ingredients), max_size=1, unique=True))
-    given_ingredients = [i for i in ingredients if i not in dropped] + [e for e in extra if e not in ingredients]
+    given_ingredients = ([i for i in ingredients if i not in dropped]
+                         + [e for e in extra if e not in ingredients])
     report = plan_and_verify(RECIPE, given_ingredients, proposer=ScriptedProposer(corrupt(plan, data)),
                              time_limit=15)
     if report.status in ("verified", "repaired"):

@@ -201,7 +201,7 @@ class Agreement:
 
 
 def _entries(line: ProgressLine) -> list[tuple[str, str, str]]:
-    return [(p, loc, m) for (p, loc), m in zip(line.states, line.motions)]
+    return [(p, loc, m) for (p, loc), m in zip(line.states, line.motions, strict=True)]
 
 
 def recipe_places(subgraph: Subgraph) -> frozenset[str]:
@@ -236,7 +236,8 @@ def classify(derived: ProgressLine | None, gold: ProgressLine,
     if known_places and any(loc not in known_places | {NO_LOCATION} for _, loc in gold.states):
         return PHANTOM
     shorter = min(len(mine), len(theirs))
-    parted = next((i for i, (a, b) in enumerate(zip(mine, theirs)) if a != b), shorter)
+    # the lines may differ in length: compare the common prefix, the rest is `shorter`
+    parted = next((i for i, (a, b) in enumerate(zip(mine, theirs, strict=False)) if a != b), shorter)
     return ENDING if parted >= shorter - 1 else DIVERGENT
 
 

@@ -1,9 +1,10 @@
 """One reading of a recipe's subgraph, made once and handed on.
 
 Both the derivation of the gold subgoals and the planning world start from the same facts:
-the subgraph without its waits (`domains.foon.waits`), with its place names resolved (`places.resolve_places`), what each label is
-(`domains.kinds`), what each product is made of, and where everything lies before the
-first unit touches it. `read` computes them once; `Recipe.reading` keeps it.
+the subgraph without its waits (`domains.foon.waits`), with its place names resolved
+(`places.resolve_places`), what each label is (`domains.kinds`), what each product is made
+of, and where everything lies before the first unit touches it. `read` computes them once;
+`Recipe.reading` keeps it.
 """
 
 from __future__ import annotations

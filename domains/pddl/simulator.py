@@ -51,7 +51,7 @@ def ground(action: InstantaneousAction, params: tuple[FNode, ...], problem: Prob
     (`create_action_with_given_subs`) but with universal effects expanded; None when its
     preconditions simplify to false or two of its effects conflict."""
     em = problem.environment.expression_manager
-    binding = {em.ParameterExp(p): v for p, v in zip(action.parameters, params)}
+    binding = {em.ParameterExp(p): v for p, v in zip(action.parameters, params, strict=True)}
     grounded = InstantaneousAction(get_fresh_name(problem, action.name, [str(v) for v in params]),
                                    _env=action.environment)
     preconditions = simplifier.simplify(em.And([_substitute(c, binding) for c in action.preconditions]))
@@ -81,7 +81,7 @@ def _instances(effect: Effect, condition: FNode, binding: Binding, problem: Prob
     em = problem.environment.expression_manager
     variables = [em.VariableExp(v) for v in effect.forall]
     for objects in product(*(problem.objects(v.type) for v in effect.forall)):
-        each = dict(zip(variables, (em.ObjectExp(o) for o in objects)))
+        each = dict(zip(variables, (em.ObjectExp(o) for o in objects), strict=True))
         yield Effect(_substitute(fluent, each), _substitute(value, each),
                      _substitute(condition, each), effect.kind)
 

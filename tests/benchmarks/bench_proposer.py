@@ -52,6 +52,7 @@ def main(repeats: int = 30) -> dict:
         began = time.perf_counter()
         proposer.propose(recipe, ingredients, beams=4, max_steps=40)
         beam.append(time.perf_counter() - began)
+    over_probe = statistics.median(t / p for t, p in zip(times, probes, strict=True))
     figures = {"load_s": round(load_s, 3), "greedy_steps": steps,
                "greedy_median_ms": round(1000 * statistics.median(times), 1),
                "greedy_min_ms": round(1000 * min(times), 1),
@@ -59,7 +60,7 @@ def main(repeats: int = 30) -> dict:
                "greedy_p90_ms": round(1000 * sorted(times)[int(0.9 * len(times))], 1),
                "beam4_median_ms": round(1000 * statistics.median(beam), 1),
                "host_probe_ms": round(1000 * statistics.median(probes), 1),
-               "greedy_over_probe": round(statistics.median(t / p for t, p in zip(times, probes)), 2)}
+               "greedy_over_probe": round(over_probe, 2)}
     print(figures)
     return figures
 

@@ -38,3 +38,16 @@ def test_the_gold_plans_still_hold_under_the_rules():
     for name in ("club sandwich", "chocolate brownie", "spaghetti with tomato sauce"):
         compiled, plan = gold(name)
         assert validate(compiled, plan).valid, name
+
+
+def test_a_left_out_ingredient_is_no_place_either():
+    """The club sandwich without turkey and cheddar: what the recipe lays on them goes where
+    they would have lain, and neither is named anywhere in the plan or the world."""
+    from domains.cooking.adapt import omit_ingredients
+
+    recipe = omit_ingredients(get_recipe("club sandwich"), ["turkey", "cheddar cheese"])
+    named = {n for s in recipe.subgoals for n in (s.object, s.target)}
+    assert not named & {"turkey", "cheddar cheese"}
+    compiled = compile_recipe(recipe, DEFAULT_KITCHEN)
+    assert not set(compiled.world.kinds) & {"turkey", "cheddar cheese"}
+    assert validate(compiled, list(recipe.subgoals)).valid

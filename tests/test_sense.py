@@ -1,0 +1,250 @@
+"""The sense check: gold plans make sense, and each way of breaking one is named at its step."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from functools import cache
+from pathlib import Path
+
+import pytest
+
+from domains.cooking.adapt import omit_ingredients
+from domains.cooking.kitchen import DEFAULT_KITCHEN
+from domains.cooking.recipes import get_recipe, load_recipes
+from domains.core import Subgoal
+from domains.errors import HybridPlanError
+from domains.foon.format import read_subgraph
+from domains.kinds import ITEM
+from domains.pddl.compile import CompiledProblem, compile_recipe
+from domains.recipe import Recipe
+from verify.sense import (
+    NO_OP,
+    REPEATED_PRODUCT,
+    UNKNOWN_OBJECT,
+    USED_AFTER_CONSUMED,
+    WRONG_KIND,
+    Finding,
+    SenseReport,
+    check_sense,
+)
+from verify.symbolic import validate
+
+
+@cache
+def compiled(name: str) -> tuple[Recipe, CompiledProblem]:
+    recipe = get_recipe(name)
+    return recipe, compile_recipe(recipe, DEFAULT_KITCHEN)
+
+
+def allowed_for(recipe: Recipe) -> set[str]:
+    """What a request that brings the recipe's own ingredients allows."""
+    return set(recipe.ingredients) | set(DEFAULT_KITCHEN.names())
+
+
+def sense(name: str, plan: Sequence[Subgoal]) -> SenseReport:
+    recipe, problem = compiled(name)
+    return check_sense(problem.world, plan, allowed_for(recipe), recipe.subgoals)
+
+
+def gold(name: str) -> list[Subgoal]:
+    return list(compiled(name)[0].subgoals)
+
+
+def only(report: SenseReport) -> Finding:
+    assert len(report.findings) == 1, report.findings
+    return report.findings[0]
+
+
+def step(text: str) -> Subgoal:
+    """"pick-and-place, frying pan, in, mixing bowl" as a subgoal."""
+    actions, obj, relation, target = (part.strip() for part in text.split(","))
+    return Subgoal(tuple(actions.split("+")), obj, relation, target)
+
+
+# ----------------------------------------------------------------------------- gold plans
+
+
+def test_every_project_gold_plan_makes_sense():
+    for recipe in load_recipes():
+        problem = compile_recipe(recipe, DEFAULT_KITCHEN)
+        report = check_sense(problem.world, recipe.subgoals, allowed_for(recipe), recipe.subgoals)
+        assert report.ok, (recipe.name, report.findings)
+
+
+def test_without_the_gold_a_second_heat_is_a_no_op():
+    """The frittata heats its egg mixture twice (set, then finished): the recipe says so,
+    and without the recipe nothing does."""
+    recipe, problem = compiled("vegetable frittata")
+    assert sense("vegetable frittata", recipe.subgoals).ok
+    finding = only(check_sense(problem.world, recipe.subgoals, allowed_for(recipe)))
+    assert finding.kind == NO_OP and "already cooked" in finding.message
+
+
+def foon_gold(foon_dir: Path, limit: int | None = None) -> Iterator[tuple[Recipe, CompiledProblem]]:
+    """FOON-111 recipes whose gold plan the validator accepts, in file order."""
+    found = 0
+    for path in sorted((foon_dir / "subgraphs").glob("*.txt")):
+        try:
+            recipe = Recipe(path.stem, read_subgraph(path))
+            problem = compile_recipe(recipe, DEFAULT_KITCHEN)
+        except HybridPlanError:
+            continue
+        if validate(problem, recipe.subgoals).valid:
+            yield recipe, problem
+            found += 1
+            if found == limit:
+                return
+
+
+def assert_foon_gold_makes_sense(foon_dir: Path, limit: int | None) -> int:
+    checked = 0
+    for recipe, problem in foon_gold(foon_dir, limit):
+        world = problem.world
+        # FOON's raw things are what its world holds: `ingredients` misses a few (an egg
+        # shell thrown away, rice first seen cooked).
+        raw = {n for n, kind in world.kinds.items() if kind == ITEM and n not in world.products}
+        report = check_sense(world, recipe.subgoals, allowed_for(recipe) | raw, recipe.subgoals)
+        assert report.ok, (recipe.name, report.findings)
+        checked += 1
+    return checked
+
+
+@pytest.mark.foon
+def test_foon_gold_plans_make_sense_sample(foon_dir):
+    assert assert_foon_gold_makes_sense(foon_dir, limit=3) == 3
+
+
+@pytest.mark.slow
+@pytest.mark.foon
+def test_every_valid_foon_gold_plan_makes_sense(foon_dir):
+    assert assert_foon_gold_makes_sense(foon_dir, limit=None) >= 75
+
+
+# ----------------------------------------------------------------------------- no-ops
+
+
+@pytest.mark.parametrize(("recipe", "index", "says"), [
+    ("banana bread", 3, "already lies in 'mixing bowl'"),   # the banana into the bowl
+    ("banana bread", 14, "already lies in 'mixing bowl'"),  # the flour poured again
+    ("banana bread", 0, "already on"),                      # the oven switched on again
+    ("banana bread", 8, "already cooked"),                  # the butter melted again
+    ("banana bread", 4, "nothing added since"),             # the banana mashed again
+    ("banana pudding", 0, "already open"),                  # the box opened again
+])
+def test_a_duplicated_step_is_a_no_op(recipe, index, says):
+    plan = gold(recipe)
+    plan.insert(index + 1, plan[index])
+    finding = only(sense(recipe, plan))
+    assert (finding.step, finding.kind) == (index + 1, NO_OP)
+    assert says in finding.message and f"step {index + 1} " in finding.message
+
+
+def test_a_step_the_recipe_repeats_is_no_no_op_but_a_third_time_is():
+    plan = gold("vegetable frittata")
+    heats = [i for i, s in enumerate(plan) if s.actions == ("heat",) and s.object == "egg mixture"]
+    assert len(heats) == 2
+    plan.insert(heats[1] + 1, plan[heats[1]])
+    assert [(f.step, f.kind) for f in sense("vegetable frittata", plan).findings] == [(heats[1] + 1, NO_OP)]
+
+
+def test_a_move_retargeted_to_where_the_thing_lies_is_a_no_op():
+    plan = gold("banana bread")
+    assert plan[23] == step("pick-and-place, banana bread batter, on, cutting board")
+    plan[23] = step("pick-and-place, banana bread batter, in, baking pan")  # where it baked
+    findings = sense("banana bread", plan).findings
+    assert (findings[0].step, findings[0].kind) == (23, NO_OP)
+
+
+# ----------------------------------------------------------------------------- products
+
+
+def test_an_ingredient_that_went_into_a_product_is_gone():
+    plan = gold("banana bread")
+    assert plan[18] == step("mix, banana bread batter, in, mixing bowl")
+    plan.insert(19, step("pour, sugar, in, mixing bowl"))
+    finding = only(sense("banana bread", plan))
+    assert (finding.step, finding.kind) == (19, USED_AFTER_CONSUMED)
+    assert "'banana bread batter' at step 18" in finding.message
+
+
+def test_cutting_or_moving_a_spent_ingredient_is_named_too():
+    plan = gold("omelette")
+    assert plan[3] == step("mix, beaten egg, in, mixing bowl")
+    plan.insert(4, step("pick-and-place, egg, on, cutting board"))
+    plan.insert(5, step("cut, egg, on, cutting board"))
+    assert [(f.step, f.kind) for f in sense("omelette", plan).findings] == [
+        (4, USED_AFTER_CONSUMED), (5, USED_AFTER_CONSUMED)]
+
+
+def test_running_the_recipe_again_makes_its_product_twice():
+    """Banana pudding made twice, as a repair that re-ran the recipe did: the spent
+    ingredients poured again, and the pudding made again where they were poured."""
+    plan = gold("banana pudding")
+    assert plan[4] == step("mix, pudding, in, mixing bowl")
+    plan[5:5] = plan[1:5]
+    report = sense("banana pudding", plan)
+    assert [(f.step, f.kind) for f in report.findings] == [
+        (5, USED_AFTER_CONSUMED), (6, USED_AFTER_CONSUMED), (7, USED_AFTER_CONSUMED),
+        (8, REPEATED_PRODUCT)]
+    assert "first made at step 4" in report.findings[-1].message
+
+
+# ----------------------------------------------------------------------------- names
+
+
+def test_renaming_an_ingredient_to_one_the_request_lacks_is_unknown():
+    plan = gold("banana bread")
+    plan[13] = step("pour, walnut, in, mixing bowl")  # the vanilla extract's step
+    finding = only(sense("banana bread", plan))
+    assert (finding.step, finding.kind) == (13, UNKNOWN_OBJECT) and "'walnut'" in finding.message
+
+
+def test_an_omitted_ingredient_left_as_a_place_is_unknown():
+    """The club sandwich without turkey: the fitted recipe still puts the ham on the
+    turkey (issue 15), which the validator accepts and a cook does not."""
+    recipe = omit_ingredients(get_recipe("club sandwich"), ["turkey"])
+    problem = compile_recipe(recipe, DEFAULT_KITCHEN)
+    plan = recipe.subgoals
+    index = plan.index(step("pick-and-place, ham, on, turkey"))
+    assert validate(problem, plan).valid
+    finding = only(check_sense(problem.world, plan, allowed_for(recipe), plan))
+    assert (finding.step, finding.kind) == (index, UNKNOWN_OBJECT) and "'turkey'" in finding.message
+
+
+def test_the_recipes_products_and_its_own_packages_are_known():
+    recipe, problem = compiled("banana pudding")
+    assert "box" not in DEFAULT_KITCHEN and "pudding" not in recipe.ingredients
+    assert sense("banana pudding", recipe.subgoals).ok  # opens the box, mixes the pudding
+
+
+# ----------------------------------------------------------------------------- kinds
+
+
+@pytest.mark.parametrize(("inserted", "says"), [
+    ("pick-and-place, frying pan, in, mixing bowl", "cookware does not go in 'mixing bowl'"),
+    ("pour, stove, in, frying pan", "is not food to pour"),
+    ("cut, mixing bowl, on, cutting board", "is not food to cut"),
+    ("pick-and-place, knife, on, ham", "does not go on food"),
+    ("switch, frying pan, on, frying pan", "not an appliance"),
+    ("open, ham, open, ham", "is food"),
+])
+def test_a_thing_of_the_wrong_kind_is_named(inserted, says):
+    plan = gold("omelette")
+    plan.insert(11, step(inserted))  # after the mixture is made, before the pan goes on
+    finding = only(sense("omelette", plan))
+    assert (finding.step, finding.kind) == (11, WRONG_KIND) and says in finding.message
+
+
+# ----------------------------------------------------------------------------- the report
+
+
+def test_the_report_lists_every_finding_in_step_order_and_serialises():
+    plan = gold("banana bread")
+    plan.insert(1, plan[0])              # the oven on twice
+    plan.insert(5, step("pour, walnut, in, mixing bowl"))
+    report = sense("banana bread", plan)
+    assert not report.ok
+    assert report.to_dict() == {"ok": False, "findings": [f.to_dict() for f in report.findings]}
+    assert [(f["step"], f["kind"]) for f in report.to_dict()["findings"]] == [
+        (1, NO_OP), (5, UNKNOWN_OBJECT)]
+    assert SenseReport().ok and SenseReport().to_dict() == {"ok": True, "findings": []}

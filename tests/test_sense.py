@@ -65,10 +65,16 @@ def step(text: str) -> Subgoal:
 
 
 def test_every_project_gold_plan_makes_sense():
+    """With the recipe as reference, and even without it, but for the one recipe that
+    heats a thing twice."""
+    alone = {}
     for recipe in load_recipes():
         problem = compile_recipe(recipe, DEFAULT_KITCHEN)
         report = check_sense(problem.world, recipe.subgoals, allowed_for(recipe), recipe.subgoals)
         assert report.ok, (recipe.name, report.findings)
+        findings = check_sense(problem.world, recipe.subgoals, allowed_for(recipe)).findings
+        alone.update({recipe.name: [f.kind for f in findings]} if findings else {})
+    assert alone == {"vegetable frittata": [NO_OP]}
 
 
 def test_without_the_gold_a_second_heat_is_a_no_op():
@@ -248,3 +254,13 @@ def test_the_report_lists_every_finding_in_step_order_and_serialises():
     assert [(f["step"], f["kind"]) for f in report.to_dict()["findings"]] == [
         (1, NO_OP), (5, UNKNOWN_OBJECT)]
     assert SenseReport().ok and SenseReport().to_dict() == {"ok": True, "findings": []}
+
+
+def test_stirring_again_what_was_stirred_into_the_bowl_is_a_no_op():
+    plan = gold("banana bread")
+    assert plan[3:5] == [step("pick-and-place, banana, in, mixing bowl"),
+                         step("mix, banana, in, mixing bowl")]
+    del plan[3]  # the banana is stirred into the bowl from the board
+    plan.insert(4, plan[3])
+    finding = only(sense("banana bread", plan))
+    assert (finding.step, finding.kind) == (4, NO_OP) and "nothing added since" in finding.message

@@ -227,7 +227,8 @@ def _no_op(kitchen: _Kitchen, subgoal: Subgoal, step: Step) -> Found:
     here = kitchen.where.get(x) == t
     if set(actions) <= MOVING_SKILLS and here:
         return NO_OP, f"{subgoal.object!r} already lies {relation} {subgoal.target!r}"
-    if "mix" in actions and here and kitchen.arrived.get(t, -1) < kitchen.stirred.get(x, -1):
+    if "mix" in actions and here and x in kitchen.stirred \
+            and kitchen.arrived.get(t, -1) <= kitchen.stirred[x]:  # nothing arrived after the stir
         return NO_OP, f"{subgoal.object!r} was stirred at step {kitchen.stirred[x]}, nothing added since"
     return None
 

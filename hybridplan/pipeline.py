@@ -27,6 +27,7 @@ from hybridplan.report import FAILED, REPAIRED, VERIFIED, PlanReport, StepReport
 from hybridplan.resolve import MIN_RECIPE_SIMILARITY, Match, NameResolver, Resolution
 from learned.decode import Proposer, check_request, load_proposer
 from verify.repair import RepairOptions, repair_plan
+from verify.sense import SenseReport, check_sense
 from verify.symbolic import validate
 
 # An ingredient nothing in the recipe stands for, below this similarity to every missing
@@ -99,26 +100,34 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
     lap("compile")
     report["candidates"] = len(candidates)
     checks = MotionRequest(motion, snapshots, kitchen)
+    allowed = {*ingredients, *kitchen.names()}
+
+    def sense(plan: Sequence[Subgoal]) -> SenseReport:
+        return check_sense(compiled.world, plan, allowed, fitted.recipe.subgoals)
+
     best = candidates[0].subgoals if candidates else ()
     verdicts = []
     for candidate in candidates:
         verdicts.append(validate(compiled, candidate.subgoals))
-        if verdicts[-1].valid:
+        if verdicts[-1].valid and (judged := sense(candidate.subgoals)).ok:
             lap("validate")
-            return _finish(VERIFIED, compiled, candidate.subgoals, verdicts[-1], (), checks, report, lap)
+            return _finish(VERIFIED, compiled, candidate.subgoals, verdicts[-1], judged, (),
+                           checks, report, lap)
     lap("validate")
     if not repair:
         verdict = verdicts[0] if verdicts else validate(compiled, best)  # no candidate: the empty plan's
-        return _finish(FAILED, compiled, best, verdict, (), checks, report, lap)
+        return _finish(FAILED, compiled, best, verdict, sense(best), (), checks, report, lap)
     result = repair_plan(compiled, best, fitted.recipe.subgoals,
                          RepairOptions(time_limit=max(1.0, time_limit - sum(timings.values())),
                                        planner_seconds=planner_seconds))
-    verdict = result.verdict
+    verdict, judged = result.verdict, sense(result.subgoals)
     lap("repair")
     edits = tuple(edit.to_dict() for edit in result.edits)
-    status = REPAIRED if verdict.valid else FAILED
-    return _finish(status, compiled, result.subgoals, verdict, edits, checks, report, lap,
-                   reason=None if verdict.valid else (result.exhausted or verdict.reason))
+    status = REPAIRED if verdict.valid and judged.ok else FAILED
+    reason = None if status == REPAIRED else (
+        result.exhausted or verdict.reason or f"the sense check objects: {judged.findings[0].message}")
+    return _finish(status, compiled, result.subgoals, verdict, judged, edits, checks, report, lap,
+                   reason=reason)
 
 
 def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver) -> FittedRecipe:
@@ -180,9 +189,9 @@ class MotionRequest:
 
 
 def _finish(status: str, compiled: CompiledProblem, plan: Sequence[Subgoal], verdict: Verdict,
-            edits: tuple[dict, ...], motion: MotionRequest, report: dict, lap,
+            judged: SenseReport, edits: tuple[dict, ...], motion: MotionRequest, report: dict, lap,
             reason: str | None = None) -> PlanReport:
-    steps = _step_reports(compiled, plan, verdict, edits)
+    steps = _step_reports(compiled, plan, verdict, judged, edits)
     if status == FAILED and reason is None:
         reason = verdict.reason or "no valid plan"
     if motion.wanted and status != FAILED:
@@ -198,7 +207,7 @@ def _finish(status: str, compiled: CompiledProblem, plan: Sequence[Subgoal], ver
 
 
 def _step_reports(compiled: CompiledProblem, plan: Sequence[Subgoal], verdict: Verdict,
-                  edits: tuple[dict, ...]) -> tuple[StepReport, ...]:
+                  judged: SenseReport, edits: tuple[dict, ...]) -> tuple[StepReport, ...]:
     reports = []
     for index, subgoal in enumerate(plan):
         grounding = compiled.ground(subgoal)
@@ -207,6 +216,7 @@ def _step_reports(compiled: CompiledProblem, plan: Sequence[Subgoal], verdict: V
         unsatisfied = verdict.unsatisfied if index == failing else (
             () if valid else ("not reached: an earlier step failed",))
         touched = tuple(i for i, edit in enumerate(edits) if edit["step"] == index)
+        objections = tuple(f"{f.kind}: {f.message}" for f in judged.findings if f.step == index)
         reports.append(StepReport(subgoal.to_dict(), str(grounding.action) if grounding.action else None,
-                                  valid, unsatisfied, repairs=touched))
+                                  valid, unsatisfied, repairs=touched, sense=objections))
     return tuple(reports)

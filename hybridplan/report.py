@@ -18,11 +18,12 @@ class StepReport:
     unsatisfied: tuple[str, ...] = ()
     motion: dict | None = None     # {"feasible", "reason", "seconds"} when motion was checked
     repairs: tuple[int, ...] = ()  # indices into PlanReport.repairs that touched this step
+    sense: tuple[str, ...] = ()    # what the sense check objects to in this step
 
     def to_dict(self) -> dict:
         return {**self.subgoal, "pddl": self.pddl,
                 "symbolic": {"valid": self.valid, "unsatisfied": list(self.unsatisfied)},
-                "motion": self.motion, "repairs": list(self.repairs)}
+                "sense": list(self.sense), "motion": self.motion, "repairs": list(self.repairs)}
 
 
 @dataclass(frozen=True)
@@ -68,6 +69,8 @@ class PlanReport:
             motion = "-" if step.motion is None else (
                 "ok" if step.motion["feasible"] else step.motion["reason"])
             symbolic = "ok" if step.valid else "; ".join(step.unsatisfied) or "invalid"
+            if step.sense:
+                symbolic += "; sense: " + "; ".join(step.sense)
             lines.append(f"| {index} | ({'+'.join(s['actions'])}, {s['object']}, {s['relation']}, "
                          f"{s['target']}) | `{step.pddl}` | {symbolic} | {motion} |")
         if self.repairs:

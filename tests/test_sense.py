@@ -205,15 +205,17 @@ def test_renaming_an_ingredient_to_one_the_request_lacks_is_unknown():
     assert (finding.step, finding.kind) == (13, UNKNOWN_OBJECT) and "'walnut'" in finding.message
 
 
-def test_an_omitted_ingredient_left_as_a_place_is_unknown():
-    """The club sandwich without turkey: the fitted recipe still puts the ham on the
-    turkey (issue 15), which the validator accepts and a cook does not."""
+def test_an_omitted_ingredient_named_in_a_plan_is_unknown():
+    """The club sandwich without turkey: the fitted recipe no longer names the turkey (issue
+    15), and a plan that puts the ham on it anyway is refused by both checks."""
     recipe = omit_ingredients(get_recipe("club sandwich"), ["turkey"])
     problem = compile_recipe(recipe, DEFAULT_KITCHEN)
-    plan = recipe.subgoals
-    index = plan.index(step("pick-and-place, ham, on, turkey"))
-    assert validate(problem, plan).valid
-    finding = only(check_sense(problem.world, plan, allowed_for(recipe), plan))
+    plan = list(recipe.subgoals)
+    assert check_sense(problem.world, plan, allowed_for(recipe), plan).ok
+    index = next(i for i, s in enumerate(plan) if s.object == "ham")
+    plan[index] = step("pick-and-place, ham, on, turkey")
+    assert not validate(problem, plan).valid
+    finding = only(check_sense(problem.world, plan, allowed_for(recipe), recipe.subgoals))
     assert (finding.step, finding.kind) == (index, UNKNOWN_OBJECT) and "'turkey'" in finding.message
 
 

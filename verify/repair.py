@@ -214,8 +214,8 @@ def _complete(walker: _Walker, suggestions: Sequence[Subgoal], repaired: list[Su
                 return stop
             taken = candidate in repaired
             if (taken and not second_pass) or (repaired and repaired[-1] == candidate) \
-                    or not walker.applicable(candidate):
-                continue
+                    or not walker.applicable(candidate) or walker.after(candidate) == walker.state:
+                continue  # a step that changes nothing is no step
             edits.append(Edit("complete", len(repaired), candidate, "towards the unmet goal"))
             walker.take(candidate, repaired)
     return None

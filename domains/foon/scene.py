@@ -39,12 +39,15 @@ class Scene:
 
     def already(self, subgoal: Subgoal) -> bool:
         """A step that would change nothing is no step: a switch to the setting the
-        appliance already has (FOON turns the stove on again for the second pan), or a move
+        appliance already has (FOON turns the stove on again for the second pan), a lid to
+        the setting it has, or a move
         of a thing to where it already lies (FOON flags the salad greens again as they stay
         in the bowl)."""
         if "switch" in subgoal.actions:
             return subgoal.object in self.appliances \
                 and (subgoal.object in self.powered) == (subgoal.relation == "on")
+        if "open" in subgoal.actions:
+            return (subgoal.object in self.closed) == (subgoal.relation == "closed")
         lies = self.where.get(subgoal.object) \
             or (("on", TABLE) if subgoal.object in self.unplaced else None)
         return set(subgoal.actions) <= MOVING_SKILLS and lies == (subgoal.relation, subgoal.target)

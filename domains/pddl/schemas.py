@@ -184,7 +184,10 @@ def _precondition(skill: str, x, t, r, v: Vocabulary, facts: Facts):
                    Or(And(Equals(r, v.relations["power_on"]), Not(v.powered(x))),
                       And(Equals(r, v.relations["power_off"]), v.powered(x))))
     if skill == "open":
-        return And(Equals(x, t), Not(v.item(x)))
+        # Like a switch: only what is closed is opened, only what is open is closed.
+        return And(Equals(x, t), Not(v.item(x)),
+                   Or(And(Equals(r, v.relations["open"]), v.closed(x)),
+                      And(Equals(r, v.relations["closed"]), Not(v.closed(x)))))
     target_ready = And(Not(Equals(x, t)), Implies(v.item(t), v.exists(t)))
     if skill == "pick-and-place":
         # Food goes on food (the ham on the bread); a pan, a tool or a machine never does.

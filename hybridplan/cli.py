@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from typing import NoReturn
 
 from domains.errors import HybridPlanError
 
@@ -29,10 +30,18 @@ COMMANDS: dict[str, str] = {
 EPILOG = "Run 'hybridplan COMMAND --help' for a command's options. Errors in the input exit with code 2."
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """A parser whose usage errors are one line, as every other input error is (argparse's
+    own print the whole usage first); subcommand parsers are made of the same class."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     """The command line's parser, with the options of `command` (of none when None)."""
-    parser = argparse.ArgumentParser(prog="hybridplan", description=__doc__, epilog=EPILOG,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = OneLineParser(prog="hybridplan", description=__doc__, epilog=EPILOG,
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
     subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
                                        title="commands")
     for name, summary in COMMANDS.items():

@@ -1,9 +1,18 @@
 """Wire the motion checker to a symbolic plan: each grounded step becomes a MotionStep,
-with its source found by following the plan's own effects from the initial state."""
+with its source found by following the plan's own effects from the initial state.
+
+pybullet's C code writes its build time and a b3Warning for every URDF link without
+inertia straight to file descriptor 2, where Python cannot catch it; unless `verbose`,
+descriptor 2 points at /dev/null while pybullet loads, connects and loads the robot.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import os
+import sys
+import time
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import replace
 from pathlib import Path
 
@@ -12,7 +21,6 @@ from domains.core import Subgoal
 from domains.kinds import CONTAINER, SKILL_TOOL_CATEGORIES, TOOL
 from domains.pddl.compile import CompiledProblem
 from hybridplan.report import StepReport
-from verify.motion.check import MotionChecker
 from verify.motion.step import MotionStep
 
 
@@ -50,15 +58,24 @@ def initial_scene(compiled: CompiledProblem, kitchen: Kitchen) -> tuple[dict[str
 
 
 def check_motion(compiled: CompiledProblem, plan: Sequence[Subgoal], steps: tuple[StepReport, ...],
-                 kitchen: Kitchen, snapshots: Path | None = None
-                 ) -> tuple[tuple[StepReport, ...], str | None]:
+                 kitchen: Kitchen, snapshots: Path | None = None, deadline: float = float("inf"),
+                 verbose: bool = False) -> tuple[tuple[StepReport, ...], str | None]:
     """Every step's motion verdict; the first infeasible step's reason, if any. Steps after
-    an infeasible one are not checked (the scene would not be where the plan says)."""
+    an infeasible one are not checked (the scene would not be where the plan says), nor
+    those after `deadline` (a time.perf_counter() value) has passed."""
     checked = list(steps)
-    with MotionChecker(kitchen) as checker:
-        # Kitchen objects stand at their fixed poses; the scene places the rest.
-        checker.reset(*initial_scene(compiled, kitchen))
+    with silenced_stderr(not verbose):
+        # Imported here: importing pybullet prints its build time.
+        from verify.motion.check import MotionChecker
+
+        checker = MotionChecker(kitchen)
+    with checker:
+        with silenced_stderr(not verbose):
+            # Kitchen objects stand at their fixed poses; the scene places the rest.
+            checker.reset(*initial_scene(compiled, kitchen))
         for index, step in enumerate(motion_steps(compiled, plan, kitchen)):
+            if time.perf_counter() > deadline:
+                return tuple(checked), f"the time limit was spent before step {index}'s motion was checked"
             verdict = checker.check(step)
             checked[index] = replace(checked[index], motion={
                 "feasible": verdict.feasible, "reason": verdict.reason, "seconds": round(verdict.seconds, 4)})
@@ -67,3 +84,22 @@ def check_motion(compiled: CompiledProblem, plan: Sequence[Subgoal], steps: tupl
             if not verdict.feasible:
                 return tuple(checked), f"step {index} {plan[index]}: {verdict.reason}"
     return tuple(checked), None
+
+
+@contextmanager
+def silenced_stderr(silenced: bool = True) -> Iterator[None]:
+    """Point file descriptor 2 at /dev/null for the duration (when `silenced`), so C
+    libraries' chatter is dropped; Python's own sys.stderr is flushed first and after."""
+    if not silenced:
+        yield
+        return
+    sys.stderr.flush()
+    saved = os.dup(2)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 2)
+        yield
+    finally:
+        sys.stderr.flush()
+        os.dup2(saved, 2)
+        os.close(saved)

@@ -24,6 +24,7 @@ from domains.errors import UnknownNameError
 from domains.pddl.compile import CompiledProblem, compile_recipe
 from domains.recipe import Recipe
 from hybridplan.report import FAILED, REPAIRED, VERIFIED, PlanReport, StepReport
+from hybridplan.request import check_limits, normal_request, shown
 from hybridplan.resolve import MIN_RECIPE_SIMILARITY, Match, NameResolver, Resolution
 from learned.decode import Proposer, check_request, load_proposer
 from verify.repair import RepairOptions, repair_plan
@@ -64,18 +65,24 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
                     beams: int = 3, repair: bool = True, motion: bool = False,
                     time_limit: float = 30.0, proposer: Proposer | None = None,
                     resolver: NameResolver | None = None, snapshots: Path | None = None,
-                    planner_seconds: float = 0.0) -> PlanReport:
+                    planner_seconds: float = 0.0, verbose: bool = False) -> PlanReport:
     """Plan `recipe` with `ingredients` and check the plan; see PlanReport.status.
     With `motion`, every step is also run on the simulated arm, and with `snapshots` a
-    picture of the scene after each step is saved in that folder. `planner_seconds` lets
+    picture of the scene after each step is saved in that folder (`verbose`: with
+    pybullet's own messages on stderr). `planner_seconds` lets
     repair call Fast Downward (for that long a call) where the recipe's own steps cannot
     mend the plan; it is off by default because one call takes 5 to 50 s here. A custom
     `proposer` needs `candidates(recipe, ingredients, beams=...)`, called with the request
-    already checked."""
+    already checked. Names are normalised first (`hybridplan.request`); `time_limit` bounds
+    the whole call, checked between stages (a stage already running is not cut short)."""
+    request = normal_request(recipe, ingredients)
+    recipe, ingredients = request.recipe, list(request.ingredients)
+    check_limits(beams, time_limit, planner_seconds)
     check_request(recipe, ingredients, beams)
     kitchen = kitchen or DEFAULT_KITCHEN
     timings: dict[str, float] = {}
     clock = time.perf_counter()
+    deadline = clock + time_limit
 
     def lap(stage: str) -> None:
         nonlocal clock
@@ -85,23 +92,31 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
 
     fitted = fit_recipe(recipe, list(ingredients), resolver or default_resolver())
     lap("resolve")
-    report = dict(recipe=recipe, ingredients=tuple(ingredients), resolved=fitted.resolution.to_dict(),
-                  timings=timings)
+    normalised = {"normalised": request.renamed} if request.renamed else {}
+    report = dict(recipe=recipe, ingredients=tuple(ingredients),
+                  resolved={**normalised, **fitted.resolution.to_dict()}, timings=timings)
+    if not fitted.recipe.ingredients:
+        return PlanReport(status=FAILED, steps=(), reason=_nothing_kept(fitted), **report)
     missing = _missing_equipment(fitted.recipe, kitchen)
     if missing:
         return PlanReport(status=FAILED, steps=(), reason=f"the kitchen has no {missing}, "
                           f"which {fitted.template!r} needs", **report)
     candidates = (proposer or default_proposer()).candidates(recipe, list(ingredients), beams=beams)
     lap("propose")
+    if time.perf_counter() > deadline:
+        return PlanReport(status=FAILED, steps=(), reason=_out_of_time(time_limit, "proposing"),
+                          candidates=len(candidates), **report)
     named = {n for c in candidates for s in c.subgoals for n in (s.object, s.target)}
     compiled = compile_recipe(fitted.recipe, kitchen, fitted.affordances, fitted.extras,
                               named & set(kitchen.names()))
     lap("compile")
     report["candidates"] = len(candidates)
-    checks = MotionRequest(motion, snapshots, kitchen)
+    checks = MotionRequest(motion, snapshots, kitchen, deadline, verbose)
     best = candidates[0].subgoals if candidates else ()
     verdicts = []
     for candidate in candidates:
+        if verdicts and time.perf_counter() > deadline:
+            break  # the best candidate is always judged; repair and the report need a verdict
         verdicts.append(validate(compiled, candidate.subgoals))
         if verdicts[-1].valid:
             lap("validate")
@@ -110,9 +125,13 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
     if not repair:
         verdict = verdicts[0] if verdicts else validate(compiled, best)  # no candidate: the empty plan's
         return _finish(FAILED, compiled, best, verdict, (), checks, report, lap)
+    left = deadline - time.perf_counter()
+    if left <= 0:
+        verdict = verdicts[0] if verdicts else validate(compiled, best)
+        return _finish(FAILED, compiled, best, verdict, (), checks, report, lap,
+                       reason=_out_of_time(time_limit, "validating, before repair"))
     result = repair_plan(compiled, best, fitted.recipe.subgoals,
-                         RepairOptions(time_limit=max(1.0, time_limit - sum(timings.values())),
-                                       planner_seconds=planner_seconds))
+                         RepairOptions(time_limit=left, planner_seconds=planner_seconds))
     verdict = result.verdict
     lap("repair")
     edits = tuple(edit.to_dict() for edit in result.edits)
@@ -159,9 +178,29 @@ def _template(name: str, resolver: NameResolver) -> tuple[Recipe, Match | None]:
         return exact, None
     match = resolver.nearest(name, list(recipes))
     if match.similarity < MIN_RECIPE_SIMILARITY:
-        raise UnknownNameError(f"no known recipe resembles {name!r} (nearest: {match.name!r}, "
+        raise UnknownNameError(f"no known recipe resembles {shown(name)} (nearest: {match.name!r}, "
                                f"similarity {match.similarity:.2f})")
     return recipes[match.name], match
+
+
+# A reason names this many unknown ingredients, then counts the rest: it stays one line.
+NAMED_IN_REASON = 3
+
+
+def _nothing_kept(fitted: FittedRecipe) -> str:
+    """Why a request that keeps none of the recipe's ingredients cannot be planned: left
+    to compile, the recipe would have no step (or no goal) left."""
+    typed = list(fitted.resolution.typed_by.items())
+    unknown = "; ".join(f"{shown(name)} is not in the catalogue (nearest {match.name!r}, "
+                        f"similarity {match.similarity:.2f})" for name, match in typed[:NAMED_IN_REASON])
+    if len(typed) > NAMED_IN_REASON:
+        unknown += f"; and {len(typed) - NAMED_IN_REASON} more"
+    return (f"none of the ingredients given is one of {fitted.template!r}'s or can stand in for one"
+            + (f": {unknown}" if unknown else ""))
+
+
+def _out_of_time(time_limit: float, stage: str) -> str:
+    return f"the time limit of {time_limit:g} s was spent {stage}"
 
 
 def _missing_equipment(recipe: Recipe, kitchen: Kitchen) -> str | None:
@@ -177,6 +216,8 @@ class MotionRequest:
     wanted: bool
     snapshots: Path | None
     kitchen: Kitchen
+    deadline: float  # time.perf_counter() past which no further step is moved
+    verbose: bool    # let pybullet's own messages through
 
 
 def _finish(status: str, compiled: CompiledProblem, plan: Sequence[Subgoal], verdict: Verdict,
@@ -190,7 +231,8 @@ def _finish(status: str, compiled: CompiledProblem, plan: Sequence[Subgoal], ver
         from hybridplan.motion import check_motion
 
         steps, motion_failure = check_motion(compiled, plan, steps, motion.kitchen,
-                                             snapshots=motion.snapshots)
+                                             snapshots=motion.snapshots, deadline=motion.deadline,
+                                             verbose=motion.verbose)
         lap("motion")
         if motion_failure:
             status, reason = FAILED, motion_failure

@@ -176,14 +176,27 @@ def run_suite(cases: Sequence[Case], plan: Callable[..., PlanReport],
     return summary
 
 
+# Reports are for people and CI to read: the usual rw-r--r--, not mkstemp's private 0600.
+REPORT_MODE = 0o644
+
+
 def write_atomic(path: Path, text: str) -> None:
-    """Write `text` to `path` through a temporary file, so no half-written report is left."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    """Write `text` to `path` through a temporary file in the same folder, renamed over
+    `path` only once complete, so no half-written report is ever left; InvalidInputError
+    naming the path when it cannot be written."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    except OSError as error:
+        raise InvalidInputError(f"cannot write {path} ({error.strerror})") from None
     try:
         with os.fdopen(fd, "w") as handle:
             handle.write(text)
+            os.fchmod(handle.fileno(), REPORT_MODE)
         os.replace(tmp, path)
+    except OSError as error:
+        Path(tmp).unlink(missing_ok=True)
+        raise InvalidInputError(f"cannot write {path} ({error.strerror})") from None
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise

@@ -20,7 +20,7 @@ def listing(capsys, *argv: str) -> dict:
 
 
 def test_json_listing_shape(capsys):
-    data = listing(capsys, "--no-check")
+    data = listing(capsys)
     assert set(data) == {"recipes", "ingredients", "skills"}
     assert data["ingredients"] == len(ingredient_names()) >= 160
     assert data["skills"] == len(SKILLS)
@@ -37,7 +37,7 @@ def test_json_listing_shape(capsys):
 
 @pytest.mark.slow
 def test_every_gold_plan_is_listed_valid(capsys):
-    data = listing(capsys, "--no-plan")
+    data = listing(capsys, "--check")
     assert all(row["gold_valid"] is True for row in data["recipes"])
     assert all(row["planned"] is None for row in data["recipes"])
 
@@ -45,7 +45,7 @@ def test_every_gold_plan_is_listed_valid(capsys):
 @pytest.mark.slow
 def test_planned_column(capsys):
     pytest.importorskip("verify.planner")
-    data = listing(capsys, "--time-limit", "5")
+    data = listing(capsys, "--plan", "--time-limit", "5")
     planned = [row["planned"] for row in data["recipes"]]
     assert all(isinstance(p, bool) for p in planned)
     assert sum(planned) > 0
@@ -53,7 +53,7 @@ def test_planned_column(capsys):
 
 
 def test_text_listing(capsys):
-    assert main(["recipes", "--no-check"]) == 0
+    assert main(["recipes"]) == 0
     out = capsys.readouterr().out.splitlines()
     assert len(out) == len(load_recipes()) + 2
     assert out[-1] == f"{len(load_recipes())} recipes, {len(ingredient_names())} catalogue ingredients, {len(SKILLS)} skills"
@@ -76,5 +76,5 @@ def test_unknown_recipe_is_one_line_and_exit_2(capsys):
 
 
 def test_bad_time_limit_is_named(capsys):
-    assert main(["recipes", "--time-limit", "0"]) == 2
+    assert main(["recipes", "--plan", "--time-limit", "0"]) == 2
     assert "--time-limit" in capsys.readouterr().err

@@ -31,6 +31,7 @@ from domains.foon.split import split_names
 from domains.motions import read_motion
 from domains.pddl.compile import CompiledProblem, compile_recipe
 from domains.recipe import Recipe
+from hybridplan.commands.recipes import mark
 from verify.symbolic import validate
 
 DEFAULT_TIME_LIMIT = 10.0
@@ -214,8 +215,3 @@ def render(checks: list[RecipeCheck], summary: dict) -> str:
     lines += [f"  wait: {name}: {w}" for name, waits in summary["waits"].items() for w in waits]
     lines += [f"  {f['recipe']} [{f['stage']}] {f['reason']}" for f in summary["failures"]]
     return "\n".join(lines)
-
-
-def mark(value: bool | None) -> str:
-    """A yes/no/- cell for the text tables."""
-    return "-" if value is None else ("yes" if value else "no")

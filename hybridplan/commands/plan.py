@@ -4,35 +4,33 @@ from __future__ import annotations
 
 import argparse
 
+from hybridplan.commands.common import add_request_options, checked_ingredients
+
 
 def register(p: argparse.ArgumentParser) -> None:
     """Add the options of `hybridplan plan` to its parser."""
     p.description = __doc__
-    p.add_argument("recipe", help='a recipe name, e.g. "chocolate brownie"; unknown names use '
-                                  'the nearest known recipe')
-    p.add_argument("--ingredient", "-i", action="append", default=[], metavar="NAME",
-                   help="an ingredient at hand (repeat)")
+    add_request_options(p)
     p.add_argument("--format", choices=("text", "md", "json"), default="text",
                    help="text for a terminal, md for Markdown, json for a PlanReport (default text)")
     p.add_argument("--motion", action=argparse.BooleanOptionalAction, default=False,
                    help="also check every step's motion on the simulated UR5e (slower)")
-    p.add_argument("--beams", type=int, default=3, help="candidate plans to propose (default 3)")
     p.add_argument("--no-repair", action="store_true", help="report the proposal's verdict without repairing")
-    p.add_argument("--time-limit", type=float, default=30.0, help="seconds for the whole call (default 30)")
     p.add_argument("--planner-seconds", type=float, default=0.0,
                    help="let repair call Fast Downward for up to this long (default 0: off; it takes 5-50 s)")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    ingredients = checked_ingredients(args, args.planner_seconds)
     import torch
 
     from hybridplan.pipeline import plan_and_verify
 
     torch.set_num_threads(1)
-    report = plan_and_verify(args.recipe, args.ingredient, beams=args.beams, repair=not args.no_repair,
+    report = plan_and_verify(args.recipe, ingredients, beams=args.beams, repair=not args.no_repair,
                              motion=args.motion, time_limit=args.time_limit,
-                             planner_seconds=args.planner_seconds)
+                             planner_seconds=args.planner_seconds, verbose=args.verbose)
     if args.format == "json":
         print(report.to_json())
     elif args.format == "md":

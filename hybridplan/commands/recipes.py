@@ -1,7 +1,8 @@
 """`hybridplan recipes`: the cooking knowledge base, and whether each recipe plans.
 
-`hybridplan recipes` lists every recipe with its size, split, whether its gold subgoal
-sequence validates and whether Fast Downward finds a plan the validator accepts;
+`hybridplan recipes` lists every recipe with its size, split and ingredients, at once;
+`--check` also validates each gold subgoal sequence, and `--plan` also asks Fast Downward
+for a plan the validator accepts (minutes: a time limit per recipe);
 `hybridplan recipes show NAME` prints one recipe's subgoals, numbered.
 """
 
@@ -11,30 +12,26 @@ import argparse
 import json
 import sys
 
-from tqdm import tqdm
-
 from domains.cooking.catalogue import ingredient_names
-from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.cooking.recipes import get_recipe, load_recipes
 from domains.errors import InvalidInputError
-from domains.pddl.compile import compile_recipe
 from domains.recipe import Recipe
 from domains.skills import SKILLS
-from hybridplan.commands.foon import mark, plan_check
-from verify.symbolic import validate
 
-DEFAULT_TIME_LIMIT = 5.0
+# The figure in the README was planned with 60 s a recipe; 5 s found no plan for any.
+DEFAULT_TIME_LIMIT = 60.0
 
 
 def register(p: argparse.ArgumentParser) -> None:
     """Add the options of `hybridplan recipes` to its parser."""
     p.description = __doc__
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--no-plan", action="store_true", help="skip planning (planned is null)")
-    p.add_argument("--no-check", action="store_true",
-                   help="skip validation and planning (gold_valid and planned are null)")
-    p.add_argument("--time-limit", type=float, default=DEFAULT_TIME_LIMIT, metavar="S",
-                   help=f"Fast Downward seconds per recipe (default {DEFAULT_TIME_LIMIT:g})")
+    p.add_argument("--check", action="store_true",
+                   help="also validate each recipe's gold subgoals (gold_valid; loads the validator)")
+    p.add_argument("--plan", action="store_true",
+                   help="also validate, and plan each recipe with Fast Downward (planned; minutes)")
+    p.add_argument("--time-limit", type=float, default=None, metavar="S",
+                   help=f"with --plan: Fast Downward seconds per recipe (default {DEFAULT_TIME_LIMIT:g})")
     p.set_defaults(run=run_list)
     actions = p.add_subparsers(dest="recipes_command", metavar="ACTION", title="actions",
                               description="without an action: list every recipe")
@@ -52,15 +49,28 @@ def run_show(args: argparse.Namespace) -> int:
 
 
 def run_list(args: argparse.Namespace) -> int:
-    if args.time_limit <= 0:
-        raise InvalidInputError(f"--time-limit must be positive, not {args.time_limit}")
+    time_limit = _time_limit(args)
     recipes = load_recipes()
-    time_limit = None if args.no_plan or args.no_check else args.time_limit
-    entries = [entry(recipe, check=not args.no_check, time_limit=time_limit)
-               for recipe in tqdm(recipes, desc="recipes", unit="recipe", file=sys.stderr)]
+    if args.check or args.plan:
+        from tqdm import tqdm  # a progress bar only where there is something to wait for
+
+        recipes = tqdm(recipes, desc="recipes", unit="recipe", file=sys.stderr)
+    entries = [entry(recipe, check=args.check or args.plan, time_limit=time_limit) for recipe in recipes]
     listing = {"recipes": entries, "ingredients": len(ingredient_names()), "skills": len(SKILLS)}
     print(json.dumps(listing, indent=2) if args.json else render(listing))
     return 0
+
+
+def _time_limit(args: argparse.Namespace) -> float | None:
+    """Fast Downward's seconds per recipe with --plan, None without; InvalidInputError
+    for a limit that is not positive or given without --plan."""
+    if args.time_limit is None:
+        return DEFAULT_TIME_LIMIT if args.plan else None
+    if not 0 < args.time_limit < float("inf"):
+        raise InvalidInputError(f"--time-limit {args.time_limit:g}: give a positive number of seconds")
+    if not args.plan:
+        raise InvalidInputError(f"--time-limit {args.time_limit:g}: give it with --plan")
+    return args.time_limit
 
 
 def entry(recipe: Recipe, check: bool, time_limit: float | None) -> dict:
@@ -69,11 +79,22 @@ def entry(recipe: Recipe, check: bool, time_limit: float | None) -> dict:
            "ingredients": list(recipe.ingredients), "split": recipe.split,
            "gold_valid": None, "planned": None}
     if check:
+        # Imported here: unified-planning alone takes seconds to load.
+        from domains.cooking.kitchen import DEFAULT_KITCHEN
+        from domains.pddl.compile import compile_recipe
+        from hybridplan.commands.foon import plan_check
+        from verify.symbolic import validate
+
         compiled = compile_recipe(recipe, DEFAULT_KITCHEN)
         row["gold_valid"] = validate(compiled, recipe.subgoals).valid
         if time_limit is not None:
             row["planned"] = plan_check(compiled, time_limit)[0]
     return row
+
+
+def mark(value: bool | None) -> str:
+    """A yes/no/- cell for the text table."""
+    return "-" if value is None else ("yes" if value else "no")
 
 
 def render(listing: dict) -> str:

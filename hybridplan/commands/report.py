@@ -11,6 +11,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from hybridplan.commands.common import writable_file
 from hybridplan.suite import DEFAULT_SUITE, load_suite, run_suite, write_atomic
 
 
@@ -29,6 +30,8 @@ def register(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    for flag, path in (("--md", args.md), ("--junit", args.junit), ("--json", args.json)):
+        writable_file(path, flag)  # before the suite runs: minutes of work must not be lost
     import torch
 
     from hybridplan.pipeline import plan_and_verify

@@ -1,0 +1,74 @@
+"""Checks the commands share, made before any model loads, so a bad option costs no wait."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+from pathlib import Path
+
+from domains.errors import InvalidInputError
+from hybridplan.request import MAX_BEAMS, check_limits, normal_request, split_commas
+
+OPTION_NAMES = ("--beams", "--time-limit", "--planner-seconds")
+
+
+def add_request_options(p: argparse.ArgumentParser) -> None:
+    """The recipe, its ingredients and the limits of one plan_and_verify call."""
+    p.add_argument("recipe", help='a recipe name, e.g. "chocolate brownie"; unknown names use '
+                                  'the nearest known recipe')
+    p.add_argument("--ingredient", "-i", action="append", default=[], metavar="NAME",
+                   help='an ingredient at hand (repeat; "bread, ham" is read as two). Names are '
+                        "matched ignoring case, extra spaces and a plural ending")
+    p.add_argument("--beams", type=int, default=3,
+                   help=f"candidate plans to propose, 1 to {MAX_BEAMS} (default 3)")
+    p.add_argument("--time-limit", type=float, default=30.0, metavar="S",
+                   help="seconds for the whole call: proposal, repair and motion (default 30)")
+    p.add_argument("--verbose", action="store_true",
+                   help="let the simulator (pybullet) print its own messages on stderr")
+
+
+def checked_ingredients(args: argparse.Namespace, planner_seconds: float = 0.0) -> list[str]:
+    """The `-i` names with commas split (a notice on stderr for each), every name and
+    limit checked as plan_and_verify will check them."""
+    check_limits(args.beams, args.time_limit, planner_seconds, OPTION_NAMES)
+    parts, notices = split_commas(args.ingredient)
+    for notice in notices:
+        print(f"notice: {notice}", file=sys.stderr)
+    normal_request(args.recipe, parts)
+    return parts
+
+
+def writable_folder(path: Path, flag: str) -> Path:
+    """`path`, made if need be, once a file can be created in it; InvalidInputError with
+    the reason otherwise."""
+    if path.exists() and not path.is_dir():
+        raise InvalidInputError(f"{flag} {path}: is a file, not a folder")
+    problem = _cannot_write_in(path)
+    if problem:
+        raise InvalidInputError(f"{flag} {path}: cannot write there ({problem})")
+    return path
+
+
+def writable_file(path: Path | None, flag: str) -> None:
+    """Nothing when `path` is None or a report could be written there; InvalidInputError
+    naming the option otherwise."""
+    if path is None:
+        return
+    if path.is_dir():
+        raise InvalidInputError(f"{flag} {path}: is a folder, not a file")
+    problem = _cannot_write_in(path.parent)
+    if problem:
+        raise InvalidInputError(f"{flag} {path}: cannot write there ({problem})")
+
+
+def _cannot_write_in(folder: Path) -> str | None:
+    """Why no file can be made in `folder` (made first if need be), or None. Tried, not
+    guessed from permission bits, which root ignores and network file systems misreport."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as error:
+        return error.strerror or type(error).__name__
+    return None

@@ -1,0 +1,141 @@
+"""A request as people type it, checked and brought to the catalogue's spelling.
+
+Its limits (beams, seconds) must be in range. Its names are refused when no spelling could
+make them sense (control characters, blank, too long) and otherwise normalised: lower
+case, single spaces, and a simple plural or singular where only that form is in the
+catalogue ("tomatoes" -> "tomato", "olive" -> "olives"). Two names that normalise to one
+ingredient are an error, as two identical names are: the request is ambiguous about how
+much was meant, and guessing would hide a typo. Torch-free, so the command line can check
+a request before loading any model.
+"""
+
+from __future__ import annotations
+
+import math
+import unicodedata
+from collections.abc import Collection, Sequence
+from dataclasses import dataclass
+
+from domains.cooking.catalogue import CATALOGUE
+from domains.errors import InvalidInputError
+
+# Error messages echo at most this many characters of a name, so a pasted paragraph
+# cannot flood the terminal.
+MAX_ECHO = 80
+# The catalogue's longest name is under 30 characters; a name past this is not a name.
+MAX_NAME_LENGTH = 100
+# More beams than this found no better plan on the suite and each costs a validation;
+# --beams 1000 ran for minutes.
+MAX_BEAMS = 16
+LIMIT_NAMES = ("beams", "time_limit", "planner_seconds")  # as plan_and_verify calls them
+
+
+def shown(name: object) -> str:
+    """`name` quoted for an error message, cut to MAX_ECHO characters of it with an
+    ellipsis; anything but text as its repr, cut alike."""
+    if not isinstance(name, str):
+        text = repr(name)
+        return text if len(text) <= MAX_ECHO else text[:MAX_ECHO - 1] + "…"
+    if len(name) <= MAX_ECHO:
+        return repr(name)
+    return repr(name[:MAX_ECHO - 1]) + "…"
+
+
+def check_name(name: object, what: str) -> str:
+    """`name` itself when it can be a name; InvalidInputError naming it otherwise.
+    `what` says which input it is ("ingredient", "recipe name")."""
+    if not isinstance(name, str):
+        raise InvalidInputError(f"{what} {shown(name)} is not text")
+    control = next((c for c in name if unicodedata.category(c) == "Cc"), None)
+    if control is not None:
+        raise InvalidInputError(f"{what} {shown(name)} contains a control character "
+                                f"({_control_name(control)}); give names on one line")
+    if not name.strip():
+        raise InvalidInputError(f"{what} {shown(name)} is blank")
+    if len(name) > MAX_NAME_LENGTH:
+        raise InvalidInputError(f"{what} {shown(name)} is {len(name)} characters long, "
+                                f"at most {MAX_NAME_LENGTH}")
+    return name
+
+
+def _control_name(char: str) -> str:
+    return {"\n": "a newline", "\r": "a carriage return", "\t": "a tab", "\0": "NUL"}.get(
+        char, f"U+{ord(char):04X}")
+
+
+def normal_name(name: str, known: Collection[str] = CATALOGUE) -> str:
+    """Lower case, single spaces, and the singular or plural that `known` holds when it
+    holds only that one."""
+    text = " ".join(name.lower().split())
+    if text in known:
+        return text
+    return next((form for form in _number_forms(text) if form in known), text)
+
+
+def _number_forms(text: str) -> tuple[str, ...]:
+    """The simple English singulars of `text`, then its plural ("berries" -> "berry",
+    "tomatoes" -> "tomato", "eggs" -> "egg"; "olive" -> "olives")."""
+    forms = []
+    if text.endswith("ies"):
+        forms.append(text[:-3] + "y")
+    if text.endswith("es"):
+        forms.append(text[:-2])
+    if text.endswith("s") and not text.endswith("ss"):
+        forms.append(text[:-1])
+    forms.append(text + "s")
+    return tuple(forms)
+
+
+def split_commas(names: Sequence[str]) -> tuple[list[str], list[str]]:
+    """Each name with commas split into its parts, and a notice for each one split:
+    `-i "bread, turkey, ham"` is three ingredients, not one."""
+    parts: list[str] = []
+    notices: list[str] = []
+    for name in names:
+        pieces = [p.strip() for p in name.split(",")] if "," in name else [name]
+        kept = [p for p in pieces if p]
+        if len(pieces) > 1:
+            notices.append(f"{shown(name)} read as {len(kept)} ingredients: {', '.join(map(repr, kept))}")
+        parts.extend(kept)
+    return parts, notices
+
+
+@dataclass(frozen=True)
+class NormalRequest:
+    recipe: str
+    ingredients: tuple[str, ...]
+    renamed: dict[str, str]  # a given name -> its normal form, where the two differ
+
+
+def normal_request(recipe: object, ingredients: object) -> NormalRequest:
+    """The request with every name checked and normalised; InvalidInputError naming the
+    first bad name, or the two that became one ingredient."""
+    recipe = check_name(recipe, "recipe name")
+    if isinstance(ingredients, (str, bytes)) or not isinstance(ingredients, Sequence):
+        raise InvalidInputError(f"ingredients must be a list of names, got {shown(ingredients)}")
+    first_spelling: dict[str, str] = {}
+    renamed: dict[str, str] = {}
+    for given in ingredients:
+        name = normal_name(check_name(given, "ingredient"))
+        if name in first_spelling:
+            earlier = first_spelling[name]
+            spellings = f" (as {shown(earlier)} and {shown(given)})" if earlier != given else ""
+            raise InvalidInputError(f"ingredient {shown(name)} is given twice{spellings}")
+        first_spelling[name] = given
+        if name != given:
+            renamed[given] = name
+    return NormalRequest(" ".join(recipe.lower().split()), tuple(first_spelling), renamed)
+
+
+def check_limits(beams: object, time_limit: object, planner_seconds: object,
+                 names: tuple[str, str, str] = LIMIT_NAMES) -> None:
+    """InvalidInputError, naming the input by `names`, for beams outside 1..MAX_BEAMS, a
+    time limit that is not a positive number of seconds or planner seconds below zero
+    (NaN and infinity are refused: NaN compares false with every bound)."""
+    if not isinstance(beams, int) or isinstance(beams, bool) or not 1 <= beams <= MAX_BEAMS:
+        raise InvalidInputError(f"{names[0]} {beams!r}: give 1 to {MAX_BEAMS} candidate plans")
+    for name, value, positive in ((names[1], time_limit, True), (names[2], planner_seconds, False)):
+        number = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+        if not number or value < 0 or (positive and value == 0):
+            wanted = "a positive number of seconds" if positive else "zero or more seconds"
+            raise InvalidInputError(f"{name} {value!r}: give {wanted}")

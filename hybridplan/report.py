@@ -31,10 +31,12 @@ class PlanReport:
     ingredients: tuple[str, ...]
     status: str                    # verified | repaired | failed
     steps: tuple[StepReport, ...]
-    reason: str | None = None      # why it failed
+    reason: str | None = None      # why it failed: the validator's, the motion check's, the time
+                                   # limit spent, or none of the ingredients given fits the recipe
     repairs: tuple[dict, ...] = ()
     timings: dict = field(default_factory=dict)
-    resolved: dict = field(default_factory=dict)  # names matched to the knowledge base
+    resolved: dict = field(default_factory=dict)  # names matched to the knowledge base; under
+    # "normalised", each given name spelt otherwise than the catalogue -> its catalogue spelling
     candidates: int = 0
 
     @property

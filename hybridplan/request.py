@@ -45,7 +45,7 @@ def check_name(name: object, what: str) -> str:
     """`name` itself when it can be a name; InvalidInputError naming it otherwise.
     `what` says which input it is ("ingredient", "recipe name")."""
     if not isinstance(name, str):
-        raise InvalidInputError(f"{what} {shown(name)} is not text")
+        raise InvalidInputError(f"{what} {shown(name)} is not a string")
     control = next((c for c in name if unicodedata.category(c) == "Cc"), None)
     if control is not None:
         raise InvalidInputError(f"{what} {shown(name)} contains a control character "
@@ -135,7 +135,8 @@ def check_limits(beams: object, time_limit: object, planner_seconds: object,
     if not isinstance(beams, int) or isinstance(beams, bool) or not 1 <= beams <= MAX_BEAMS:
         raise InvalidInputError(f"{names[0]} {beams!r}: give 1 to {MAX_BEAMS} candidate plans")
     for name, value, positive in ((names[1], time_limit, True), (names[2], planner_seconds, False)):
-        number = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-        if not number or value < 0 or (positive and value == 0):
+        seconds = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) \
+            and (value > 0 or (value == 0 and not positive))
+        if not seconds:
             wanted = "a positive number of seconds" if positive else "zero or more seconds"
             raise InvalidInputError(f"{name} {value!r}: give {wanted}")

@@ -219,7 +219,8 @@ def test_normalised_names_plan_as_the_catalogue_names(capsys):
 
 def test_a_comma_separated_ingredient_is_split_with_a_notice(capsys):
     code, out, err = run(capsys, "plan", "peanut butter and jelly sandwich",
-                         "-i", "bread, peanut butter,jelly", "-i", "banana", "-i", "honey", "--format", "json")
+                         "-i", "bread, peanut butter,jelly", "-i", "banana", "-i", "honey",
+                         "--format", "json")
     assert code == 0 and json.loads(out)["ingredients"] == PBJ
     assert err.splitlines() == ["notice: 'bread, peanut butter,jelly' read as 3 ingredients: "
                                 "'bread', 'peanut butter', 'jelly'"]
@@ -232,7 +233,7 @@ def test_split_commas_drops_empty_parts():
 def test_the_request_is_checked_without_a_model():
     with pytest.raises(InvalidInputError, match="ingredients must be a list"):
         normal_request("club sandwich", "bread")
-    with pytest.raises(InvalidInputError, match="ingredient 3 is not text"):
+    with pytest.raises(InvalidInputError, match="ingredient 3 is not a string"):
         normal_request("club sandwich", ["bread", 3])
 
 
@@ -240,7 +241,8 @@ def test_the_request_is_checked_without_a_model():
 
 def test_recipes_lists_without_loading_the_validator():
     probe = ("import io, json, sys, contextlib\nfrom hybridplan.cli import main\n"
-             "with contextlib.redirect_stdout(io.StringIO()) as out:\n    code = main(['recipes', '--json'])\n"
+             "with contextlib.redirect_stdout(io.StringIO()) as out:\n"
+             "    code = main(['recipes', '--json'])\n"
              "rows = json.loads(out.getvalue())['recipes']\n"
              "print(json.dumps([code, [r['gold_valid'] for r in rows] + [r['planned'] for r in rows],"
              " [m for m in ('unified_planning', 'torch', 'tqdm') if m in sys.modules]]))")

@@ -56,7 +56,8 @@ def test_text_listing(capsys):
     assert main(["recipes"]) == 0
     out = capsys.readouterr().out.splitlines()
     assert len(out) == len(load_recipes()) + 2
-    assert out[-1] == f"{len(load_recipes())} recipes, {len(ingredient_names())} catalogue ingredients, {len(SKILLS)} skills"
+    assert out[-1] == (f"{len(load_recipes())} recipes, {len(ingredient_names())} catalogue ingredients, "
+                       f"{len(SKILLS)} skills")
 
 
 def test_show_numbers_the_subgoals(capsys):

@@ -12,6 +12,7 @@ from collections.abc import Iterable
 
 import networkx as nx
 
+from domains.errors import CompileError
 from domains.foon.model import FunctionalUnit, ObjectNode, State, Subgraph
 from domains.kinds import classify
 
@@ -44,6 +45,8 @@ def goal_nodes(subgraph: Subgraph) -> list[ObjectNode]:
     (0073 also marks its drinking glass). Files without marks fall back to the last
     unit's food outputs, and to all of its outputs if that leaves none.
     """
+    if not subgraph.units:
+        raise CompileError(f"recipe {subgraph.name!r} has no steps")
     kinds = classify(subgraph)
     for unit in reversed(subgraph.units):
         marked = [n for n in unit.outputs if n.goal_mark is not None]

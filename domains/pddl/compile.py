@@ -148,6 +148,8 @@ def compile_recipe(recipe: Recipe, kitchen: Kitchen, affordances: AffordanceLook
                    extra_items: Iterable[str] = (), extra_places: Iterable[str] = ()) -> CompiledProblem:
     """The planning problem of `recipe` in `kitchen`. Raises UnsupportedMotionError for a
     motion no skill covers, CompileError when the recipe leaves nothing to achieve."""
+    if not recipe.subgraph.units:
+        raise CompileError(f"recipe {recipe.name!r} has no steps left")
     for index, unit in enumerate(recipe.subgraph.units):
         unit_skills(unit, f"{recipe.name}, unit {index + 1}")
     world = build_world(recipe.reading, kitchen, affordances, extra_items, extra_places)

@@ -17,10 +17,18 @@ from domains.errors import InvalidInputError, UnknownNameError
 from learned.baselines import build_model
 from learned.dataset import ROOT, Vocab
 from learned.embedding_cache import atomic_save
-from learned.model import Proposal, config_from_dict
+from learned.model import ModelConfig, Proposal
 
 MODELS_DIR = ROOT / "data" / "models"
 DEFAULT_CHECKPOINT = MODELS_DIR / "ours.pt"
+
+# what the models of configs written before these fields existed had
+_LEGACY = {"step_positions": False, "gate_reads_query": False, "object_records": False}
+
+
+def config_from_dict(stored: dict) -> ModelConfig:
+    """A stored config; a field it predates takes the value its model was trained with."""
+    return ModelConfig(**{**_LEGACY, **stored})
 
 
 @dataclass

@@ -57,15 +57,6 @@ class ModelConfig:
         return asdict(self)
 
 
-# what the models of configs written before these fields existed had
-_LEGACY = {"step_positions": False, "gate_reads_query": False, "object_records": False}
-
-
-def config_from_dict(stored: dict) -> ModelConfig:
-    """A stored config; a field it predates takes the value its model was trained with."""
-    return ModelConfig(**{**_LEGACY, **stored})
-
-
 @dataclass
 class Context:
     """The encoder's output for a batch; every field is batch-first so beams can index it."""

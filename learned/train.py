@@ -18,7 +18,7 @@ from tqdm import tqdm
 from domains.errors import InvalidInputError
 from learned.baselines import MODELS, build_model, records_refusal
 from learned.batch import collate
-from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, resume_path, save_checkpoint
+from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, config_from_dict, resume_path, save_checkpoint
 from learned.dataset import (
     Dataset,
     DatasetOptions,
@@ -28,7 +28,7 @@ from learned.dataset import (
     save_dataset,
 )
 from learned.embedding_cache import EmbeddingCache, atomic_save
-from learned.model import ModelConfig, config_from_dict
+from learned.model import ModelConfig
 
 
 @dataclass(frozen=True)

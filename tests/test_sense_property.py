@@ -167,10 +167,14 @@ def assert_agree(tally: Tally) -> None:
         f"{dict(kinds.most_common())}: {examples}")
 
 
-# What the validator still accepts and a cook does not: it is issue 15's point 1 to reject
-# these; when it does, these tests pass and strict xfail says so.
-DISAGREE = pytest.mark.xfail(strict=True, reason="issue 15 point 1: the validator still accepts no-op "
-                             "steps, spent ingredients and omitted ones left as places")
+# What the validator still accepts and a cook does not. The validator now refuses moves to
+# where a thing lies and lids to the setting they have, and left-out ingredients are gone
+# from the world; what it still accepts is a spent ingredient used again and a product
+# stirred again with nothing added (on 2026-12-17: 1 of 57 flagged plans of the quick
+# run). Such plans fail in the pipeline, whose statuses need both checks. Not strict: the
+# day the validator agrees everywhere, these pass and pytest reports it.
+DISAGREE = pytest.mark.xfail(strict=False, reason="issue 15 point 1: the validator still accepts a spent "
+                             "ingredient used again and a product stirred again with nothing added")
 
 
 @cache

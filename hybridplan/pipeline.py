@@ -151,7 +151,10 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
 
 def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver) -> FittedRecipe:
     """The known recipe `name` names (or the nearest by title), with the given ingredients
-    standing in for its own: first by the substitution table, then by similarity."""
+    standing in for its own: first by the substitution table, then by similarity within
+    one catalogue kind (milk, a dairy, never stands in for pepper, a spice). A given
+    ingredient like no missing one of its kind is an extra, and the resolution says which
+    missing one it resembled and why it did not take its place."""
     template, title_match = _template(name, resolver)
     own = list(template.ingredients)
     missing = [i for i in own if i not in ingredients]
@@ -163,19 +166,51 @@ def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver) -> Fit
         if role is not None:
             renamed[role] = extra
             extras.remove(extra)
-    for extra, match in resolver.pair(extras, [m for m in missing if m not in renamed]).items():
+    unknown = [i for i in ingredients if i not in CATALOGUE]
+    typed_by = {i: resolver.nearest(i, list(CATALOGUE)) for i in unknown}
+    open_slots = [m for m in missing if m not in renamed]
+    for extra, match in _same_kind_pairs(extras, open_slots, resolver, typed_by).items():
         # A recipe matched by title has no ingredient list of the request's to keep to:
-        # every given ingredient takes the place of the most similar missing one.
+        # every given ingredient takes the place of the most similar missing one of its kind.
         if match.similarity >= MIN_STAND_IN_SIMILARITY or title_match is not None:
             renamed[match.name] = extra
             extras.remove(extra)
     omitted = tuple(m for m in missing if m not in renamed)
-    unknown = [i for i in ingredients if i not in CATALOGUE]
     resolution = Resolution(recipe=title_match, stand_ins={new: old for old, new in renamed.items()},
-                            omitted=omitted,
-                            typed_by={i: resolver.nearest(i, list(CATALOGUE)) for i in unknown})
+                            omitted=omitted, typed_by=typed_by,
+                            not_stand_ins=_unlike_kinds(extras, omitted, resolver, typed_by))
     fitted = omit_ingredients(rename_ingredients(template, renamed), omitted)
     return FittedRecipe(fitted, template.name, tuple(extras), resolution)
+
+
+def _kind(name: str, typed_by: dict[str, Match]) -> str | None:
+    """The catalogue kind of `name`, or of its nearest catalogue entry when it has none."""
+    entry = CATALOGUE.get(typed_by[name].name if name in typed_by else name)
+    return entry.kind if entry else None
+
+
+def _same_kind_pairs(given: list[str], slots: list[str], resolver: NameResolver,
+                     typed_by: dict[str, Match]) -> dict[str, Match]:
+    """Each given name paired with the most similar slot of its own kind (greedily, most
+    similar pairs first, as NameResolver.pair does), kind by kind."""
+    pairs: dict[str, Match] = {}
+    for kind in dict.fromkeys(_kind(g, typed_by) for g in given):
+        pairs |= resolver.pair([g for g in given if _kind(g, typed_by) == kind],
+                               [s for s in slots if _kind(s, typed_by) == kind])
+    return pairs
+
+
+def _unlike_kinds(extras: list[str], omitted: tuple[str, ...], resolver: NameResolver,
+                  typed_by: dict[str, Match]) -> dict[str, str]:
+    """Why each extra did not stand in for the left-out ingredient it resembles most,
+    where that one is of another kind: the report says so rather than force a bad swap."""
+    reasons: dict[str, str] = {}
+    for extra, match in resolver.pair(extras, list(omitted)).items():
+        kinds = _kind(extra, typed_by), _kind(match.name, typed_by)
+        if kinds[0] != kinds[1]:
+            reasons[extra] = (f"kind {kinds[0]}, not {kinds[1]} as {match.name!r} is: no stand-in "
+                              "for it, which is left out")
+    return reasons
 
 
 def _template(name: str, resolver: NameResolver) -> tuple[Recipe, Match | None]:

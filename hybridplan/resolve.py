@@ -32,6 +32,8 @@ class Resolution:
     stand_ins: dict[str, str] = field(default_factory=dict)  # given ingredient -> the recipe's it replaces
     omitted: tuple[str, ...] = ()  # recipe ingredients not at hand, left out
     typed_by: dict[str, Match] = field(default_factory=dict)  # name outside the catalogue -> nearest entry
+    # given ingredient kept as an extra -> why it is no stand-in for the left-out one it resembles
+    not_stand_ins: dict[str, str] = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         """The report's `resolved` object: only the kinds of matching that happened."""
@@ -44,6 +46,8 @@ class Resolution:
             data["omitted"] = list(self.omitted)
         if self.typed_by:
             data["typed_by"] = {name: match.to_dict() for name, match in self.typed_by.items()}
+        if self.not_stand_ins:
+            data["not_stand_ins"] = dict(self.not_stand_ins)
         return data
 
 

@@ -2,7 +2,9 @@
 
 A suite is a JSON list of cases: {"name", "recipe", "ingredients", "makeable" (default
 true), "kitchen_without" (kitchen objects taken away, default none)}. A makeable case
-passes when its plan is verified or repaired; an unmakeable one when it fails.
+passes when its plan is verified or repaired (and, where the case names the recipe a
+title resolves to, resolved to it); an unmakeable one when it fails. Built in: "default"
+(below) and "realistic" (`hybridplan.realistic`).
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -32,6 +35,9 @@ class Case:
     ingredients: tuple[str, ...]
     makeable: bool = True
     kitchen_without: tuple[str, ...] = ()
+    family: str = ""               # which kind of request, for the report's breakdown
+    why: str = ""                  # the expected outcome's reason, written before planning
+    resolves_to: str | None = None  # the recipe a near title must resolve to
 
     def kitchen(self) -> Kitchen:
         if not self.kitchen_without:
@@ -50,7 +56,22 @@ class CaseResult:
     def passed(self) -> bool:
         if self.report is None:
             return False
-        return self.report.ok if self.case.makeable else not self.report.ok
+        if not self.case.makeable:
+            return not self.report.ok
+        return self.report.ok and self.resolved_as_expected
+
+    @property
+    def resolved_as_expected(self) -> bool:
+        if self.case.resolves_to is None or self.report is None:
+            return True
+        nearest = self.report.resolved.get("recipe", {}).get("name", self.report.recipe)
+        return nearest == self.case.resolves_to
+
+    @property
+    def sense_flagged(self) -> bool:
+        """A plan called verified or repaired that the sense check objects to somewhere:
+        the pipeline should never let one through, so the report counts, not assumes, it."""
+        return self.report is not None and self.report.ok and any(s.sense for s in self.report.steps)
 
     @property
     def failure(self) -> str | None:
@@ -58,6 +79,9 @@ class CaseResult:
             return None
         if self.report is None:
             return f"error: {self.error}"
+        if self.case.makeable and not self.resolved_as_expected:
+            return f"{self.report.status}, but resolved to {self.report.resolved.get('recipe')}, " \
+                   f"not {self.case.resolves_to!r}"
         if self.case.makeable:
             return f"{self.report.status}: {self.report.reason}"
         return f"cannot be made, yet {self.report.status}"
@@ -82,8 +106,23 @@ class SuiteSummary:
                                          if repaired else None),
             "unmakeable_rejected": sum(r.passed for r in self.results if not r.case.makeable),
             "unmakeable": sum(not r.case.makeable for r in self.results),
-            "failures": [{"case": r.case.name, "reason": r.failure} for r in self.results if not r.passed],
+            "statuses": dict(Counter(r.report.status if r.report else "error" for r in self.results)),
+            "sense_flagged": sum(r.sense_flagged for r in self.results),
+            "by_family": self._by_family(),
+            "failures": [{"case": r.case.name, "family": r.case.family, "expected": r.case.why,
+                          "reason": r.failure} for r in self.results if not r.passed],
         }
+
+    def _by_family(self) -> dict[str, dict]:
+        """Per family of cases: how many, whether makeable, how many passed, the statuses."""
+        families: dict[str, dict] = {}
+        for r in self.results:
+            entry = families.setdefault(r.case.family or "unnamed", {
+                "cases": 0, "makeable": r.case.makeable, "passed": 0, "statuses": Counter()})
+            entry["cases"] += 1
+            entry["passed"] += r.passed
+            entry["statuses"][r.report.status if r.report else "error"] += 1
+        return {name: {**entry, "statuses": dict(entry["statuses"])} for name, entry in families.items()}
 
     def to_markdown(self) -> str:
         s = self.to_dict()
@@ -94,7 +133,9 @@ class SuiteSummary:
                  else "- no makeable cases",
                  f"- verified {s['verified']}, repaired {s['repaired']}, mean edits per repair "
                  f"{s['mean_edits_when_repaired'] or 0:.1f}",
-                 f"- cannot-be-made cases rejected: {s['unmakeable_rejected']} of {s['unmakeable']}", "",
+                 f"- cannot-be-made cases rejected: {s['unmakeable_rejected']} of {s['unmakeable']}",
+                 f"- statuses: {', '.join(f'{k} {v}' for k, v in s['statuses'].items())}; verified or "
+                 f"repaired plans the sense check flags: {s['sense_flagged']}", "",
                  "| case | recipe | status | passed |", "|---|---|---|---|"]
         for r in self.results:
             status = r.report.status if r.report else "error"
@@ -138,9 +179,14 @@ def default_suite() -> list[Case]:
 
 
 def load_suite(source: str) -> list[Case]:
-    """The built-in suite ("default") or a JSON file of cases."""
+    """A built-in suite ("default", "realistic") or a JSON file of cases."""
     if source == DEFAULT_SUITE:
         return default_suite()
+    # Imported here: the realistic suite builds its cases of this module's Case.
+    from hybridplan.realistic import REALISTIC_SUITE, realistic_suite
+
+    if source == REALISTIC_SUITE:
+        return realistic_suite()
     path = Path(source)
     try:
         data = json.loads(path.read_text())

@@ -12,6 +12,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from hybridplan.commands.common import writable_file
+from hybridplan.realistic import REALISTIC_SUITE
 from hybridplan.suite import DEFAULT_SUITE, load_suite, run_suite, write_atomic
 
 
@@ -19,7 +20,8 @@ def register(p: argparse.ArgumentParser) -> None:
     """Add the options of `hybridplan report` to its parser."""
     p.description = __doc__
     p.add_argument("suite", nargs="?", default=DEFAULT_SUITE,
-                   help=f'a JSON file of cases, or "{DEFAULT_SUITE}" (the built-in suite)')
+                   help=f'a JSON file of cases, "{DEFAULT_SUITE}" (the built-in suite) or '
+                        f'"{REALISTIC_SUITE}" (requests as people make them, generated with a fixed seed)')
     p.add_argument("--md", type=Path, help="write the Markdown report here")
     p.add_argument("--junit", type=Path, help="write the JUnit XML report here")
     p.add_argument("--json", type=Path, help="write the JSON summary here")

@@ -1,7 +1,8 @@
 """`hybridplan report SUITE`: plan and verify a suite of cases and write CI reports.
 
 Exits 1 when the verified-or-repaired rate of the makeable cases is below --min-verified,
-or a case that cannot be made is reported as made."""
+a case that cannot be made is reported as made, or a plan called verified or repaired has
+a step the sense check objects to."""
 
 from __future__ import annotations
 
@@ -50,6 +51,7 @@ def run(args: argparse.Namespace) -> int:
     rate = data["verified_or_repaired_rate"] or 0.0
     print(f"{data['cases']} cases: verified or repaired {rate:.1%} of {data['makeable']} makeable "
           f"({data['verified']} verified, {data['repaired']} repaired); "
-          f"cannot-be-made rejected {data['unmakeable_rejected']}/{data['unmakeable']}")
+          f"cannot-be-made rejected {data['unmakeable_rejected']}/{data['unmakeable']}; "
+          f"sense-flagged verified or repaired: {data['sense_flagged']}")
     unmakeable_ok = data["unmakeable_rejected"] == data["unmakeable"]
-    return 0 if rate >= args.min_verified and unmakeable_ok else 1
+    return 0 if rate >= args.min_verified and unmakeable_ok and not data["sense_flagged"] else 1

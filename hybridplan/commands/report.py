@@ -1,7 +1,8 @@
 """`hybridplan report SUITE`: plan and verify a suite of cases and write CI reports.
 
 Exits 1 when the verified-or-repaired rate of the makeable cases is below --min-verified,
-or a case that cannot be made is reported as made."""
+a case that cannot be made is reported as made, or a plan called verified or repaired has
+a step the sense check objects to."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from hybridplan.commands.common import writable_file
+from hybridplan.realistic import REALISTIC_SUITE
 from hybridplan.suite import DEFAULT_SUITE, load_suite, run_suite, write_atomic
 
 
@@ -19,7 +21,8 @@ def register(p: argparse.ArgumentParser) -> None:
     """Add the options of `hybridplan report` to its parser."""
     p.description = __doc__
     p.add_argument("suite", nargs="?", default=DEFAULT_SUITE,
-                   help=f'a JSON file of cases, or "{DEFAULT_SUITE}" (the built-in suite)')
+                   help=f'a JSON file of cases, "{DEFAULT_SUITE}" (the built-in suite) or '
+                        f'"{REALISTIC_SUITE}" (requests as people make them, generated with a fixed seed)')
     p.add_argument("--md", type=Path, help="write the Markdown report here")
     p.add_argument("--junit", type=Path, help="write the JUnit XML report here")
     p.add_argument("--json", type=Path, help="write the JSON summary here")
@@ -48,6 +51,7 @@ def run(args: argparse.Namespace) -> int:
     rate = data["verified_or_repaired_rate"] or 0.0
     print(f"{data['cases']} cases: verified or repaired {rate:.1%} of {data['makeable']} makeable "
           f"({data['verified']} verified, {data['repaired']} repaired); "
-          f"cannot-be-made rejected {data['unmakeable_rejected']}/{data['unmakeable']}")
+          f"cannot-be-made rejected {data['unmakeable_rejected']}/{data['unmakeable']}; "
+          f"sense-flagged verified or repaired: {data['sense_flagged']}")
     unmakeable_ok = data["unmakeable_rejected"] == data["unmakeable"]
-    return 0 if rate >= args.min_verified and unmakeable_ok else 1
+    return 0 if rate >= args.min_verified and unmakeable_ok and not data["sense_flagged"] else 1

@@ -17,7 +17,8 @@ from pathlib import Path
 from domains.cooking.adapt import omit_ingredients
 from domains.cooking.catalogue import CATALOGUE, affordances_of
 from domains.cooking.kitchen import DEFAULT_KITCHEN, Kitchen
-from domains.cooking.recipes import load_recipes
+from domains.cooking.mains import main_ingredients
+from domains.cooking.recipes import get_recipe, load_recipes
 from domains.cooking.substitutions import ROLES, rename_ingredients
 from domains.core import Subgoal, Verdict
 from domains.errors import UnknownNameError
@@ -98,6 +99,10 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
                   resolved={**normalised, **fitted.resolution.to_dict()}, timings=timings)
     if not fitted.recipe.ingredients:
         return PlanReport(status=FAILED, steps=(), reason=_nothing_kept(fitted), **report)
+    lost = [m for m in main_ingredients(get_recipe(fitted.template)) if m in fitted.resolution.omitted]
+    if lost:
+        return PlanReport(status=FAILED, steps=(), reason=f"without {', '.join(lost)} there is no "
+                          f"{fitted.template}: a main ingredient is not at hand", **report)
     missing = _missing_equipment(fitted.recipe, kitchen)
     if missing:
         return PlanReport(status=FAILED, steps=(), reason=f"the kitchen has no {missing}, "

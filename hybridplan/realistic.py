@@ -18,7 +18,7 @@ the knowledge base before anything is planned. The families:
 - cannot be made: only ingredients of kinds the recipe has none of -> not makeable (a
   stand-in must be of the same kind, and nothing of the recipe's is left).
 
-The main ingredients of a dish (`main_ingredients`): those its title names (a word of the
+The main ingredients of a dish (`domains.cooking.mains`): those its title names (a word of the
 ingredient, singular or plural, is a word of the title: "banana" in "banana bread",
 "cheddar cheese" in "grilled cheese sandwich"); for a title that names none, the ones a
 cook would name (`MAINS_UNNAMED`); and a sandwich's bread.
@@ -30,6 +30,7 @@ import random
 
 from domains.cooking.catalogue import CATALOGUE
 from domains.cooking.kitchen import DEFAULT_KITCHEN
+from domains.cooking.mains import main_ingredients
 from domains.cooking.recipes import load_recipes
 from domains.cooking.substitutions import ROLES
 from domains.recipe import Recipe
@@ -43,21 +44,6 @@ MISSING, MAIN_MISSING, EXTRAS, LOOSE, NEAR_TITLE, KITCHEN, CANNOT = (
     "missing", "main missing", "extras", "loose names", "near title", "kitchen without",
     "cannot be made")
 FAMILIES = (MISSING, MAIN_MISSING, EXTRAS, LOOSE, NEAR_TITLE, KITCHEN, CANNOT)
-
-# Dishes whose title names none of their ingredients: what a cook would say the dish is
-# made of. A fruit salad is any fruits: no one of them is main.
-MAINS_UNNAMED: dict[str, tuple[str, ...]] = {
-    "blt sandwich": ("bacon", "lettuce", "tomato"),
-    "caesar salad": ("romaine lettuce",),
-    "caprese salad": ("tomato", "mozzarella"),
-    "club sandwich": (),
-    "fruit salad": (),
-    "greek salad": ("cucumber", "tomato", "feta cheese"),
-    "hot chocolate": ("cocoa powder", "milk"),
-    "omelette": ("egg",),
-    "pancakes": ("flour",),
-    "vegetable frittata": ("egg",),
-}
 
 # Brand-style names as a shopping list spells them, for catalogue ingredients.
 BRANDED: dict[str, str] = {
@@ -85,29 +71,6 @@ NEAR_TITLES: tuple[tuple[str, str], ...] = (
     ("scrambled egg on toast", "scrambled eggs"), ("pb and j sandwich", "peanut butter and jelly sandwich"),
     ("spaghetti marinara", "spaghetti with tomato sauce"), ("banana cream pudding", "banana pudding"),
 )
-
-
-def main_ingredients(recipe: Recipe) -> tuple[str, ...]:
-    """The ingredients without which the dish is not itself (see the module's rule)."""
-    words = set(recipe.name.split())
-    named = [i for i in recipe.ingredients if any(_forms(w) & words for w in i.split())]
-    mains = named or list(MAINS_UNNAMED.get(recipe.name, ()))
-    if not named and recipe.name not in MAINS_UNNAMED:
-        raise ValueError(f"{recipe.name!r}: its title names no ingredient; say its main ones "
-                         "in MAINS_UNNAMED")
-    if recipe.category == "sandwich" and "bread" in recipe.ingredients:
-        mains.append("bread")
-    return tuple(dict.fromkeys(mains))
-
-
-def _forms(word: str) -> set[str]:
-    """`word`, its simple plurals and its simple singulars ("tomatoes" -> "tomato")."""
-    forms = {word, word + "s", word + "es"}
-    if word.endswith("s"):
-        forms.add(word[:-1])
-    if word.endswith("es"):
-        forms.add(word[:-2])
-    return forms
 
 
 def realistic_suite(seed: int = DEFAULT_SEED) -> list[Case]:

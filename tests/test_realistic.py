@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 from domains.cooking.catalogue import CATALOGUE
+from domains.cooking.mains import main_ingredients
 from domains.cooking.recipes import get_recipe, load_recipes
 from domains.cooking.substitutions import ROLES
 from hybridplan import realistic as rs
 from hybridplan.pipeline import default_resolver, fit_recipe, plan_and_verify
-from hybridplan.realistic import main_ingredients, realistic_suite
+from hybridplan.realistic import realistic_suite
 from hybridplan.request import normal_name
 from hybridplan.suite import load_suite, run_suite
 

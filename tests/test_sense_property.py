@@ -171,8 +171,9 @@ def assert_agree(tally: Tally) -> None:
 # where a thing lies and lids to the setting they have, and left-out ingredients are gone
 # from the world; what it still accepts is a spent ingredient used again and a product
 # stirred again with nothing added (on 2026-12-17: 1 of 57 flagged plans of the quick run,
-# 57 of 4,956 of the slow run's 10,000, against 665 before those rules). Such plans fail in the pipeline, whose statuses need both checks. Not strict: the
-# day the validator agrees everywhere, these pass and pytest reports it.
+# 57 of 4,956 of the slow run's 10,000, against 665 before those rules). Such plans fail
+# in the pipeline, whose statuses need both checks. Not strict: the day the validator
+# agrees everywhere, these pass and pytest reports it.
 DISAGREE = pytest.mark.xfail(strict=False, reason="issue 15 point 1: the validator still accepts a spent "
                              "ingredient used again and a product stirred again with nothing added")
 

@@ -113,7 +113,9 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
         return PlanReport(status=FAILED, steps=(), reason=_out_of_time(time_limit, "proposing"),
                           candidates=len(candidates), **report)
     named = {n for c in candidates for s in c.subgoals for n in (s.object, s.target)}
-    compiled = compile_recipe(fitted.recipe, kitchen, fitted.affordances, fitted.extras,
+    # An extra with no role in the recipe is reported unused (`resolved["unused"]`), not
+    # forced into the dish where no step of the recipe would put it.
+    compiled = compile_recipe(fitted.recipe, kitchen, fitted.affordances, (),
                               named & set(kitchen.names()))
     lap("compile")
     report["candidates"] = len(candidates)
@@ -183,7 +185,8 @@ def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver) -> Fit
     omitted = tuple(m for m in missing if m not in renamed)
     resolution = Resolution(recipe=title_match, stand_ins={new: old for old, new in renamed.items()},
                             omitted=omitted, typed_by=typed_by,
-                            not_stand_ins=_unlike_kinds(extras, omitted, resolver, typed_by))
+                            not_stand_ins=_unlike_kinds(extras, omitted, resolver, typed_by),
+                            unused=tuple(extras))
     fitted = omit_ingredients(rename_ingredients(template, renamed), omitted)
     return FittedRecipe(fitted, template.name, tuple(extras), resolution)
 

@@ -34,6 +34,9 @@ class Resolution:
     typed_by: dict[str, Match] = field(default_factory=dict)  # name outside the catalogue -> nearest entry
     # given ingredient kept as an extra -> why it is no stand-in for the left-out one it resembles
     not_stand_ins: dict[str, str] = field(default_factory=dict)
+    # given ingredients the recipe has no role for: no step uses them, and the plan is made
+    # without them (an egg is not put on the banana pudding's bananas)
+    unused: tuple[str, ...] = ()
 
     def to_dict(self) -> dict:
         """The report's `resolved` object: only the kinds of matching that happened."""
@@ -48,6 +51,8 @@ class Resolution:
             data["typed_by"] = {name: match.to_dict() for name, match in self.typed_by.items()}
         if self.not_stand_ins:
             data["not_stand_ins"] = dict(self.not_stand_ins)
+        if self.unused:
+            data["unused"] = list(self.unused)
         return data
 
 

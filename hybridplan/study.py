@@ -39,7 +39,7 @@ def run_study(time_limit: float = 60.0, recipes: Sequence[str] | None = None,
         report = plan_and_verify(recipe.name, ingredients, time_limit=time_limit)
         hybrid_seconds = time.perf_counter() - start
         fitted = fit_recipe(recipe.name, ingredients, default_resolver())
-        compiled = compile_recipe(fitted.recipe, DEFAULT_KITCHEN, fitted.affordances, fitted.extras)
+        compiled = compile_recipe(fitted.recipe, DEFAULT_KITCHEN, fitted.affordances)
         symbolic = plan_symbolic(compiled, SymbolicOptions(time_limit=time_limit))
         valid = bool(symbolic.subgoals) and validate(compiled, symbolic.subgoals).valid
         rows.append(StudyRow(recipe.name, recipe.split, len(recipe.subgoals), report.status,

@@ -43,7 +43,8 @@ def independent_verdict(name, ingredients, plan):
     """The validator's verdict on the final plan, computed afresh."""
     fitted = fit_recipe(name, ingredients, default_resolver())
     named = {n for s in plan for n in (s.object, s.target)}
-    compiled = compile_recipe(fitted.recipe, DEFAULT_KITCHEN, fitted.affordances, fitted.extras,
+    # Extras with no role are unused, as the pipeline compiles them: not in the world.
+    compiled = compile_recipe(fitted.recipe, DEFAULT_KITCHEN, fitted.affordances, (),
                               named & set(DEFAULT_KITCHEN.names()))
     return validate(compiled, plan)
 

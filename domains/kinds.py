@@ -61,6 +61,10 @@ VESSEL_WORDS = frozenset(
 PART_WORDS = frozenset("lid cover cup bowl jar pan pot rack tray plate door blade basket dish "
                        "sheet".split())
 WORK_SURFACE_WORDS = ("board",)
+# Cookware goes over the heat; tableware holds what is mixed or served. The first never goes
+# into or onto the second (a frying pan in a mixing bowl, a pot on a plate).
+COOKWARE_WORDS = ("pan", "pot", "skillet", "wok", "saucepan", "tray", "casserole")
+TABLEWARE_WORDS = ("bowl", "cup", "glass", "mug", "jar", "plate")
 
 # The skills a tool serves, by a word of its name.
 TOOL_WORD_SKILLS: dict[str, tuple[str, ...]] = {
@@ -117,6 +121,14 @@ def heat_relation(source: str) -> str:
 def label_of(instance: str) -> str:
     """The label an instance name stands for ("shaker#2" is a shaker)."""
     return instance.split("#", 1)[0]
+
+
+def is_cookware(name: str) -> bool:
+    return any(has_word(label_of(name), word) for word in COOKWARE_WORDS)
+
+
+def is_tableware(name: str) -> bool:
+    return any(has_word(label_of(name), word) for word in TABLEWARE_WORDS)
 
 
 def tool_skills(name: str) -> frozenset[str]:

@@ -51,3 +51,12 @@ def test_a_left_out_ingredient_is_no_place_either():
     compiled = compile_recipe(recipe, DEFAULT_KITCHEN)
     assert not set(compiled.world.kinds) & {"turkey", "cheddar cheese"}
     assert validate(compiled, list(recipe.subgoals)).valid
+
+
+def test_cookware_never_goes_into_tableware():
+    compiled, plan = gold("omelette")
+    pan = next(n for n, k in compiled.world.kinds.items() if k == "container" and "pan" in n)
+    bowl = next(n for n, k in compiled.world.kinds.items() if k == "container" and "bowl" in n)
+    verdict = validate(compiled, [Subgoal(("pick-and-place",), pan, "in", bowl)] + plan)
+    assert not verdict.valid and verdict.failing_step == 0
+    assert any("cookware(" in c for c in verdict.unsatisfied)

@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 
 from domains.cooking.catalogue import CATALOGUE
 from domains.core import Subgoal
-from domains.kinds import APPLIANCE, CONTAINER, ITEM, TOOL, has_word, label_of
+from domains.kinds import APPLIANCE, CONTAINER, ITEM, TOOL, is_cookware, is_tableware, label_of
 from domains.pddl.world import World
 from domains.skills import MOVING_SKILLS
 
@@ -51,10 +51,6 @@ FINDING_KINDS = (NO_OP, REPEATED_PRODUCT, USED_AFTER_CONSUMED, UNKNOWN_OBJECT, W
 
 # Skills that only food undergoes: nobody pours a bowl or heats a knife.
 FOOD_SKILLS = frozenset({"pour", "scoop", "sprinkle", "cut", "spread", "mix", "heat"})
-# Cookware that goes over the heat, and the vessels food is mixed or served in: the first
-# never goes into or onto the second (a frying pan in a mixing bowl).
-COOKWARE_WORDS = ("pan", "pot", "skillet", "wok", "saucepan", "tray", "casserole")
-TABLEWARE_WORDS = ("bowl", "cup", "glass", "mug", "jar", "plate")
 
 Found = tuple[str, str] | None  # a finding's kind and message, or none
 Step = tuple[tuple[str, ...], str, str, str]  # a subgoal with its names resolved
@@ -182,14 +178,9 @@ def _wrong_kind(world: World, subgoal: Subgoal, step: Step) -> Found:
         return WRONG_KIND, f"{subgoal.object!r} is food, not a thing to open or close"
     if "pick-and-place" in actions and kx in (CONTAINER, TOOL, APPLIANCE) and kt == ITEM:
         return WRONG_KIND, f"{what} does not go {subgoal.relation} food ({subgoal.target!r})"
-    if kx == CONTAINER and kt == CONTAINER and _named(x, COOKWARE_WORDS) \
-            and _named(t, TABLEWARE_WORDS):
+    if kx == CONTAINER and kt == CONTAINER and is_cookware(x) and is_tableware(t):
         return WRONG_KIND, f"cookware does not go {subgoal.relation} {subgoal.target!r}"
     return None
-
-
-def _named(instance: str, words: Sequence[str]) -> bool:
-    return any(has_word(label_of(instance), word) for word in words)
 
 
 def _gone(kitchen: _Kitchen, subgoal: Subgoal, step: Step) -> Found:

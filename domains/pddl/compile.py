@@ -8,7 +8,7 @@ FOON uses, the initial kitchen state and the finished dish as the goal.
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 from unified_planning.model import InstantaneousAction, Object, Problem, ProblemKind
@@ -17,7 +17,7 @@ from unified_planning.plans import ActionInstance, SequentialPlan
 from domains.cooking.kitchen import Kitchen
 from domains.core import Subgoal
 from domains.errors import CompileError
-from domains.kinds import APPLIANCE, CONTAINER, ITEM, TOOL
+from domains.kinds import APPLIANCE, CONTAINER, ITEM, TOOL, is_cookware, is_tableware
 from domains.motions import MOTION_SKILLS, unit_skills
 from domains.pddl.environment import quiet_environment
 from domains.pddl.schemas import (
@@ -161,6 +161,7 @@ def compile_world(world: World) -> CompiledProblem:
     problem = RecipeProblem(pddl_name(world.name) or "recipe")
     for fluent in (v.at, v.lies, v.placed, v.sealed, v.on_work_surface, v.exists, v.has,
                    v.powered, v.closed, v.item, v.product, v.heat_source, v.work_surface,
+                   v.cookware, v.tableware,
                    *v.equipped.values(), *v.affords.values()):
         problem.add_fluent(fluent, default_initial_value=False)
     problem.add_objects([*v.relations.values(), *v.states.values()])
@@ -224,13 +225,19 @@ def _initial_state(problem: Problem, world: World, v: Vocabulary, objects: dict[
     for product in world.products:
         problem.set_initial_value(v.product(objects[product]), True)
     for flag, names in ((v.powered, world.powered), (v.closed, world.closed),
-                        (v.heat_source, world.heat_sources), (v.work_surface, world.work_surfaces)):
+                        (v.heat_source, world.heat_sources), (v.work_surface, world.work_surfaces),
+                        (v.cookware, _vessels(world, is_cookware)),
+                        (v.tableware, _vessels(world, is_tableware))):
         for name in names:
             problem.set_initial_value(flag(objects[name]), True)
     for skills in world.tools.values():
         for skill in skills:
             if skill in v.equipped:
                 problem.set_initial_value(v.equipped[skill](), True)
+
+
+def _vessels(world: World, named: Callable[[str], bool]) -> set[str]:
+    return {name for name, kind in world.kinds.items() if kind == CONTAINER and named(name)}
 
 
 def _goals(problem: Problem, world: World, v: Vocabulary, objects: dict[str, Object]) -> None:

@@ -90,6 +90,8 @@ class Vocabulary:
     item: Fluent               # static: an ingredient or product
     product: Fluent            # static
     heat_source: Fluent        # static
+    cookware: Fluent           # static: a vessel that goes over the heat (a pan, a pot)
+    tableware: Fluent          # static: a vessel food is mixed or served in (a bowl, a plate)
     work_surface: Fluent       # static
     equipped: dict[str, Fluent]  # static, nullary, per tool skill: the kitchen can cut, ...
     affords: dict[str, Fluent]  # static, per affordance: pourable(x), ...
@@ -135,6 +137,7 @@ def make_vocabulary() -> Vocabulary:
         powered=unary("powered"), closed=unary("closed"), item=unary("item"),
         product=unary("product"),
         heat_source=unary("heat_source"), work_surface=unary("work_surface"),
+        cookware=unary("cookware"), tableware=unary("tableware"),
         equipped={skill: Fluent(f"tool_to_{skill}", boolean) for skill in TOOL_SKILLS},
         affords={a: unary(a) for a in AFFORDANCES},
         relations={name: Object(f"rel_{name}", kind) for name, kind in relation_types.items()},
@@ -190,8 +193,10 @@ def _precondition(skill: str, x, t, r, v: Vocabulary, facts: Facts):
                       And(Equals(r, v.relations["closed"]), Not(v.closed(x)))))
     target_ready = And(Not(Equals(x, t)), Implies(v.item(t), v.exists(t)))
     if skill == "pick-and-place":
-        # Food goes on food (the ham on the bread); a pan, a tool or a machine never does.
+        # Food goes on food (the ham on the bread); a pan, a tool or a machine never does,
+        # and cookware never goes into or onto tableware (a frying pan in a mixing bowl).
         return And(target_ready, Implies(v.item(t), v.item(x)),
+                   Not(And(v.cookware(x), v.tableware(t))),
                    Or(And(v.exists(x), _lies_somewhere(x, v)), _creatable(x, None, v, facts)))
     if skill in ("pour", "scoop", "sprinkle"):
         return And(target_ready,

@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 RELATIONS = ("in", "on")
+# A request names at most this many ingredients: the proposer attends over all of them.
+MAX_INGREDIENTS = 500
 
 
 @dataclass(frozen=True)

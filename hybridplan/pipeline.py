@@ -27,7 +27,7 @@ from domains.recipe import Recipe
 from hybridplan.report import FAILED, REPAIRED, VERIFIED, PlanReport, StepReport
 from hybridplan.request import check_limits, normal_request, shown
 from hybridplan.resolve import MIN_RECIPE_SIMILARITY, Match, NameResolver, Resolution
-from learned.decode import Proposer, check_request, load_proposer
+from learned.decode import Proposer, load_proposer
 from verify.repair import RepairOptions, repair_plan
 from verify.sense import SenseReport, check_sense
 from verify.symbolic import validate
@@ -80,7 +80,6 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
     request = normal_request(recipe, ingredients)
     recipe, ingredients = request.recipe, list(request.ingredients)
     check_limits(beams, time_limit, planner_seconds)
-    check_request(recipe, ingredients, beams)
     kitchen = kitchen or DEFAULT_KITCHEN
     timings: dict[str, float] = {}
     clock = time.perf_counter()

@@ -17,6 +17,7 @@ from collections.abc import Collection, Sequence
 from dataclasses import dataclass
 
 from domains.cooking.catalogue import CATALOGUE
+from domains.core import MAX_INGREDIENTS
 from domains.errors import InvalidInputError
 
 # Error messages echo at most this many characters of a name, so a pasted paragraph
@@ -108,11 +109,16 @@ class NormalRequest:
 
 
 def normal_request(recipe: object, ingredients: object) -> NormalRequest:
-    """The request with every name checked and normalised; InvalidInputError naming the
-    first bad name, or the two that became one ingredient."""
+    """The request with every name checked and normalised (the same bounds as
+    `learned.decode.check_request`, which checks what reaches the proposer directly);
+    InvalidInputError naming the first bad name, or the two that became one ingredient."""
     recipe = check_name(recipe, "recipe name")
     if isinstance(ingredients, (str, bytes)) or not isinstance(ingredients, Sequence):
         raise InvalidInputError(f"ingredients must be a list of names, got {shown(ingredients)}")
+    if not ingredients:
+        raise InvalidInputError("ingredients: the list is empty")
+    if len(ingredients) > MAX_INGREDIENTS:
+        raise InvalidInputError(f"ingredients: {len(ingredients)} given, at most {MAX_INGREDIENTS}")
     first_spelling: dict[str, str] = {}
     renamed: dict[str, str] = {}
     for given in ingredients:

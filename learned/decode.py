@@ -15,15 +15,13 @@ from pathlib import Path
 import torch
 import torch.nn.functional as F
 
-from domains.core import Subgoal
+from domains.core import MAX_INGREDIENTS, Subgoal
 from domains.errors import InvalidInputError
 from learned.batch import Inputs, make_inputs
 from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, load_checkpoint
 from learned.embedding_cache import EmbeddingCache
 from learned.fast_decode import FastContext, FastDecoder
 from learned.model import Proposal, StepLogits
-
-MAX_INGREDIENTS = 500
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from domains.foon.model import ObjectNode, State, Subgraph
+from domains.foon.model import ObjectNode, Subgraph
 
 if TYPE_CHECKING:
     from domains.cooking.kitchen import Kitchen
@@ -149,7 +149,7 @@ def is_heat_source(name: str, kitchen: Kitchen) -> bool:
     thing, else the words of its name."""
     label = label_of(name)
     if label in kitchen:
-        return kitchen.get(label).category in HEAT_SOURCE_CATEGORIES
+        return kitchen.get(label).is_heat_source
     return any(word in label for word in HEAT_SOURCE_WORDS)
 
 
@@ -164,15 +164,6 @@ def is_work_surface(name: str, kitchen: Kitchen) -> bool:
 # ----------------------------------------------------------------------------- by the recipe
 
 
-def is_power_state(state: State) -> bool:
-    """A power setting: not a place (`on [x]`) nor what a thing lies on (`on {dough}`)."""
-    return not state.relative and not state.contents
-
-
-def says_off(node: ObjectNode) -> bool:
-    return any(s.name in POWER_OFF and is_power_state(s) for s in node.states)
-
-
 def setting_names(node: ObjectNode) -> set[str]:
     """The state names that can be a power or lid setting: all but a place (`on [x]` is
     where a thing lies, `on` alone is power) and contents; `covered [lid]` counts."""
@@ -180,8 +171,12 @@ def setting_names(node: ObjectNode) -> set[str]:
             if not s.contents and not (s.relative and s.name in ("in", "on"))}
 
 
+def says_off(node: ObjectNode) -> bool:
+    return bool(setting_names(node) & POWER_OFF)
+
+
 def _names_power(node: ObjectNode) -> bool:
-    return any(s.name in POWER_ON | POWER_OFF and is_power_state(s) for s in node.states)
+    return bool(setting_names(node) & (POWER_ON | POWER_OFF))
 
 
 @dataclass(frozen=True)

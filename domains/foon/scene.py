@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 from domains.core import Subgoal
 from domains.foon.reading import Place, Reading
-from domains.kinds import LID_CLOSED, POWER_OFF, TABLE, is_heat_source_label, setting_names
+from domains.kinds import LID_CLOSED, TABLE, is_heat_source_label, says_off
 from domains.skills import MOVING_SKILLS
 
 
@@ -58,7 +58,7 @@ def initial_scene(reading: Reading) -> Scene:
     first node says off, a container closed where its first node says so."""
     kinds, first = reading.kinds, reading.first_nodes
     appliances = frozenset(label for label in first if kinds.is_appliance(label))
-    powered = {label for label in appliances if not setting_names(first[label]) & POWER_OFF}
+    powered = {label for label in appliances if not says_off(first[label])}
     closed = {label for label, node in first.items() if label not in appliances
               and not kinds.is_item(label) and set(node.state_names()) & LID_CLOSED}
     heat_sources = frozenset(label for label in appliances if is_heat_source_label(label))

@@ -6,6 +6,7 @@ from collections.abc import Iterable
 from dataclasses import replace
 
 from domains.foon.model import FunctionalUnit, ObjectNode, State
+from domains.foon.reading import Place
 from domains.foon.rules import unit_subgoals
 from domains.kinds import classify
 from domains.motions import unit_skills
@@ -33,7 +34,6 @@ def omit_ingredients(recipe: Recipe, names: Iterable[str]) -> Recipe:
     return replace(recipe, subgraph=replace(recipe.subgraph, units=tuple(units)))
 
 
-Place = tuple[str, str]
 
 
 def _track(unit: FunctionalUnit, gone: set[str], lies: dict[str, Place]) -> None:

@@ -7,9 +7,8 @@ from collections.abc import Callable, Mapping, Set
 
 from domains.foon.graph import goal_nodes
 from domains.foon.model import ObjectNode, Subgraph
+from domains.foon.reading import Place
 from domains.kinds import ITEM
-
-Place = tuple[str, str]
 
 # The physical states the skills produce, and FOON's many words for each.
 CANONICAL_STATES: dict[str, str] = {

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 from domains.cooking.kitchen import Kitchen
 from domains.foon.model import FunctionalUnit
-from domains.foon.reading import Reading
+from domains.foon.reading import Place, Reading
 from domains.foon.rules import unit_subgoals
 from domains.kinds import (
     APPLIANCE,
@@ -41,8 +41,6 @@ from domains.pddl.goal import (
 )
 from domains.pddl.instances import container_instances, split_instances
 from domains.skills import MOVING_SKILLS
-
-Place = tuple[str, str]  # (relation, place name)
 
 
 @dataclass(frozen=True)

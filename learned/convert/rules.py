@@ -1,0 +1,779 @@
+"""The rule-based converter: a recipe's text to step lines, by lexicon and kitchen facts.
+
+The baseline the language-model backends are measured against. It reads the steps clause
+by clause (`learned.convert.clauses`), follows where every thing is as a cook would (what
+lies in which bowl, what is on the stove, what was made last), and writes each clause as
+the lines a robot needs:
+
+- moving verbs ("add", "pour", "sprinkle", "transfer") move the named things to the named
+  place, else into the vessel last worked in; "add" is written as the motion the thing
+  asks for (an egg cracked, salt sprinkled, milk poured, butter placed);
+- mixing verbs move what they name into the vessel, then mix all it holds; two things or
+  more make a product, "<the text's word>" ("batter", "dough", "sauce") when the sentence
+  names one, else "<first ingredient> mixture";
+- cutting works on the cutting board (the thing is placed there first);
+- heating works in the vessel the thing is in, else the one named, else the verb's own
+  (a frying pan to fry, a pot to boil, a baking pan to bake); a pan or pot is set on the
+  stove and the stove turned on, a baking pan goes into the preheated oven. "Preheat the
+  oven" is a switch; the last heat line over a mixture or several things makes the dish;
+- waits ("let rest", "chill", "set aside") are wait lines where the thing lies; "chill" is
+  written "refrigerate", since the motion lexicon reads "chill" as a move;
+- "it", "them", "the mixture", "the batter", the dish's own words name the thing last
+  made or moved; "the dry ingredients" the dry ones not yet used, or the mixture of them.
+
+An ingredient the text never names is added where its kind suggests (a seasoning
+sprinkled, a liquid poured, anything else placed, into the vessel the dish is made in)
+with a `#` comment saying so. No line names anything outside the task's ingredients, its
+kitchen and the products earlier lines define; a line that would not parse is dropped
+(with a comment). The output is the same for every `attempt`: a rule has no second
+reading, so a caller gains nothing from asking it again.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from domains.errors import InvalidInputError
+from domains.motions import LEXICON, WAITS, read_motion
+from domains.skills import SKILLS
+from domains.steps import MAX_OBJECTS, ConversionTask, StepLine, format_steps, parse_step
+from learned.convert.clauses import Clause, split_clauses
+from learned.convert.kitchen_words import (
+    APPLIANCES,
+    HEATED_IN_OVEN,
+    HEATED_ON_STOVE,
+    category,
+    equipment_in,
+    relation_to,
+)
+from learned.convert.names import (
+    PLACE_WORDS,
+    WHOLE_NAME,
+    PRODUCT_WORDS,
+    add_verb,
+    best_name,
+    is_dry,
+    is_seasoning,
+    kitchen_object,
+)
+from learned.convert.words import fold, name_words, sentences, tokens
+
+MAX_TEXT_CHARS = 20_000  # longer instructions are cut here: the time a recipe takes is bounded
+MAX_LINES = 400
+_DEFAULT_VESSEL = {"mix": ("mixing bowl", "large bowl", "small bowl"),
+                   "cut": ("cutting board",), "serve": ("plate", "serving plate"),
+                   "fry": ("frying pan", "saucepan", "pot"), "boil": ("pot", "saucepan"),
+                   "bake": ("baking pan", "baking dish"), "melt": ("saucepan", "frying pan"),
+                   "microwave": ("mixing bowl", "small bowl")}
+_HEAT_DEFAULT = {"fry": "fry", "saute": "fry", "sear": "fry", "toast": "fry", "cook": "fry",
+                 "scramble": "fry", "stir-fry": "fry", "brown": "fry", "heat": "fry",
+                 "warm": "melt", "boil": "boil", "simmer": "boil", "poach": "boil",
+                 "steam": "boil", "bake": "bake", "roast": "bake", "broil": "bake",
+                 "melt": "melt", "microwave": "microwave", "grill": "fry"}
+_MOVE_VERBS = frozenset({"add", "place", "put", "transfer", "move", "layer", "arrange",
+                         "stack", "remove", "set", "top", "divide"})
+_ON_FOOD_VERBS = frozenset({"sprinkle", "season", "garnish", "dust", "spread", "brush", "coat",
+                            "drizzle", "top", "spray", "glaze", "frost", "rub", "layer"})
+_TARGET_PREPS = ("into", "in", "to", "onto", "on", "over", "among", "between", "inside",
+                 "atop", "across", "around", "through", "under", "throughout")
+_PREPS = frozenset(_TARGET_PREPS) | {"with", "from", "off", "using", "by", "without", "like"}
+_PARTICLES = frozenset({"in", "together", "up", "out", "off", "down"})
+_PRONOUNS = frozenset({"it", "them", "this", "these", "that", "everything", "mixture"})
+_REST_WORDS = frozenset({"remaining", "rest", "other", "everything", "all"})
+
+
+def _is_name(name: str) -> bool:
+    """The grammar can write `name` (lower-case words, at most MAX_NAME_CHARS)."""
+    try:
+        parse_step(f"mix | {name} | in | {name}")
+    except InvalidInputError:
+        return False
+    return True
+
+
+def clean_name(text: str, words: int = 5) -> str:
+    """A product or dish name the grammar can write, from free text (a title)."""
+    kept = [w for w in tokens(text.split("(")[0]) if w.isalpha() or "-" in w or "'" in w]
+    for stop in ("recipe", "with", "and"):
+        if stop in kept[1:]:
+            kept = kept[:kept.index(stop, 1)] if stop == "recipe" else kept
+    name = " ".join(kept[:words]).strip(" '-")
+    return name if name and _is_name(name) else ""
+
+
+@dataclass
+class _Scene:
+    """Where every thing is while the recipe is read: the converter's model of the kitchen."""
+
+    where: dict[str, str] = field(default_factory=dict)        # thing -> place it lies at
+    contents: dict[str, list[str]] = field(default_factory=dict)  # place -> things, in order
+    made_of: dict[str, tuple[str, ...]] = field(default_factory=dict)  # product -> inputs
+    merged: dict[str, str] = field(default_factory=dict)       # thing -> product it went into
+    powered: set[str] = field(default_factory=set)
+    cracked: set[str] = field(default_factory=set)
+
+    def live(self, name: str) -> str:
+        """What `name` is now: the product it went into, followed to the end."""
+        seen = {name}
+        while name in self.merged and self.merged[name] not in seen:
+            name = self.merged[name]
+            seen.add(name)
+        return name
+
+    def put(self, thing: str, place: str) -> None:
+        old = self.where.get(thing)
+        if old is not None and thing in self.contents.get(old, []):
+            self.contents[old].remove(thing)
+        self.where[thing] = place
+        self.contents.setdefault(place, []).append(thing)
+
+    def merge(self, things: list[str], product: str, place: str) -> None:
+        for thing in things:
+            self.merged[thing] = product
+            if thing in self.contents.get(place, []):
+                self.contents[place].remove(thing)
+            self.where.pop(thing, None)
+        self.made_of[product] = tuple(things)
+        self.put(product, place)
+
+    def ingredients_in(self, name: str) -> set[str]:
+        """The ingredients a product is made of, at any depth (a thing is its own)."""
+        found: set[str] = set()
+        todo = [name]
+        while todo:
+            current = todo.pop()
+            if current in self.made_of:
+                todo.extend(self.made_of[current])
+            else:
+                found.add(current)
+        return found
+
+
+class _Writer:
+    """Writes one task's lines; one instance a conversion (it holds the scene)."""
+
+    def __init__(self, task: ConversionTask, extra: dict[int, list[str]] | None = None):
+        self.task = task
+        self.kitchen = tuple(dict.fromkeys(task.kitchen))
+        self.ingredients = tuple(n for n in dict.fromkeys(task.ingredients) if _is_name(n))
+        self.verbs = set(task.verbs)
+        self.extra = extra or {}
+        self.scene = _Scene()
+        self.lines: list[StepLine | str] = []
+        self.used: set[str] = set()
+        self.products: list[str] = []
+        self.last: list[str] = []
+        self.vessel: str | None = None
+        self.dish = clean_name(task.title) or "dish"
+        self.first_work: dict[str, int] = {}  # vessel -> clause that first mixed or heated in it
+        self.clause_index = 0
+        self.main_vessel: str | None = None  # where unnamed ingredients go (second reading)
+
+    # ------------------------------------------------------------------ names and lines
+
+    def taken(self, name: str) -> bool:
+        return name in self.ingredients or name in self.kitchen or name in self.products
+
+    def new_product(self, base: str) -> str:
+        """A product name not yet taken: `base`, else `base` with a number."""
+        base = base if _is_name(base) else "mixture"
+        name, number = base, 2
+        while self.taken(name):
+            name, number = f"{base} {number}", number + 1
+        return name
+
+    def verb(self, verb: str) -> str | None:
+        """`verb` as the task allows it: itself, else another allowed verb of its skill."""
+        if not self.verbs or verb in self.verbs:
+            return verb
+        reading = read_motion(verb)
+        if reading is None:
+            return None
+        for allowed in sorted(self.verbs):
+            other = read_motion(allowed)
+            if other is not None and other.wait == reading.wait and other.skills == reading.skills:
+                return allowed
+        skill = reading.skills[0] if len(reading.skills) == 1 else ""
+        return skill if skill in self.verbs else None
+
+    def emit(self, verb: str, objects: list[str], relation: str, target: str,
+             product: str | None = None) -> None:
+        written = self.verb(verb)
+        objects = list(dict.fromkeys(o for o in objects if o != target or objects == [target]))
+        if written is None or not objects or len(self.lines) >= MAX_LINES:
+            return
+        if not product and self.repeats(written, objects, relation, target):
+            return
+        while len(objects) > MAX_OBJECTS:  # the grammar's limit: mix in rounds
+            head, objects = objects[:MAX_OBJECTS], objects[MAX_OBJECTS:]
+            part = self.new_product(f"{head[0]} mixture")
+            self.emit(verb, head, relation, target, part)
+            objects.insert(0, part)
+        self.lines.append(StepLine(written, tuple(objects), relation, target, product))
+        self.used.update(o for o in objects if o in self.ingredients)
+        if product:
+            self.products.append(product)
+
+    def repeats(self, verb: str, objects: list[str], relation: str, target: str) -> bool:
+        """The line would do again what the line before it did (cook, then simmer the same
+        things in the same pan; whisk a mixture just whisked): a step that changes nothing."""
+        before = next((s for s in reversed(self.lines) if isinstance(s, StepLine)), None)
+        if before is None or (before.relation, before.target) != (relation, target):
+            return False
+        now, then = read_motion(verb), read_motion(before.verb)
+        if now is None or then is None or now.skills != then.skills or now.wait != then.wait:
+            return False
+        same = set(objects) == set(before.objects)
+        remixed = now.skills == ("mix",) and objects == [before.product]
+        return (same and not before.product) or remixed
+
+    def comment(self, text: str) -> None:
+        self.lines.append("# " + " ".join(text.split())[:200])
+
+    def default_vessel(self, kind: str) -> str:
+        for name in _DEFAULT_VESSEL.get(kind, ()):
+            if name in self.kitchen:
+                return name
+        containers = [k for k in self.kitchen if category(k) not in APPLIANCES]
+        if not containers:
+            raise InvalidInputError(f"recipe {self.task.title!r}: the kitchen has no vessel "
+                                    "to work in")
+        return containers[0]
+
+    # ------------------------------------------------------------------ reading phrases
+
+    def resolve(self, words: list[str]) -> list[str]:
+        """What a noun phrase names: kitchen objects, ingredients or products (live)."""
+        plain = [w for w in words if w.isalpha() or "-" in w]
+        content = [w for w in name_words(" ".join(plain)) if w not in PLACE_WORDS]
+        if not plain:
+            return []
+        group = self.group(plain)
+        if group is not None:
+            return group
+        candidates = list(self.ingredients) + [p for p in self.products if p not in self.ingredients]
+        found = best_name(content, candidates, self.used) if content else None
+        place = kitchen_object(plain, self.kitchen)
+        if place is not None and (found is None or found[1] < WHOLE_NAME):
+            return [self.pan() if place[1] else place[0]]
+        if found is not None:
+            return [self.scene.live(found[0])]
+        if set(plain) & _PRONOUNS or (content and set(content) <= PRODUCT_WORDS | self.dish_words()):
+            return self.recent(content)
+        return []
+
+    def pan(self) -> str:
+        """What a bare "pan" is: the pan last worked in, else the baking pan once the oven
+        is on and the stove is not, else the frying pan."""
+        for line in reversed(self.lines):
+            if isinstance(line, StepLine) and category(line.target) in ("pan", "tray"):
+                return line.target
+        if "oven" in self.scene.powered and "stove" not in self.scene.powered:
+            return self.default_vessel("bake")
+        return self.default_vessel("fry")
+
+    def dish_words(self) -> set[str]:
+        return set(name_words(self.dish))
+
+    def recent(self, content: list[str]) -> list[str]:
+        """The thing a pronoun or a product word means: the latest live product that has
+        the word, else the latest product, else what the last line worked."""
+        live = [p for p in reversed(self.products) if self.scene.live(p) == p]
+        for product in live:
+            if set(content) & set(name_words(product)) - {"mixture"}:
+                return [product]
+        if set(content) & self.dish_words() and self.dish_now():
+            return [self.products[-1]]
+        if live and (not self.last or self.last[-1] in self.scene.merged or
+                     set(content) & PRODUCT_WORDS):
+            return [live[0]]
+        return [self.scene.live(t) for t in self.last]
+
+    def dish_now(self) -> bool:
+        """The text names the dish ("the omelette", "the cake"): the last heat line, when it
+        worked a mixture or several things, made it. True when a dish now exists."""
+        for index in range(len(self.lines) - 1, -1, -1):
+            line = self.lines[index]
+            if not isinstance(line, StepLine):
+                continue
+            if line.product == self.dish or (line.product and self.dish in self.products):
+                return line.product == self.dish
+            reading = read_motion(line.verb)
+            if reading is None or reading.skills != ("heat",):
+                continue
+            live = [o for o in line.objects if self.scene.live(o) == o]
+            if line.product or len(live) != len(line.objects) or \
+                    not (len(live) > 1 or set(live) & set(self.products)):
+                return False
+            dish = self.new_product(self.dish)
+            self.lines[index] = StepLine(line.verb, line.objects, line.relation, line.target, dish)
+            self.products.append(dish)
+            self.dish = dish
+            self.scene.merge(list(line.objects), dish, line.target)
+            return True
+        return False
+
+    def group(self, plain: list[str]) -> list[str] | None:
+        """"the dry ingredients", "the wet ingredients", "the remaining ingredients"."""
+        words = set(plain)
+        if not words & {"ingredient", "ingredients", "everything", "rest"}:
+            return None
+        unused = [i for i in self.ingredients if i not in self.used]
+        live = [p for p in reversed(self.products) if self.scene.live(p) == p]
+        if "dry" in words or "wet" in words or "liquid" in words:
+            dry = "dry" in words
+            made = [p for p in live if (self.dry_share(p) > 0.5) == dry]
+            fresh = [i for i in unused if is_dry(i) == dry]
+            return made[:1] or fresh or None
+        if words & _REST_WORDS:
+            return unused or live[:1] or None
+        return []  # "whisk the ingredients together": what the vessel holds
+
+    def dry_share(self, product: str) -> float:
+        made_of = self.scene.ingredients_in(product)
+        return sum(is_dry(i) for i in made_of) / max(len(made_of), 1)
+
+    def segments(self, words: tuple[str, ...], particles: bool) -> list[tuple[str, list[str]]]:
+        """(preposition, words) pieces of a clause; "" for the direct objects. With
+        `particles` (a mixing or adding verb) a first "in" is part of the verb ("stir in
+        the garlic"); else it is a place ("dredge in the flour")."""
+        pieces: list[tuple[str, list[str]]] = [("", [])]
+        for i, word in enumerate(words):
+            if word in _PREPS and not (i == 0 and word in _PARTICLES and particles):
+                pieces.append((word, []))
+            else:
+                pieces[-1][1].append(word)
+        return pieces
+
+    def phrases(self, words: list[str]) -> list[str]:
+        """Every name the comma- and and-separated phrases of `words` mean, in order."""
+        found: list[str] = []
+        current: list[str] = []
+        for word in [*words, ","]:
+            if word in (",", "and", "or", "&", ";", ":"):
+                found.extend(n for n in self.resolve(current) if n not in found)
+                current = []
+            else:
+                current.append(word)
+        return found
+
+    # ------------------------------------------------------------------ the scene's moves
+
+    def place_of(self, thing: str) -> str | None:
+        return self.scene.where.get(thing)
+
+    def vessel_of(self, thing: str) -> str | None:
+        """The kitchen object `thing` lies in or on, through the food it lies on."""
+        place = self.place_of(thing)
+        seen: set[str] = set()
+        while place is not None and place not in self.kitchen and place not in seen:
+            seen.add(place)
+            place = self.place_of(place)
+        return place
+
+    def move(self, verb: str, things: list[str], target: str, relation: str | None = None) -> None:
+        """Move each thing to `target` (skipped where it already is), one line a verb."""
+        relation = relation or (relation_to(target) if target in self.kitchen else "on")
+        batch: list[str] = []
+        batch_verb = ""
+        for thing in things:
+            if thing == target or self.place_of(thing) == target or target in self.inside(thing):
+                continue
+            written = verb
+            if verb in ("add", "combine", "mix", "stir", "whisk", "fold", "beat", "toss"):
+                written = add_verb(thing, thing in self.products, thing in self.scene.cracked)
+            elif verb in ("place", "put", "transfer", "return", "top", "layer", "set") and \
+                    thing in self.products and category(self.vessel_of(thing) or "") != "board":
+                written = "pour" if category(self.vessel_of(thing) or "") in ("bowl", "pot") else verb
+            if batch and written != batch_verb:
+                self.flush_move(batch_verb, batch, target, relation)
+                batch = []
+            batch.append(thing)
+            batch_verb = written
+        if batch:
+            self.flush_move(batch_verb, batch, target, relation)
+
+    def inside(self, thing: str) -> set[str]:
+        """Everything that lies in or on `thing`, at any depth (a pan holds its oil)."""
+        found: set[str] = set()
+        todo = list(self.scene.contents.get(thing, []))
+        while todo:
+            current = todo.pop()
+            if current not in found:
+                found.add(current)
+                todo.extend(self.scene.contents.get(current, []))
+        return found
+
+    def flush_move(self, verb: str, things: list[str], target: str, relation: str) -> None:
+        if verb == "place" and len(things) == 1 and things[0] in self.kitchen:
+            verb = "place"
+        self.emit(verb, things, relation, target)
+        for thing in things:
+            if verb == "crack":
+                self.scene.cracked.add(thing)
+            self.scene.put(thing, target)
+        self.last = list(things)
+        if target in self.kitchen and category(target) not in APPLIANCES:
+            self.vessel = target
+
+    def to_heat(self, vessel: str) -> None:
+        """Set `vessel` where it heats (a pan on the switched-on stove, a baking pan in the
+        preheated oven), writing the lines a cook leaves unsaid."""
+        kind = category(vessel)
+        if kind in HEATED_ON_STOVE and "stove" in self.kitchen:
+            if self.place_of(vessel) != "stove":
+                self.emit("place", [vessel], "on", "stove")
+                self.scene.put(vessel, "stove")
+            self.switch_on("stove")
+        elif kind in HEATED_IN_OVEN and "oven" in self.kitchen:
+            self.switch_on("oven")
+            if self.place_of(vessel) != "oven":
+                self.emit("place", [vessel], "in", "oven")
+                self.scene.put(vessel, "oven")
+        elif vessel in self.kitchen and category(vessel) in ("bowl", "cup") \
+                and "microwave" in self.kitchen and self.place_of(vessel) != "microwave":
+            self.emit("place", [vessel], "in", "microwave")
+            self.scene.put(vessel, "microwave")
+            self.switch_on("microwave")
+
+    def switch_on(self, appliance: str) -> None:
+        if appliance in self.scene.powered:
+            return
+        self.emit("preheat" if appliance == "oven" else "turn on", [appliance], "on", appliance)
+        self.scene.powered.add(appliance)
+
+    # ------------------------------------------------------------------ one clause
+
+    def clause(self, clause: Clause) -> None:
+        verb = clause.verb
+        reading = read_motion(verb)
+        skills = reading.skills if reading is not None else ()
+        pieces = self.segments(clause.words, skills == ("mix",) or verb in ("add", "pour"))
+        direct = self.phrases(pieces[0][1])
+        with_names = [n for prep, ws in pieces if prep == "with" for n in self.phrases(ws)]
+        target, onto_food = self.target(pieces)
+        if clause.is_wait:
+            self.wait(verb, direct)
+        elif verb in ("preheat", "turn on") or (skills == ("heat",) and direct and
+                                                 all(category(d) in APPLIANCES for d in direct)):
+            for appliance in [d for d in direct if category(d) in APPLIANCES] or ["oven"]:
+                if appliance in self.kitchen:
+                    self.switch_on(appliance)
+        elif skills == ("heat",) or verb == "stir-fry":
+            self.heat(verb, direct + [w for w in with_names if w not in direct], target)
+        elif skills == ("mix",):
+            self.mix(verb, direct + [w for w in with_names if w not in direct], target,
+                     onto_food, clause)
+        elif skills == ("cut",) and verb != "divide":
+            self.cut(verb, direct)
+        elif verb in ("serve", "divide") or (verb in ("remove", "set", "transfer") and
+                                              target is not None and category(target) == "plate"):
+            self.serve(direct, with_names, target)
+        elif verb in _ON_FOOD_VERBS or skills in (("sprinkle",), ("spread",)):
+            self.cover(verb, direct, with_names, target, onto_food)
+        elif verb in _MOVE_VERBS or skills in (("pick-and-place",), ("pour",), ("scoop",)):
+            self.add(verb, direct + [w for w in with_names if w not in direct], target, onto_food)
+
+    def target(self, pieces: list[tuple[str, list[str]]]) -> tuple[str | None, str | None]:
+        """(the kitchen object a clause moves things to, the food it puts them on)."""
+        for prep, words in pieces[1:]:
+            if prep not in _TARGET_PREPS:
+                continue
+            for name in self.phrases(words):
+                if name in self.kitchen:
+                    return name, None
+                if name in self.ingredients or name in self.products:
+                    place = self.vessel_of(name)
+                    return place, name
+        return None, None
+
+    def things(self, named: list[str]) -> list[str]:
+        """What a verb acts on: what it names (kitchen vessels aside), else the last thing."""
+        food = [n for n in named if n not in self.kitchen]
+        return food or [self.scene.live(t) for t in self.last if t not in self.kitchen]
+
+    def add(self, verb: str, named: list[str], target: str | None, onto_food: str | None) -> None:
+        vessels = [n for n in named if n in self.kitchen and category(n) not in APPLIANCES]
+        things = self.things(named)
+        if verb in ("remove", "set") and target is None:
+            return  # "remove from the heat", "set over medium heat": no move of its own
+        if vessels and not [n for n in named if n not in self.kitchen]:
+            if target is not None and target != vessels[0]:
+                self.move("place", vessels, target)  # "place the pan in the oven"
+            self.vessel = vessels[0]
+            if target in ("stove", "oven"):
+                self.to_heat(vessels[0])
+            return
+        if onto_food is not None and verb in _ON_FOOD_VERBS:
+            self.move(verb if verb != "top" else "place", things, onto_food, "on")
+            return
+        place = target or self.vessel or self.default_vessel("mix")
+        if category(place) in HEATED_ON_STOVE:
+            self.to_heat(place)
+        if category(place) not in APPLIANCES:
+            self.vessel = place
+        self.move(verb, things, place)
+
+    def cover(self, verb: str, direct: list[str], with_names: list[str], target: str | None,
+              onto_food: str | None) -> None:
+        """Sprinkle, season, spread, brush, top: what goes on (the "with" things, or the
+        direct ones) onto what it covers (the direct thing, the food named, the vessel)."""
+        if with_names:
+            moved, covered = with_names, [d for d in direct if d not in with_names]
+        else:
+            moved, covered = self.things(direct), []
+        food = next((c for c in covered if c not in self.kitchen), None) or onto_food
+        if food is None and with_names and not covered and self.last:
+            # "dust with sugar": onto the thing last worked where it lies on a board or a
+            # plate; into its vessel where it is one of what a bowl or a pan holds
+            last = self.scene.live(self.last[-1])
+            if last not in self.kitchen and category(self.vessel_of(last) or "") in ("board", "plate"):
+                food = last
+        written = {"top": "place", "season": "sprinkle", "layer": "place"}.get(verb, verb)
+        if food is not None:
+            self.move(written, [m for m in moved if m != food], food, "on")
+            self.last = [food]
+            return
+        place = next((c for c in covered if c in self.kitchen), None) or target or self.vessel
+        place = place or self.default_vessel("mix")
+        self.move(written, moved, place)
+
+    def mix(self, verb: str, named: list[str], target: str | None, onto_food: str | None,
+            clause: Clause) -> None:
+        things = [n for n in named if n not in self.kitchen]
+        vessel = target or next((n for n in named if n in self.kitchen and
+                                 category(n) not in APPLIANCES), None)
+        if vessel is None:
+            placed = [self.vessel_of(t) for t in things if self.vessel_of(t)]
+            vessel = placed[0] if placed else self.vessel or self.default_vessel("mix")
+        if category(vessel) == "board" and not things:
+            things = self.things([])
+        if category(vessel) in HEATED_ON_STOVE:
+            self.to_heat(vessel)
+        self.move(verb, [t for t in things if self.vessel_of(t) != vessel or
+                         self.place_of(t) != vessel], vessel)
+        held = [t for t in self.scene.contents.get(vessel, []) if t not in self.kitchen]
+        if not held:
+            return
+        product = None
+        if len(held) > 1:
+            product = self.new_product(self.product_name(held, clause))
+        self.first_work.setdefault(vessel, self.clause_index)
+        self.emit(verb, held, relation_to(vessel), vessel, product)
+        if product:
+            self.scene.merge(held, product, vessel)
+            self.last = [product]
+        else:
+            self.last = held
+        self.vessel = vessel
+
+    def product_name(self, held: list[str], clause: Clause) -> str:
+        """"<dish> batter"/"dough" or "<main> sauce" when the sentence names one, else
+        "<main ingredient> mixture"."""
+        taken = {w for n in self.ingredients for w in name_words(n)} | self.dish_words() | \
+            {w for p in self.products for w in name_words(p)}
+        said = [w for w in name_words(" ".join(clause.words + clause.tail) + " " + clause.sentence)
+                if w in PRODUCT_WORDS and w not in taken]
+        main = next((h for h in held if h in self.ingredients), held[0])
+        main = self.scene.live(main)
+        base = " ".join(w for w in main.split() if w != "mixture") or main
+        if said and said[0] in ("batter", "dough") and len(self.dish.split()) <= 3:
+            return f"{self.dish} {said[0]}"
+        if said and said[0] not in ("mixture", "liquid", "base"):
+            return f"{base} {said[0]}"
+        return f"{base} mixture"
+
+    def cut(self, verb: str, named: list[str]) -> None:
+        board = self.default_vessel("cut")
+        things = self.things(named)
+        for thing in things:
+            if self.place_of(thing) != board:
+                self.move("place", [thing], board, relation_to(board))
+        self.emit(verb, things, relation_to(board), board)
+        self.last = things
+
+    def heat(self, verb: str, named: list[str], target: str | None) -> None:
+        vessels = [n for n in named if n in self.kitchen and category(n) not in APPLIANCES]
+        things = [n for n in named if n not in self.kitchen]
+        kind = _HEAT_DEFAULT.get(verb, "fry")
+        vessel = target if target is not None and category(target) not in APPLIANCES else None
+        vessel = vessel or (vessels[0] if vessels else None)
+        if vessel is None:
+            placed = [self.vessel_of(t) for t in things or self.last if self.vessel_of(t)]
+            vessel = placed[0] if placed else self.vessel
+        heats = HEATED_IN_OVEN if kind == "bake" else HEATED_ON_STOVE | HEATED_IN_OVEN
+        if kind == "microwave":
+            heats = frozenset({"bowl", "cup", "plate"})
+        if vessel is None or category(vessel) not in heats:
+            source = vessel
+            vessel = self.default_vessel(kind)
+            if not things and source is not None:
+                things = [t for t in self.scene.contents.get(source, []) if t not in self.kitchen]
+        if category(vessel) in HEATED_ON_STOVE:
+            self.to_heat(vessel)
+        self.move("add", [t for t in things if self.place_of(t) != vessel], vessel)
+        if category(vessel) not in HEATED_ON_STOVE:
+            self.to_heat(vessel)
+        held = things or [t for t in self.scene.contents.get(vessel, []) if t not in self.kitchen]
+        if held:
+            self.first_work.setdefault(vessel, self.clause_index)
+            self.emit(verb, held, relation_to(vessel), vessel)
+            self.last = held
+        self.vessel = vessel
+
+    def serve(self, named: list[str], with_names: list[str], target: str | None) -> None:
+        things = self.things([n for n in named if n not in with_names])
+        place = target if target is not None and category(target) in ("plate", "bowl", "cup") \
+            else None
+        for thing in things:
+            source = category(self.vessel_of(thing) or "")
+            if place is None and source in ("pot",):
+                self.move("ladle", [thing], "small bowl" if "small bowl" in self.kitchen
+                          else self.default_vessel("serve"))
+            else:
+                self.move("serve", [thing], place or self.default_vessel("serve"))
+        if with_names and things:
+            dish_place = self.place_of(things[0]) or self.default_vessel("serve")
+            self.move("place", [w for w in with_names if w not in things], dish_place)
+
+    def wait(self, verb: str, named: list[str]) -> None:
+        written = {"chill": "refrigerate", "stand": "sit"}.get(verb, verb)
+        for thing in self.things(named):
+            place = self.place_of(thing)
+            if place is not None:
+                self.emit(written, [thing], "on" if place not in self.kitchen else
+                          relation_to(place), place)
+
+    # ------------------------------------------------------------------ the whole recipe
+
+    def write(self, clauses: list[Clause]) -> list[StepLine | str]:
+        for index, clause in enumerate(clauses):
+            self.clause_index = index
+            if index in self.extra:
+                self.inject(self.extra[index])
+            self.clause(clause)
+        if len(clauses) in self.extra:
+            self.inject(self.extra[len(clauses)])
+        self.name_dish()
+        return self.lines
+
+    def inject(self, missing: list[str]) -> None:
+        """Add the ingredients the text never names where their kind suggests."""
+        vessel = self.main_vessel or self.default_vessel("mix")
+        for name in missing:
+            how = "sprinkled" if is_seasoning(name) else "added"
+            self.comment(f"{name}: not named in the steps; {how} into the {vessel}")
+            last = self.last
+            self.move("add", [name], vessel)
+            self.last = last
+
+    def name_dish(self) -> None:
+        """The recipe's last making step makes the dish, named for the title: the last mix
+        that made a product, or the last heat line over a mixture or several things (the
+        lines after it name the dish for what it was made of). Nothing to do when the text
+        named the dish already (`dish_now`)."""
+        if self.dish in self.products:
+            return
+        for index in range(len(self.lines) - 1, -1, -1):
+            line = self.lines[index]
+            if not isinstance(line, StepLine):
+                continue
+            reading = read_motion(line.verb)
+            skills = reading.skills if reading is not None else ()
+            if line.product and "mix" in skills:
+                gone, made = {line.product}, line
+                break
+            if skills == ("heat",) and not line.product and \
+                    (len(line.objects) > 1 or set(line.objects) & set(self.products)):
+                gone, made = set(line.objects), line
+                break
+        else:
+            return
+        dish = self.new_product(self.dish)
+        self.lines[index] = StepLine(made.verb, made.objects, made.relation, made.target, dish)
+        for later in range(index + 1, len(self.lines)):
+            step = self.lines[later]
+            if isinstance(step, StepLine) and gone & set(step.names()):
+                self.lines[later] = self.renamed(step, gone, dish)
+        self.products.append(dish)
+
+    @staticmethod
+    def renamed(line: StepLine, gone: set[str], dish: str) -> StepLine:
+        objects = tuple(dict.fromkeys(dish if o in gone else o for o in line.objects))
+        target = dish if line.target in gone else line.target
+        product = dish if line.product in gone else line.product
+        return StepLine(line.verb, objects, line.relation, target, product)
+
+
+def convert(task: ConversionTask) -> list[StepLine | str]:
+    """The task's lines (and `#` comments), read twice: the second reading adds the
+    ingredients the first left unnamed before the first mixing or heating in the vessel
+    the dish is made in, so that they join it."""
+    if not task.ingredients and not task.instructions:
+        raise InvalidInputError(f"recipe {task.title!r}: no ingredients and no steps to convert")
+    text = tuple(task.instructions)
+    if sum(len(s) for s in text) > MAX_TEXT_CHARS:
+        text = (" ".join(text)[:MAX_TEXT_CHARS],)
+    clauses = split_clauses(text)
+    first = _Writer(task)
+    first.write(clauses)
+    missing = [i for i in first.ingredients if i not in first.used]
+    if not missing:
+        return first.lines
+    main = _main_vessel(first)
+    at = first.first_work.get(main, len(clauses)) if main else len(clauses)
+    second = _Writer(task, {at: missing})
+    second.main_vessel = main
+    lines = second.write(clauses)
+    if not any(isinstance(s, StepLine) for s in lines):
+        raise InvalidInputError(f"recipe {task.title!r}: none of its ingredients can be "
+                                "written as a name")
+    return lines
+
+
+def _main_vessel(writer: _Writer) -> str | None:
+    """The vessel the dish is made in: where the last mix or heat line worked."""
+    for line in reversed(writer.lines):
+        if isinstance(line, StepLine) and line.target in writer.kitchen and \
+                category(line.target) not in APPLIANCES and category(line.target) != "plate":
+            reading = read_motion(line.verb)
+            if reading is not None and set(reading.skills) & {"mix", "heat"}:
+                return line.target
+    return None
+
+
+def equipment_missing(task: ConversionTask) -> str | None:
+    """The equipment the recipe's steps need that the task's kitchen lacks ("a grill"), or
+    None: the learning filter refuses such a recipe with this reason."""
+    for sentence in sentences(tuple(task.instructions)):
+        what = equipment_in(tokens(sentence))
+        if what is not None and not any(fold(what).endswith(k) for k in task.kitchen):
+            return what
+    return None
+
+
+class RulesConverter:
+    """The rule-based backend: deterministic, offline, in milliseconds (see the module)."""
+
+    name = "rules"
+
+    def write_steps(self, task: ConversionTask, attempt: int = 0) -> str:
+        """The task's step lines; every attempt gets the same answer."""
+        del attempt  # a rule has no second reading (see the module's docstring)
+        text: list[str] = []
+        for line in convert(task):
+            if isinstance(line, str):
+                text.append(line + "\n")
+                continue
+            written = format_steps([line])
+            try:
+                parse_step(written.strip())
+            except InvalidInputError as error:  # a name the grammar cannot hold
+                text.append(f"# dropped: {error}"[:200] + "\n")
+                continue
+            text.append(written)
+        return "".join(text)
+
+
+# The verbs a task allows when it names none: the motion lexicon, its waits, the skills.
+DEFAULT_VERBS = tuple(sorted(set(LEXICON) | set(WAITS) | set(SKILLS) | {"turn on"}))

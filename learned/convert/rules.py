@@ -47,6 +47,7 @@ from learned.convert.kitchen_words import (
     relation_to,
 )
 from learned.convert.names import (
+    EXACT,
     PLACE_WORDS,
     WHOLE_NAME,
     PRODUCT_WORDS,
@@ -242,8 +243,12 @@ class _Writer:
 
     # ------------------------------------------------------------------ reading phrases
 
-    def resolve(self, words: list[str]) -> list[str]:
-        """What a noun phrase names: kitchen objects, ingredients or products (live)."""
+    def resolve(self, words: list[str], direct: bool = False) -> list[str]:
+        """What a noun phrase names: kitchen objects, ingredients or products (live). An
+        ingredient named in full as a `direct` object once it went into a mixture is a
+        second portion ("toss the apples with flour" after the crust took the flour): the
+        scene cannot hold it twice, so it names nothing; anywhere else ("stir them into the
+        eggs") it names the mixture."""
         plain = [w for w in words if w.isalpha() or "-" in w]
         content = [w for w in name_words(" ".join(plain)) if w not in PLACE_WORDS]
         if not plain:
@@ -257,7 +262,10 @@ class _Writer:
         if place is not None and (found is None or found[1] < WHOLE_NAME):
             return [self.pan() if place[1] else place[0]]
         if found is not None:
-            return [self.scene.live(found[0])]
+            name, how_well = found
+            if direct and how_well >= EXACT and name in self.scene.merged:
+                return []
+            return [self.scene.live(name)]
         if set(plain) & _PRONOUNS or (content and set(content) <= PRODUCT_WORDS | self.dish_words()):
             return self.recent(content)
         return []
@@ -316,7 +324,7 @@ class _Writer:
     def group(self, plain: list[str]) -> list[str] | None:
         """"the dry ingredients", "the wet ingredients", "the remaining ingredients"."""
         words = set(plain)
-        if not words & {"ingredient", "ingredients", "everything", "rest"}:
+        if not words & {"ingredient", "ingredients", "everything"}:
             return None
         unused = [i for i in self.ingredients if i not in self.used]
         live = [p for p in reversed(self.products) if self.scene.live(p) == p]
@@ -345,13 +353,13 @@ class _Writer:
                 pieces[-1][1].append(word)
         return pieces
 
-    def phrases(self, words: list[str]) -> list[str]:
+    def phrases(self, words: list[str], direct: bool = False) -> list[str]:
         """Every name the comma- and and-separated phrases of `words` mean, in order."""
         found: list[str] = []
         current: list[str] = []
         for word in [*words, ","]:
             if word in (",", "and", "or", "&", ";", ":"):
-                found.extend(n for n in self.resolve(current) if n not in found)
+                found.extend(n for n in self.resolve(current, direct) if n not in found)
                 current = []
             else:
                 current.append(word)
@@ -449,8 +457,9 @@ class _Writer:
         reading = read_motion(verb)
         skills = reading.skills if reading is not None else ()
         pieces = self.segments(clause.words, skills == ("mix",) or verb in ("add", "pour"))
-        direct = self.phrases(pieces[0][1])
-        with_names = [n for prep, ws in pieces if prep == "with" for n in self.phrases(ws)]
+        direct = self.phrases(pieces[0][1], direct=True)
+        with_names = [n for prep, ws in pieces if prep == "with"
+                      for n in self.phrases(ws, direct=True)]
         target, onto_food = self.target(pieces)
         if clause.is_wait:
             self.wait(verb, direct)
@@ -508,6 +517,15 @@ class _Writer:
             self.move(verb if verb != "top" else "place", things, onto_food, "on")
             return
         place = target or self.vessel or self.default_vessel("mix")
+        if category(place) in APPLIANCES and place in ("oven", "microwave"):
+            # food goes into the oven in its vessel: "place the bars in the oven"
+            for thing in things:
+                vessel = self.vessel_of(thing)
+                if vessel is None or category(vessel) not in HEATED_IN_OVEN | {"bowl"}:
+                    vessel = self.default_vessel("bake" if place == "oven" else "microwave")
+                    self.move("add", [thing], vessel)
+                self.to_heat(vessel)
+            return
         if category(place) in HEATED_ON_STOVE:
             self.to_heat(place)
         if category(place) not in APPLIANCES:
@@ -532,7 +550,8 @@ class _Writer:
         written = {"top": "place", "season": "sprinkle", "layer": "place"}.get(verb, verb)
         if food is not None:
             self.move(written, [m for m in moved if m != food], food, "on")
-            self.last = [food]
+            # what is worked next: the dredged chicken, but the omelette under the cheese
+            self.last = moved if verb in ("coat", "roll") else [food]
             return
         place = next((c for c in covered if c in self.kitchen), None) or target or self.vessel
         place = place or self.default_vessel("mix")
@@ -637,12 +656,18 @@ class _Writer:
             self.move("place", [w for w in with_names if w not in things], dish_place)
 
     def wait(self, verb: str, named: list[str]) -> None:
+        """A wait over what it names where it lies; a vessel named ("let the pan cool")
+        stands for what it holds."""
         written = {"chill": "refrigerate", "stand": "sit"}.get(verb, verb)
-        for thing in self.things(named):
+        things = [t for n in named if n in self.kitchen for t in self.scene.contents.get(n, [])
+                  if t not in self.kitchen] or self.things(named)
+        by_place: dict[str, list[str]] = {}
+        for thing in things:
             place = self.place_of(thing)
             if place is not None:
-                self.emit(written, [thing], "on" if place not in self.kitchen else
-                          relation_to(place), place)
+                by_place.setdefault(place, []).append(thing)
+        for place, here in by_place.items():
+            self.emit(written, here, relation_to(place) if place in self.kitchen else "on", place)
 
     # ------------------------------------------------------------------ the whole recipe
 
@@ -655,7 +680,20 @@ class _Writer:
         if len(clauses) in self.extra:
             self.inject(self.extra[len(clauses)])
         self.name_dish()
-        return self.lines
+        return self.without_repeats()
+
+    def without_repeats(self) -> list[StepLine | str]:
+        """The lines less any that repeats the step line just before it (renaming the dish
+        can make two lines one)."""
+        kept: list[StepLine | str] = []
+        before: StepLine | None = None
+        for line in self.lines:
+            if isinstance(line, StepLine):
+                if line == before:
+                    continue
+                before = line
+            kept.append(line)
+        return kept
 
     def inject(self, missing: list[str]) -> None:
         """Add the ingredients the text never names where their kind suggests."""

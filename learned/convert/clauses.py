@@ -99,17 +99,17 @@ def _verb_at(words: list[str], i: int, loose: bool = False
     if i > 0 and not loose and words[i - 1] not in _BEFORE_VERB \
             and not words[i - 1].endswith("ly"):
         return None
-    for phrase, verb in _PHRASES:
+    for phrase, meaning in _PHRASES:
         if tuple(words[i:i + len(phrase)]) == phrase:
-            return verb, len(phrase), ()
+            return meaning, len(phrase), ()
     if i > 0 and words[i] in AMBIGUOUS and words[i - 1] in ("and", "or", ",") \
             and (i + 1 >= len(words) or words[i + 1] not in _AFTER_AMBIGUOUS_VERB):
         return None
     if words[i] in _LET:
         for j in range(i + 1, min(i + 1 + _LET_REACH, len(words))):
-            verb = verb_of(words[j])
-            if verb and (verb in WAIT_VERBS or verb == "sit"):
-                return verb, j + 1 - i, tuple(words[i + 1:j])
+            waits = verb_of(words[j])
+            if waits and (waits in WAIT_VERBS or waits == "sit"):
+                return waits, j + 1 - i, tuple(words[i + 1:j])
             if words[j] in (",", ";"):
                 break
     verb = verb_of(words[i])

@@ -84,6 +84,8 @@ EQUIPMENT: dict[tuple[str, ...], str] = {
 # sauce" a sauce).
 _NOT_EQUIPMENT_BEFORE = frozenset({"pan", "sauce", "seasoning", "marks", "rub", "flavor",
                                    "flavour", "spice", "pans"})
+# An equipment word this near an "or" is one of two ways ("a stand mixer or a bowl").
+_ALTERNATIVE_REACH = 4
 _EQUIPMENT_VERBS = {"grill": "a grill", "barbecue": "a grill", "smoke": "a smoker"}
 
 # The kind of vessel a kitchen object is, by the default kitchen, else by its words.
@@ -126,6 +128,8 @@ def equipment_in(words: list[str]) -> str | None:
             after = words[i + len(phrase)] if i + len(phrase) < len(words) else ""
             if after in _NOT_EQUIPMENT_BEFORE:
                 continue
+            if "or" in words[max(0, i - _ALTERNATIVE_REACH):i + len(phrase) + _ALTERNATIVE_REACH]:
+                continue  # "with a whisk or an electric mixer": the kitchen has the other
             if phrase == ("grate",) and (i == 0 or words[i - 1] not in ("the", "a", "hot")):
                 continue  # "grate the cheese" is a verb; "the grate" a grill
             return what

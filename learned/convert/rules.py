@@ -49,8 +49,8 @@ from learned.convert.kitchen_words import (
 from learned.convert.names import (
     EXACT,
     PLACE_WORDS,
-    WHOLE_NAME,
     PRODUCT_WORDS,
+    WHOLE_NAME,
     add_verb,
     best_name,
     is_dry,
@@ -298,8 +298,8 @@ class _Writer:
         return [self.scene.live(t) for t in self.last]
 
     def dish_now(self) -> bool:
-        """The text names the dish ("the omelette", "the cake"): the last heat line, when it
-        worked a mixture or several things, made it. True when a dish now exists."""
+        """The text names the dish ("the omelette", "the cake"): the last heat line made it
+        (what it heated is all still there). True when a dish now exists."""
         for index in range(len(self.lines) - 1, -1, -1):
             line = self.lines[index]
             if not isinstance(line, StepLine):
@@ -310,8 +310,7 @@ class _Writer:
             if reading is None or reading.skills != ("heat",):
                 continue
             live = [o for o in line.objects if self.scene.live(o) == o]
-            if line.product or len(live) != len(line.objects) or \
-                    not (len(live) > 1 or set(live) & set(self.products)):
+            if line.product or len(live) != len(line.objects):
                 return False
             dish = self.new_product(self.dish)
             self.lines[index] = StepLine(line.verb, line.objects, line.relation, line.target, dish)
@@ -563,7 +562,7 @@ class _Writer:
         vessel = target or next((n for n in named if n in self.kitchen and
                                  category(n) not in APPLIANCES), None)
         if vessel is None:
-            placed = [self.vessel_of(t) for t in things if self.vessel_of(t)]
+            placed = [v for v in map(self.vessel_of, things) if v is not None]
             vessel = placed[0] if placed else self.vessel or self.default_vessel("mix")
         if category(vessel) == "board" and not things:
             things = self.things([])

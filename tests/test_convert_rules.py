@@ -1,0 +1,255 @@
+"""The rule-based converter: clauses, verbs, kitchen words, pronouns, products, every
+ingredient used, no name invented, and output that always parses, in bounded time."""
+
+import time
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from domains.cooking.kitchen import DEFAULT_KITCHEN
+from domains.errors import InvalidInputError
+from domains.steps import ConversionTask, StepLine, parse_steps
+from learned.convert.clauses import split_clauses
+from learned.convert.rules import DEFAULT_VERBS, RulesConverter, equipment_missing
+
+KITCHEN = DEFAULT_KITCHEN.names()
+
+
+def task(ingredients, *steps, title="test dish", verbs=DEFAULT_VERBS, kitchen=KITCHEN):
+    return ConversionTask(title, tuple(ingredients), tuple(steps), kitchen, verbs)
+
+
+def lines(t: ConversionTask) -> tuple[StepLine, ...]:
+    return parse_steps(RulesConverter().write_steps(t, 0))
+
+
+def names_outside(t: ConversionTask, steps) -> list[str]:
+    """Names a line uses that are neither the task's nor a product an earlier line made."""
+    allowed = set(t.allowed_names())
+    bad = []
+    for step in steps:
+        bad += [n for n in step.objects + (step.target,) if n not in allowed]
+        if step.product:
+            allowed.add(step.product)
+    return bad
+
+
+def verbs(steps):
+    return [s.verb for s in steps]
+
+
+# ----------------------------------------------------------------------------- clauses
+
+
+def test_a_sentence_splits_before_each_verb_phrase():
+    clauses = split_clauses(("Add the onion and peppers and cook until soft; season, then serve.",))
+    assert [c.verb for c in clauses] == ["add", "cook", "season", "serve"]
+    assert clauses[0].words == ("the", "onion", "and", "peppers")
+    assert clauses[1].tail == ("until", "soft")
+
+
+def test_participles_and_nouns_are_no_verbs():
+    clauses = split_clauses(("Add the chopped onion over medium heat.", "Add the milk and cream."))
+    assert [c.verb for c in clauses] == ["add", "add"]
+
+
+def test_an_opening_place_goes_to_the_first_clause():
+    clauses = split_clauses(("In a medium bowl whisk the flour and salt.",))
+    assert clauses[0].verb == "whisk" and clauses[0].words[-3:] == ("a", "medium", "bowl")
+
+
+def test_waits_are_read_with_their_object():
+    clauses = split_clauses(("Let the dough rest for an hour.", "Chill overnight.", "Set aside."))
+    assert [(c.verb, c.is_wait) for c in clauses] == [("rest", True), ("refrigerate", True),
+                                                       ("set aside", True)]
+    assert clauses[0].words == ("the", "dough")
+
+
+# ----------------------------------------------------------------------------- verbs and places
+
+
+def test_preheat_is_a_switch_of_the_oven():
+    steps = lines(task(["flour"], "Preheat the oven to 350°F.", "Pour the flour into a baking dish."))
+    assert steps[0] == StepLine("preheat", ("oven",), "on", "oven")
+
+
+def test_heating_sets_the_pan_on_the_switched_on_stove():
+    steps = lines(task(["olive oil"], "Heat the olive oil in a skillet."))
+    assert steps == (StepLine("place", ("frying pan",), "on", "stove"),
+                     StepLine("turn on", ("stove",), "on", "stove"),
+                     StepLine("pour", ("olive oil",), "in", "frying pan"),
+                     StepLine("heat", ("olive oil",), "in", "frying pan"))
+
+
+@pytest.mark.parametrize("words, vessel", [
+    ("a large skillet", "frying pan"), ("a sheet pan", "baking pan"),
+    ("a baking sheet", "baking pan"), ("a casserole dish", "baking dish"),
+    ("a Dutch oven", "pot"), ("a stockpot", "pot"), ("a medium bowl", "large bowl"),
+    ("a bowl", "mixing bowl"), ("a small saucepan", "saucepan"), ("a platter", "serving plate"),
+])
+def test_kitchen_words_name_the_kitchen_objects(words, vessel):
+    steps = lines(task(["rice"], f"Put the rice in {words}."))
+    assert steps[-1].target == vessel and steps[-1].objects == ("rice",)
+
+
+def test_defaults_by_verb_cut_on_the_board_boil_in_a_pot_bake_in_the_baking_pan():
+    steps = lines(task(["onion", "pasta", "bread"], "Chop the onion.", "Boil the pasta.",
+                       "Bake the bread."))
+    assert StepLine("chop", ("onion",), "on", "cutting board") in steps
+    assert StepLine("boil", ("pasta",), "in", "pot") in steps
+    assert StepLine("place", ("baking pan",), "in", "oven") in steps
+    assert steps[-1] == StepLine("bake", ("bread",), "in", "baking pan")
+
+
+def test_add_is_written_as_the_motion_its_object_asks_for():
+    steps = lines(task(["egg", "salt", "milk", "butter"],
+                       "Add the egg, salt, milk and butter to a bowl."))
+    assert verbs(steps) == ["crack", "sprinkle", "pour", "place"]
+
+
+def test_a_wait_lies_where_the_thing_is_and_chill_is_refrigerate():
+    steps = lines(task(["cream", "sugar"], "Whisk the cream and sugar in a bowl.",
+                       "Chill for an hour."))
+    assert steps[-1].verb == "refrigerate" and steps[-1].target == "mixing bowl"
+    assert steps[-1].objects == (steps[-2].product,)
+
+
+def test_a_verb_the_task_does_not_allow_is_written_as_an_allowed_one_of_its_skill():
+    allowed = tuple(v for v in DEFAULT_VERBS if v not in ("whisk", "crack"))
+    steps = lines(task(["egg", "milk"], "Whisk the egg and milk in a bowl.", verbs=allowed))
+    assert set(verbs(steps)) <= set(allowed) and "whisk" not in verbs(steps)
+
+
+# ----------------------------------------------------------------------------- names
+
+
+def test_pronouns_and_product_words_name_what_was_made_last():
+    steps = lines(task(["egg", "milk"], "Whisk the eggs and milk in a bowl.",
+                       "Pour it into a skillet.", "Cook the mixture until set."))
+    mixed = next(s for s in steps if s.product and s.verb == "whisk")
+    assert set(mixed.objects) == {"egg", "milk"}
+    assert StepLine("pour", (mixed.product,), "in", "frying pan") in steps
+    assert steps[-1].verb == "cook" and steps[-1].objects == (mixed.product,)
+
+
+def test_a_product_is_named_by_the_word_the_text_gives_it():
+    steps = lines(task(["flour", "egg", "milk"],
+                       "Combine the flour, egg and milk in a bowl to make a smooth batter.",
+                       "Fry the batter in a pan.", title="Crepes"))
+    mixed = next(s for s in steps if s.product)
+    assert mixed.product == "crepes batter" and set(mixed.objects) == {"flour", "egg", "milk"}
+    assert steps[-1] == StepLine("fry", ("crepes batter",), "in", "frying pan", "crepes")
+
+
+def test_head_nouns_plurals_and_whole_names_pick_the_right_ingredient():
+    steps = lines(task(["sugar", "brown sugar", "olive oil", "chicken thigh", "tomato"],
+                       "Put the brown sugar, the oil, the chicken and the tomatoes in a bowl."))
+    assert steps[-1].target == "mixing bowl"
+    moved = [o for s in steps if "not named" not in s.verb for o in s.objects]
+    assert moved[:4] == ["brown sugar", "olive oil", "chicken thigh", "tomato"]
+
+
+def test_the_dish_named_by_the_text_is_made_by_the_last_heating():
+    steps = lines(task(["egg", "cheese"], "Beat the eggs in a bowl and pour them into a pan.",
+                       "Cook until set.", "Sprinkle the cheese over the omelette.",
+                       title="Omelette"))
+    cooked = next(s for s in steps if s.verb == "cook")
+    assert cooked.product == "omelette"
+    assert StepLine("sprinkle", ("cheese",), "on", "omelette") in steps
+
+
+def test_every_ingredient_is_used_and_the_unnamed_ones_are_said():
+    t = task(["flour", "salt", "water", "yeast"], "Mix the flour and water in a bowl.")
+    text = RulesConverter().write_steps(t, 0)
+    used = {o for s in parse_steps(text) for o in s.objects}
+    assert used >= {"flour", "salt", "water", "yeast"}
+    assert "# salt: not named in the steps; sprinkled into the mixing bowl" in text
+    mixed = next(s for s in parse_steps(text) if s.product)
+    assert "salt" in mixed.objects  # added before the mixing, so it joins the dough
+
+
+def test_no_name_outside_the_task_and_the_check_finds_one():
+    t = task(["onion"], "Grill the onion on the barbecue and serve on a wooden board.")
+    steps = lines(t)
+    assert names_outside(t, steps) == []
+    assert names_outside(t, steps + (StepLine("place", ("onion",), "on", "grill"),)) == ["grill"]
+
+
+def test_a_kitchen_of_the_callers_own_is_respected():
+    kitchen = ("cutting board", "pot", "stove", "plate")
+    t = task(["onion", "rice"], "Chop the onion.", "Fry the onion and rice in a skillet.",
+             kitchen=kitchen)
+    steps = lines(t)
+    assert names_outside(t, steps) == []
+    assert {s.target for s in steps} <= set(kitchen)
+
+
+# ----------------------------------------------------------------------------- always parses
+
+
+def test_the_output_is_the_same_every_time_and_every_attempt():
+    t = task(["egg", "milk", "butter"], "Whisk the egg and milk.", "Melt the butter in a pan.")
+    converter = RulesConverter()
+    assert converter.write_steps(t, 0) == converter.write_steps(t, 0) == converter.write_steps(t, 4)
+
+
+def test_no_instructions_still_uses_every_ingredient():
+    steps = lines(task(["tomato", "salt"]))
+    assert {o for s in steps for o in s.objects} == {"tomato", "salt"}
+
+
+def test_instructions_without_a_known_verb_still_parse():
+    steps = lines(task(["bread"], "Enjoy it with friends!", "Yum."))
+    assert steps and names_outside(task(["bread"]), steps) == []
+
+
+def test_nothing_to_convert_is_refused_by_name():
+    with pytest.raises(InvalidInputError, match="'empty'"):
+        RulesConverter().write_steps(task([], title="empty"), 0)
+
+
+def test_a_name_the_grammar_cannot_write_is_left_out_not_written():
+    t = task(["crème|brûlée", "sugar"], "Sprinkle the sugar in a bowl.")
+    steps = lines(t)
+    assert all("|" not in o for s in steps for o in s.objects)
+
+
+def test_very_long_text_is_converted_in_bounded_time():
+    step = "Chop the onion and garlic, add them to the pot with the oil and simmer until soft. "
+    t = task(["onion", "garlic", "olive oil"], step * 2000)
+    start = time.perf_counter()
+    steps = lines(t)
+    assert time.perf_counter() - start < 10 and 0 < len(steps) <= 400
+
+
+_WORDS = st.sampled_from("""add stir whisk chop bake fry it them the mixture batter bowl pan
+skillet oven and then , ; . with into onto over until golden salt egg flour milk onion
+remaining ingredients dry wet let rest chill serve plate set aside preheat 350 °F (optional)
+top cover remove from heat a of bring to boil simmer cut dough""".split())
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.lists(_WORDS, max_size=30).map(" ".join), max_size=5))
+def test_any_text_gives_lines_that_parse_and_invent_no_name(steps):
+    t = task(["salt", "egg", "flour", "milk", "onion"], *steps)
+    parsed = lines(t)
+    assert names_outside(t, parsed) == []
+    assert {o for s in parsed for o in s.objects} >= set(t.ingredients)
+
+
+# ----------------------------------------------------------------------------- equipment
+
+
+@pytest.mark.parametrize("text, missing", [
+    ("Preheat the grill to high and grill the corn.", "a grill"),
+    ("Beat the butter in a stand mixer.", "a stand mixer"),
+    ("Cook on low in the slow cooker for 8 hours.", "a slow cooker"),
+    ("Air fry at 400°F. Use your air fryer basket.", "an air fryer"),
+    ("Heat a grill pan and sear the steak.", None),
+    ("Beat with a whisk or an electric mixer.", None),
+    ("Grate the cheese over the pasta.", None),
+    ("Brush with bbq sauce and bake.", None),
+])
+def test_equipment_the_kitchen_lacks_is_named(text, missing):
+    assert equipment_missing(task(["corn"], text)) == missing

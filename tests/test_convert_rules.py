@@ -207,6 +207,8 @@ def test_instructions_without_a_known_verb_still_parse():
 def test_nothing_to_convert_is_refused_by_name():
     with pytest.raises(InvalidInputError, match="'empty'"):
         RulesConverter().write_steps(task([], title="empty"), 0)
+    with pytest.raises(InvalidInputError, match="'foreign'.*no ingredient"):
+        RulesConverter().write_steps(task([], "混合所有材料。", title="foreign"), 0)
 
 
 def test_a_name_the_grammar_cannot_write_is_left_out_not_written():

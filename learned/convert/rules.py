@@ -26,7 +26,8 @@ sprinkled, a liquid poured, anything else placed, into the vessel the dish is ma
 with a `#` comment saying so. No line names anything outside the task's ingredients, its
 kitchen and the products earlier lines define; a line that would not parse is dropped
 (with a comment). The output is the same for every `attempt`: a rule has no second
-reading, so a caller gains nothing from asking it again.
+reading, so a caller gains nothing from asking it again. A recipe with nothing to write
+(no ingredient, and no step naming a thing) is refused with InvalidInputError naming it.
 """
 
 from __future__ import annotations
@@ -756,6 +757,9 @@ def convert(task: ConversionTask) -> list[StepLine | str]:
     first.write(clauses)
     missing = [i for i in first.ingredients if i not in first.used]
     if not missing:
+        if not any(isinstance(s, StepLine) for s in first.lines):
+            raise InvalidInputError(f"recipe {task.title!r}: no step of its text names a thing "
+                                    "this converter can write, and it has no ingredient to add")
         return first.lines
     main = _main_vessel(first)
     at = first.first_work.get(main, len(clauses)) if main else len(clauses)

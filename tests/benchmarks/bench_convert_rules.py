@@ -118,7 +118,7 @@ def outside(task: ConversionTask, steps: tuple[StepLine, ...]) -> list[str]:
 
 def measure(rows: list[dict], show: int) -> dict[str, float]:
     converter = RulesConverter()
-    parsed = every = refused = 0
+    parsed = every = refused = unwritable = 0
     named = total = 0
     bad: list[str] = []
     lines: list[int] = []
@@ -131,6 +131,7 @@ def measure(rows: list[dict], show: int) -> dict[str, float]:
         except HybridPlanError as error:
             print(f"  refused to convert {row['title']!r}: {error}")
             seconds.append(time.perf_counter() - start)
+            unwritable += 1
             continue
         seconds.append(time.perf_counter() - start)
         refused += equipment_missing(task) is not None
@@ -157,7 +158,8 @@ def measure(rows: list[dict], show: int) -> dict[str, float]:
             statistics.median(lines) if lines else 0.0,
             "ms a recipe (median)": 1000 * statistics.median(seconds),
             "ms a recipe (max)": 1000 * max(seconds),
-            "refused for missing equipment": refused / n}
+            "refused for missing equipment": refused / n,
+            "refused as nothing to write": unwritable}
 
 
 def as_subgoals(steps: tuple[StepLine, ...]) -> list[Subgoal]:

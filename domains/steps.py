@@ -1,7 +1,7 @@
 """Step lines: the small text grammar in which a recipe's method is written for the robot.
 
 A language model (or the rule-based converter) turns a recipe's instructions into step
-lines; `domains.foon.lift` turns step lines into FOON functional units. One line is one
+lines; `domains.cooking.lift` turns step lines into FOON functional units. One line is one
 action a cook would name:
 
     verb | object[, object ...] | relation | target [=> product]

@@ -41,10 +41,12 @@ from domains.kinds import (
     CONTAINER,
     HEAT_SOURCE_FOR_CATEGORY,
     SKILL_TOOL_CATEGORIES,
+    TABLE,
     TOOL,
     TOOL_WORDS,
     VESSEL_WORDS,
     heat_relation,
+    tool_skills,
 )
 from domains.motions import MotionReading, lemma, read_motion
 from domains.recipe import Recipe
@@ -52,6 +54,7 @@ from domains.skills import MOVING_SKILLS, TOOL_SKILLS
 from domains.steps import StepLine
 
 ASSUMED = ("Assumed",)
+SURFACE = "surface"  # the table: things lie on it, it lists nothing
 DISH_MARK = 1  # FOON-111's goal mark on the finished dish's node
 WORK_SKILLS = frozenset({"cut", "mix", "heat"})
 # Verbs that say which way a switch or a lid goes; any other switch turns on, any other
@@ -138,6 +141,8 @@ class _Kitchen:
             return "item"
         if name in self.labels:
             return CONTAINER
+        if name == TABLE:
+            return SURFACE
         if name in self.kitchen:
             return self.kitchen.get(name).kind
         return None
@@ -148,16 +153,26 @@ class _Kitchen:
         kind = self.kind(name)
         if kind == CONTAINER:
             return True
+        if kind == TOOL:
+            return name in self.holds
         return kind == APPLIANCE and not self.kitchen.get(name).is_heat_source
 
     def label(self, name: str) -> str:
         return self.labels.get(name, name)
+
+    def lies(self, name: str) -> Place | None:
+        """Where a thing lies; a kitchen vessel no step has moved stands on the table."""
+        if name in self.where:
+            return self.where[name]
+        return ("on", TABLE) if self.kind(name) == CONTAINER else None
 
     def put(self, name: str, place: Place) -> None:
         before = self.where.get(name)
         if before is not None and name in self.holds.get(before[1], []):
             self.holds[before[1]].remove(name)
         self.where[name] = place
+        if self.kind(place[1]) == TOOL:  # a spoon measures out what is poured into it
+            self.holds.setdefault(place[1], [])
         if self.is_holder(place[1]):
             self.holds.setdefault(place[1], []).append(name)
 
@@ -198,12 +213,12 @@ class _Lifter:
         self.kinds = {name: entry.kind for name, entry in typed.items()}
         self.pourable = {name for name, entry in typed.items() if "pourable" in entry.affordances}
         for name in self.ingredients:
-            self._stock(typed[name])
+            self._stock(name, typed[name])
         self.state.closed |= {f"pkg:{name}" for name in sealed}
 
-    def _stock(self, ingredient: Ingredient) -> None:
-        """An ingredient in its package, in the form it comes in."""
-        name, state = ingredient.name, self.state
+    def _stock(self, name: str, ingredient: Ingredient) -> None:
+        """An ingredient in its package, in the form its typing gives it."""
+        state = self.state
         key = f"pkg:{name}"
         state.labels[key] = ingredient.package
         state.form[name] = [start_state(ingredient)]
@@ -225,7 +240,7 @@ class _Lifter:
             if name in self.ingredients:
                 self.used.add(name)
             return name
-        if name in self.kitchen:
+        if name in self.kitchen or name == TABLE:
             return name
         words = set(name.split())
         if words & (VESSEL_WORDS | TOOL_WORDS) or any(w in name for w in APPLIANCE_WORDS):
@@ -250,8 +265,9 @@ class _Lifter:
 
     def place(self, name: str) -> str:
         thing = self.known(name)
-        if self.state.kind(thing) == TOOL:
-            raise self.fail(f"{Why.WRONG_KIND} put anything in or on {name!r}: it is a tool")
+        if self.state.kind(thing) == TOOL and "scoop" not in tool_skills(thing):
+            raise self.fail(f"{Why.WRONG_KIND} put anything in or on {name!r}: it is a tool "
+                            "that holds nothing")
         return thing
 
     def new_product(self, name: str) -> str:
@@ -367,10 +383,12 @@ class _Lifter:
             return self.open_step(step)
         if skills & MOVING_SKILLS and self.moves_anything(step):
             return self.move_step(step, skills)
+        if skills & MOVING_SKILLS and step.product:
+            return self.assemble(step, skills)
         if skills & WORK_SKILLS:
             return self.work_step(step, skills)
-        raise self.fail(f"{Why.NO_CHANGE}: every object already lies {step.relation} "
-                        f"{step.target}")
+        raise self.fail(f"{Why.NO_CHANGE}: {step.objects[0]!r} already lies {step.relation} "
+                        f"{step.target!r}")
 
     def pours(self, step: StepLine) -> bool:
         """Whether the step's first object comes out of a vessel (what "add" pours)."""
@@ -380,7 +398,7 @@ class _Lifter:
 
     def moves_anything(self, step: StepLine) -> bool:
         target = self.renamed.get(step.target, step.target)
-        return any(self.state.where.get(self.renamed.get(o, o)) != (step.relation, target)
+        return any(self.state.lies(self.renamed.get(o, o)) != (step.relation, target)
                    for o in step.objects)
 
     def switch_step(self, step: StepLine, reading: MotionReading) -> None:
@@ -403,9 +421,13 @@ class _Lifter:
         close = lemma(step.verb.split()[0]) in CLOSE_VERBS
         holders = set()
         for name in step.objects:
-            thing = self.known(name)
+            thing = self.package(name) or self.known(name)
             holder = thing if state.is_holder(thing) else state.where.get(thing, (None, None))[1]
-            if holder is None or state.label(holder) != step.target:
+            # A package is the lifter's own word: "the tin" of tuna is the can it is in.
+            named = state.label(holder) == step.target if holder is not None else False
+            if holder is None or not named and not (
+                    holder in state.labels and step.target not in self.kitchen
+                    and set(step.target.split()) & VESSEL_WORDS):
                 raise self.fail(f"{Why.WRONG_KIND} {step.verb} {step.target!r} for {name!r}: "
                                 f"{name!r} does not lie in it")
             holders.add(holder)
@@ -421,6 +443,12 @@ class _Lifter:
             self.add([before], step.verb, [after])
         if step.product:
             raise self.fail(f"{Why.WRONG_KIND} make {step.product!r} by opening or closing")
+
+    def package(self, name: str) -> str | None:
+        """The one package labelled `name` that still holds its ingredient, if one does."""
+        state = self.state
+        found = [key for key, label in state.labels.items() if label == name and state.holds.get(key)]
+        return found[0] if len(found) == 1 and name not in self.kitchen else None
 
     def wait(self, step: StepLine, motion: str) -> None:
         """Time passes: the objects are where they were; a product named is the one food
@@ -455,7 +483,7 @@ class _Lifter:
         for thing in things:
             if thing == target:
                 raise self.fail(f"{Why.WRONG_KIND} put {thing!r} {step.relation} itself")
-            if self.state.where.get(thing) == (step.relation, target):
+            if self.state.lies(thing) == (step.relation, target):
                 raise self.fail(f"{Why.NO_CHANGE}: {thing!r} already lies {step.relation} "
                                 f"{step.target!r}")
             if self.state.kind(thing) == "item" and self.state.kind(target) == CONTAINER \
@@ -467,6 +495,16 @@ class _Lifter:
             self.with_tools()
         if step.product:
             self.make(step, things, target, skills)
+
+    def assemble(self, step: StepLine, skills: set[str]) -> None:
+        """A product put together where its parts already lie (the bread with its
+        filling, on the plate, is a sandwich)."""
+        target = self.place(step.target)
+        things = [self.movable(name) for name in step.objects]
+        inputs = [self.state.node(t, moves=True) for t in things]
+        if self.state.kind(target) not in ("item", SURFACE):
+            inputs.append(self.state.node(target))
+        self.make(step, things, target, skills, inputs)
 
     def with_tools(self) -> None:
         """The tools just chosen, as inputs of the last unit."""
@@ -493,11 +531,8 @@ class _Lifter:
         elif state.kind(target) == APPLIANCE and target not in state.powered:
             self.switch(target, True)  # a blender blends once it is on
         word = participle(step.verb)
-        if not step.product and all(word in state.form[t] for t in things):
-            raise self.fail(f"{Why.NO_CHANGE}: {', '.join(things)} "
-                            f"{'is' if len(things) == 1 else 'are'} already {word}")
         inputs = [state.node(t, moves=True) for t in things]
-        if state.kind(target) != "item" and target != source:
+        if state.kind(target) not in ("item", SURFACE) and target != source:
             inputs.append(state.node(target))
         if source is not None:
             inputs.append(state.node(source))
@@ -513,48 +548,50 @@ class _Lifter:
         """How a thing is brought where a step works it: poured out of what it lies in
         where it pours, else picked and placed."""
         lies = self.state.where.get(thing)
-        pours = thing in self.pourable and lies is not None and lies[0] == "in"
+        pours = thing in self.pourable and lies is not None and lies[0] == "in" \
+            and not self.state.form[thing][:1] == ["whole"]
         return "pour" if pours else "pick-and-place"
 
     def make(self, step: StepLine, things: list[str], target: str, skills: set[str],
              inputs: list[ObjectNode] | None = None) -> None:
-        """The step's product, made of its objects and, for a mixture, all the vessel
-        holds, where they lie; they are gone into it from here on."""
+        """The step's product, where its parts lie; they are gone into it from here on.
+        Its parts are its objects, with, for a mixture, all the vessel holds (a bowl is
+        mixed whole) and, for things laid on food, that food (the topping spooned onto
+        the bread makes the bruschetta where the bread lies). Made by a move (`inputs`
+        None), the product takes the place of the move's unit and lists its parts."""
         state = self.state
         assert step.product is not None
         product = self.new_product(step.product)
-        relation = state.where[things[-1]][0] if things[-1] in state.where else step.relation
-        if "mix" in skills and state.is_holder(target):
-            parts = [c for c in state.holds.get(target, []) if state.kind(c) == "item"]
+        onto_food = state.kind(target) == "item"
+        if onto_food:
+            parts, place = [target, *things], state.lies(target) or ("on", TABLE)
         else:
-            parts = list(things)
-        parts += [t for t in things if t not in parts]
-        if inputs is None:  # a move that makes a product: the unit just added makes it
+            inside = state.holds.get(target, []) if "mix" in skills else []
+            parts = [c for c in inside if state.kind(c) == "item"]
+            parts += [t for t in things if t not in parts]
+            place = (step.relation, target)
+        moved = inputs is None
+        if inputs is None:
             last = self.units.pop()
             inputs = list(last.inputs)
-            outputs = [n for n in last.outputs if n.label != state.label(target)]
+            outputs = [n for n in last.outputs if n.label != state.label(place[1])]
         else:
             outputs = []
-            inputs = inputs + [state.node(c) for c in parts if c not in things
-                               and state.node(c) not in inputs]
-        place = state.where.get(things[-1], (relation, target))
+            inputs += [state.node(c) for c in parts if c not in things]
         for part in parts:
             state.gone[part] = product
-            holder = state.holds.get(state.where.get(part, (None, ""))[1], None)
-            if holder is not None and part in holder:
-                holder.remove(part)
-            state.where.pop(part, None)
+            lies = state.where.pop(part, None)
+            if lies is not None and part in state.holds.get(lies[1], []):
+                state.holds[lies[1]].remove(part)
         state.form[product] = [participle(step.verb)] if skills & WORK_SKILLS else []
         state.products.append(product)
         state.put(product, place)
-        product_node = state.node(product, moves=True)
-        if not state.is_holder(place[1]):
-            contents = tuple(state.label(p) for p in parts)
-            product_node = replace(product_node, states=product_node.states
-                                   + (State("contains", contents=contents),))
-        outputs = [product_node, *outputs]
-        if state.is_holder(place[1]) and state.kind(place[1]) != "item":
-            outputs = [n for n in outputs if n.label != state.label(place[1])]
+        node = state.node(product, moves=True)
+        if moved or not state.is_holder(place[1]):
+            contents = State("contains", contents=tuple(state.label(p) for p in parts))
+            node = replace(node, states=node.states + (contents,))
+        outputs = [node, *outputs]
+        if state.is_holder(place[1]):
             outputs.append(state.node(place[1]))
         self.add(inputs, step.verb, outputs)
 
@@ -596,13 +633,16 @@ _VERB_HEAT_SOURCES = {"bake": "oven", "roast": "oven", "broil": "oven", "toast":
 
 
 def _marked_dish(units: list[FunctionalUnit], state: _Kitchen) -> list[FunctionalUnit]:
-    """The units with FOON's goal mark on the food outputs of the last unit that has any:
-    the finished dish, whatever switch-off follows."""
+    """The units with FOON's goal mark on the finished dish, whatever switch-off follows:
+    the food outputs of the last unit that has any, the product where it makes one."""
     for index in range(len(units) - 1, -1, -1):
-        outputs = units[index].outputs
-        if any(state.kind(n.label) == "item" for n in outputs):
-            marked = tuple(replace(n, goal_mark=DISH_MARK) if state.kind(n.label) == "item" else n
-                           for n in outputs)
+        unit = units[index]
+        food = {n.label for n in unit.outputs if state.kind(n.label) == "item"}
+        made = food - {n.label for n in unit.inputs}
+        if food:
+            dish = made or food
+            marked = tuple(replace(n, goal_mark=DISH_MARK) if n.label in dish else n
+                           for n in unit.outputs)
             units[index] = replace(units[index], outputs=marked)
             break
     return units

@@ -205,13 +205,14 @@ class _Lifter:
         self.used: set[str] = set()
         self.units: list[FunctionalUnit] = []
         self.mentioned: dict[str, int] = {}   # appliance -> the last unit that shows it
-        self.heated: set[str] = set()         # heat sources some step heated on
         self.renamed: dict[str, str] = {}     # a waited-on item -> its later name
         self.where = ""
-        self.tool_nodes: list[ObjectNode] = []
         typed = {name: typing(name) for name in self.ingredients}
         self.kinds = {name: entry.kind for name, entry in typed.items()}
-        self.pourable = {name for name, entry in typed.items() if "pourable" in entry.affordances}
+        # What pours out of its package: liquids and granules (a lemon is pourable for its
+        # juice, but it is picked up whole).
+        self.pourable = {name for name, entry in typed.items()
+                         if entry.affordances & {"liquid", "granular"}}
         for name in self.ingredients:
             self._stock(name, typed[name])
         self.state.closed |= {f"pkg:{name}" for name in sealed}
@@ -272,9 +273,9 @@ class _Lifter:
 
     def new_product(self, name: str) -> str:
         state = self.state
-        if name in state.products or name in state.gone and name not in self.ingredients:
+        if name in state.products:
             raise self.fail(f"{Why.MADE_TWICE} {name!r} a second time")
-        if name in state.form or name in self.kitchen or name in self.renamed:
+        if name in state.form or name in state.gone or name in self.kitchen or name == TABLE:
             raise self.fail(f"{Why.MADE_TWICE} {name!r}, a name the recipe already has")
         return name
 
@@ -300,14 +301,11 @@ class _Lifter:
         for word in wanted:
             found = [o for o in tools if o.category == word or word in o.name.split()]
             if found:
-                kind_word = self.kind_word(food)
+                kind_word = self.kinds.get(food) if food else None
                 named = [o for o in found if kind_word and kind_word in o.name.split()]
                 plain = [o for o in found if o.name == word]
                 return [ObjectNode((named or plain or found)[0].name)]
         raise self.fail(f"{Why.NO_SKILL} {verb!r} here: the kitchen has no tool to {needed[0]}")
-
-    def kind_word(self, food: str | None) -> str | None:
-        return self.kinds.get(food) if food else None
 
     def heat_source(self, verb: str, target: str) -> str:
         """Where a vessel is heated: the heat source it lies on or in, else the one the
@@ -338,8 +336,9 @@ class _Lifter:
         self.add([before], motion or ("turn on" if on else "turn off"),
                  [state.node(appliance, moves=True)])
 
-    def move(self, thing: str, relation: str, target: str, motion: str) -> None:
-        """One unit: `thing` out of where it lies to `relation` `target`."""
+    def move(self, thing: str, relation: str, target: str, motion: str,
+             tools: Sequence[ObjectNode] = ()) -> None:
+        """One unit: `thing` out of where it lies to `relation` `target`, with `tools`."""
         state = self.state
         source = state.where.get(thing, (None, None))[1]
         inputs = [state.node(thing, moves=True)]
@@ -350,6 +349,7 @@ class _Lifter:
         state.put(thing, (relation, target))
         if lemma(motion.split()[0]) in FORMING_MOVES:
             self.take_state(thing, participle(motion), replaces=True)
+        inputs += tools
         outputs = [state.node(thing, moves=True)]
         if source is not None and state.is_holder(source):
             outputs.append(state.node(source))
@@ -367,8 +367,6 @@ class _Lifter:
 
     def lift(self, number: int, step: StepLine) -> None:
         self.where = f"step {number} ({step})"
-        if step.product and len(self.units) == 0 and not step.objects:
-            raise self.fail("a product needs something to make it of")
         verb = step.verb
         spelled = WAIT_SPELLINGS.get(lemma(verb.split()[0]))
         reading = read_motion(verb, self.pours(step))
@@ -489,10 +487,7 @@ class _Lifter:
             if self.state.kind(thing) == "item" and self.state.kind(target) == CONTAINER \
                     and target in self.state.labels:
                 raise self.fail(f"{Why.WRONG_KIND} put {thing!r} into a package")
-            for tool in self.tool(step.verb, skills, thing):
-                self.tool_nodes.append(tool)
-            self.move(thing, step.relation, target, step.verb)
-            self.with_tools()
+            self.move(thing, step.relation, target, step.verb, self.tool(step.verb, skills, thing))
         if step.product:
             self.make(step, things, target, skills)
 
@@ -505,13 +500,6 @@ class _Lifter:
         if self.state.kind(target) not in ("item", SURFACE):
             inputs.append(self.state.node(target))
         self.make(step, things, target, skills, inputs)
-
-    def with_tools(self) -> None:
-        """The tools just chosen, as inputs of the last unit."""
-        if self.tool_nodes:
-            last = self.units[-1]
-            self.units[-1] = replace(last, inputs=last.inputs + tuple(self.tool_nodes))
-            self.tool_nodes = []
 
     def work_step(self, step: StepLine, skills: set[str]) -> None:
         state = self.state
@@ -527,7 +515,6 @@ class _Lifter:
                 self.move(target, heat_relation(source), source, "pick-and-place")
             if source not in state.powered:
                 self.switch(source, True)
-            self.heated.add(source)
         elif state.kind(target) == APPLIANCE and target not in state.powered:
             self.switch(target, True)  # a blender blends once it is on
         word = participle(step.verb)
@@ -548,8 +535,7 @@ class _Lifter:
         """How a thing is brought where a step works it: poured out of what it lies in
         where it pours, else picked and placed."""
         lies = self.state.where.get(thing)
-        pours = thing in self.pourable and lies is not None and lies[0] == "in" \
-            and not self.state.form[thing][:1] == ["whole"]
+        pours = thing in self.pourable and lies is not None and lies[0] == "in"
         return "pour" if pours else "pick-and-place"
 
     def make(self, step: StepLine, things: list[str], target: str, skills: set[str],
@@ -604,8 +590,7 @@ class _Lifter:
                 raise LiftError("the recipe", f"{Why.UNKNOWN} {name!r} as unused, which is no "
                                               "ingredient of it")
             if name in self.used:
-                raise LiftError("the recipe", f"{Why.UNUSED}... no: it says {name!r} is unused, "
-                                              "yet a step uses it")
+                raise LiftError("the recipe", f"says {name!r} is unused, yet a step uses it")
         missing = [n for n in self.ingredients if n not in self.used and n not in said_unused]
         if missing:
             raise LiftError("the recipe", f"{Why.UNUSED} {', '.join(map(repr, missing))} "

@@ -1,0 +1,115 @@
+"""Ingredient names from recipe text matched to the catalogue, and the name a step line uses.
+
+A cook writes "all-purpose flour", "yellow onion" or "kosher salt"; the kitchen knows
+flour, onion and salt. A name is matched in this order:
+
+1. the catalogue's own spelling, singular or plural ("tomatoes" -> tomato);
+2. its head noun: English puts the head of a noun phrase last, so a catalogue name that
+   ends the phrase ("granulated sugar" -> sugar, "yellow onion" -> onion) is the thing,
+   unless the text encoder finds a much nearer entry ("jalapeno pepper" -> jalapeno); and
+   a cook drops a head everyone knows ("parmesan" for parmesan cheese, "vanilla" for
+   vanilla extract), so a catalogue name that the phrase begins is a candidate too;
+3. the nearest catalogue name in the text encoder's space (`NameResolver`), taken when
+   it is close ("whipped topping" -> whipped cream at 0.80).
+
+A name that matches nothing closely keeps its own cleaned name (singular, in the step
+grammar's spelling) and is typed by its nearest entry's kind: "butterscotch candies" is
+"butterscotch candy", a dairy-like thing nearest to butter. "salt and pepper" names two
+ingredients when each part matches closely and the whole is no catalogue name.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from domains.cooking.catalogue import CATALOGUE
+from domains.steps import MAX_NAME_CHARS
+from hybridplan.ingredient_lines import IngredientLine, singular_name
+from hybridplan.request import normal_name
+from hybridplan.resolve import Match, NameResolver
+
+# An encoder match at or above this is the same ingredient. At 0.80 "red pepper flakes" ->
+# chili flakes (0.81) and "soya milk" -> soy milk (0.92) pass; "black beans" -> green beans
+# (0.78) and "tomato puree" -> crushed tomatoes (0.73) do not.
+CLOSE_SIMILARITY = 0.80
+# A head-noun match needs only this much encoder agreement ("kosher salt" -> salt, 0.68) ...
+HEAD_NOUN_SIMILARITY = 0.55
+# ... and loses to an encoder match this much nearer ("jalapeno pepper" -> jalapeno).
+HEAD_NOUN_MARGIN = 0.10
+
+
+@dataclass(frozen=True)
+class IngredientMatch:
+    """One ingredient of a line: its `catalogue` match (nearest entry and similarity),
+    whether that match is `close`, the `step_name` step lines use (the catalogue name when
+    close, else the cleaned name) and the `kind` of the nearest entry."""
+
+    name: str
+    catalogue: Match
+    close: bool
+    step_name: str
+    kind: str
+
+
+class IngredientMatcher:
+    """Matches ingredient names to the catalogue; encodes each distinct name once."""
+
+    def __init__(self, resolver: NameResolver | None = None) -> None:
+        self.resolver = resolver or NameResolver()
+        self._catalogue = sorted(CATALOGUE)
+        self._cache: dict[str, IngredientMatch] = {}
+
+    def match_line(self, line: IngredientLine) -> tuple[IngredientMatch, ...]:
+        """The ingredients `line` names: one, two for "salt and pepper", none when the line
+        names nothing."""
+        if not line.name:
+            return ()
+        parts = [p for p in re.split(r"\s+and\s+|\s*&\s*", line.name) if p]
+        if len(parts) > 1 and normal_name(line.name) not in CATALOGUE:
+            matches = tuple(self.match_name(p) for p in parts)
+            if all(m.close for m in matches):
+                return matches
+        return (self.match_name(line.name),)
+
+    def match_lines(self, lines: tuple[IngredientLine, ...]) -> tuple[IngredientMatch, ...]:
+        """Every ingredient of `lines`, each step name once, in the order first named."""
+        seen: dict[str, IngredientMatch] = {}
+        for line in lines:
+            for match in self.match_line(line):
+                seen.setdefault(match.step_name, match)
+        return tuple(seen.values())
+
+    def match_name(self, name: str) -> IngredientMatch:
+        """The catalogue match of one ingredient name (already in the grammar's spelling)."""
+        if name not in self._cache:
+            self._cache[name] = self._match(name)
+        return self._cache[name]
+
+    def _match(self, name: str) -> IngredientMatch:
+        known = normal_name(name)
+        if known in CATALOGUE:
+            return IngredientMatch(name, Match(known, 1.0), True, known, CATALOGUE[known].kind)
+        singular = singular_name(name)
+        # The encoder reads the name as written: "red pepper flakes" is nearer chili flakes
+        # than "red pepper flake" is.
+        nearest = self.resolver.nearest(name, self._catalogue)
+        heads = [c for c in self._catalogue
+                 if singular.endswith(" " + c) or c.startswith(singular + " ")]
+        if heads:
+            scores = self.resolver.similarities([singular], heads)[0]
+            best = int(scores.argmax())
+            head = Match(heads[best], float(scores[best]))
+            if (head.similarity >= HEAD_NOUN_SIMILARITY
+                    and nearest.similarity - head.similarity < HEAD_NOUN_MARGIN):
+                return IngredientMatch(name, head, True, head.name, CATALOGUE[head.name].kind)
+        if nearest.similarity >= CLOSE_SIMILARITY:
+            return IngredientMatch(name, nearest, True, nearest.name, CATALOGUE[nearest.name].kind)
+        return IngredientMatch(name, nearest, False, _bounded(singular), CATALOGUE[nearest.name].kind)
+
+
+def _bounded(name: str) -> str:
+    """`name` cut at a word boundary to the step grammar's longest name."""
+    if len(name) <= MAX_NAME_CHARS:
+        return name
+    return name[:MAX_NAME_CHARS + 1].rsplit(" ", 1)[0]

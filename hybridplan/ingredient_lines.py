@@ -65,7 +65,7 @@ UNIT_ALIASES = {
 # Count words: how many of a thing, not how much of it. Singular: plural forms are found.
 COUNT_UNITS = frozenset(
     "clove can slice pinch dash stick head bunch piece sprig stalk rib handful drop package "
-    "packet envelope jar bag bottle box carton container tub sheet fillet ear leaf strip cube "
+    "packet envelope jar bag bottle box carton container tub sheet fillet ear leaf strip cube item "
     "scoop knob splash sachet loaf wedge serving pod block bar link cob square".split())
 # Containers a size can precede: "1 (14 ounce) can", "2 12-ounce bottles".
 SIZED_UNITS = frozenset("can jar package packet bag bottle box carton container tub envelope "
@@ -81,15 +81,15 @@ PREPARATION_WORDS = frozenset(
     "sifted packed divided finely coarsely roughly thinly thickly freshly lightly firmly "
     "fresh dried shaved crumbled cracked squeezed zested juiced pitted seeded cored deveined "
     "boiled uncooked cold warm hot chilled frozen thawed room-temperature very well loosely "
-    "about approximately".split())
+    "about approximately steamed pureed raw boneless skinless".split())
 TRAILING_QUALIFIERS = re.compile(
     r"\s*\b(to taste|for (?:garnish|garnishing|serving|dusting|topping|decoration|frying|"
-    r"greasing|brushing|drizzling|the \w+)\b.*|as needed|if needed|optional|divided|"
+    r"greasing|brushing|drizzling|the \w+|\w+ing)\b.*|as needed|if needed|optional|divided|"
     r"plus (?:more|extra)\b.*|or more\b.*|or to taste|at room temperature|room temperature|"
     r"or as needed)\s*$")
 WORD_NUMBERS = {"a": 1, "an": 1, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6,
                 "seven": 7, "eight": 8, "nine": 9, "ten": 10, "eleven": 11, "twelve": 12,
-                "dozen": 12}
+                "dozen": 12, "couple": 2, "few": 3}
 UNICODE_FRACTIONS = {"½": "1/2", "⅓": "1/3", "⅔": "2/3", "¼": "1/4", "¾": "3/4", "⅕": "1/5",
                      "⅖": "2/5", "⅗": "3/5", "⅘": "4/5", "⅙": "1/6", "⅚": "5/6", "⅛": "1/8",
                      "⅜": "3/8", "⅝": "5/8", "⅞": "7/8"}
@@ -123,6 +123,10 @@ def parse_ingredient_line(text: str) -> IngredientLine:
     if size:
         notes.insert(0, size)
     head, _, after_comma = body.partition(",")
+    while after_comma and all(_describes([w, "noun"], []) for w in head.split()):
+        # "boneless, skinless chicken thighs": the comma parts adjectives, not the note.
+        more, _, after_comma = after_comma.partition(",")
+        head = f"{head} {more.strip()}"
     name, name_notes = _name_and_notes(head)
     if unit is None and name:
         name, unit = _trailing_unit(name)
@@ -143,6 +147,9 @@ def _plain(text: str) -> str:
     text = re.sub(r"\(\s*\$[\d.]+\s*\)|\$[\d.]+", " ", text)  # a price is not an ingredient
     text = re.sub(r"^[\s\-*•·~▢☐]+", "", text).replace("*", " ")
     text = re.sub(r"^(?:about|approximately|approx\.?|around|roughly)\s+", "", text, flags=re.I)
+    text = re.sub(r"(\d)([a-zA-Z]{1,5}\b)", r"\1 \2", text)  # "100g" is 100 g
+    text = re.sub(r"([a-zA-Z.])/(\d)", r"\1 / \2", text)  # "100 g/3 oz": two measures
+    text = text.replace("&", " and ").replace(";", ",")
     return " ".join(text.split())
 
 
@@ -178,14 +185,24 @@ def _amount_and_unit(text: str) -> tuple[float | None, str | None, str, str | No
         size = ", ".join(filter(None, (size, " ".join(sizes))))
         text = " ".join(words[len(sizes):])
     unit, text = _unit(text)
-    # A second measure of the same amount ("4 oz 1 stick butter", "2 cups plus 3 tbsp").
-    extra = re.match(rf"^(?:plus\s+)?{_NUMBER}\s*", text)
+    # A second measure of the same amount ("4 oz 1 stick butter", "100 g/3 1/2 oz butter",
+    # "2 cups plus 3 tbsp", "1 stick + 6 tablespoons").
+    extra = re.match(rf"^(?:plus\s+|\+\s*|/\s*)?{_NUMBER}\s*", text)
     if extra and unit:
         second_unit, rest = _unit(text[extra.end():])
         if second_unit:
             size = ", ".join(filter(None, (size, text[:len(text) - len(rest)].strip())))
             text = rest
+    container = text.split(" ", 1)
+    if unit in KITCHEN_MEASURES and len(container) == 2 and _count_unit(container[0]) in SIZED_UNITS:
+        # "420 g can black beans" is one can of 420 g.
+        size = ", ".join(filter(None, (f"{_number_text(quantity)} {unit}", size)))
+        quantity, unit, text = 1.0, _count_unit(container[0]), container[1]
     return quantity, unit, re.sub(r"^of\s+", "", text), size
+
+
+def _number_text(value: float) -> str:
+    return str(int(value)) if value == int(value) else str(value)
 
 
 def _quantity(text: str) -> tuple[float | None, str]:
@@ -200,6 +217,9 @@ def _quantity(text: str) -> tuple[float | None, str]:
     number = WORD_NUMBERS.get(first.lower())
     if number is not None and rest:
         rest = re.sub(r"^(?:half|of)\s+", "", rest) if first.lower() in ("a", "an") else rest
+        if first.lower() in ("a", "an") and rest.split(" ", 1)[0].lower() in WORD_NUMBERS:
+            return _quantity(rest)  # "a couple of", "a dozen"
+        rest = re.sub(r"^of\s+", "", rest)
         return float(number), rest
     return None, text
 
@@ -269,13 +289,15 @@ def _name_and_notes(text: str) -> tuple[str, list[str]]:
     if qualifier:
         notes.append(text[qualifier.start():].strip())
         text = text[:qualifier.start()]
-    words = text.split()
-    leading: list[str] = []
-    while words and _describes(words, leading):
-        leading.append(words.pop(0))
-    if leading:
-        notes.insert(0, " ".join(leading))
-    name = " ".join(words)
+    parts = []
+    pieces = re.split(r"\s+and\s+", text)
+    if any(all(_describes([w, "noun"], []) for w in piece.split()) for piece in pieces):
+        pieces = [text]  # "cooked and pureed pumpkin": "and" joins descriptions of one thing
+    for part in pieces:
+        name, described = _bare_noun(part)
+        parts.append(name)
+        notes[:0] = described
+    name = " and ".join(p for p in parts if p)
     alternative = re.search(r"\s+or\s+", name)
     if alternative:
         before, after = name[:alternative.start()], name[alternative.end():]
@@ -286,16 +308,34 @@ def _name_and_notes(text: str) -> tuple[str, list[str]]:
     return name, notes
 
 
+def _bare_noun(text: str) -> tuple[str, list[str]]:
+    """A noun phrase without its leading descriptions ("finely chopped fresh parsley") and
+    trailing participles ("garlic minced"), and those words."""
+    words = text.split()
+    leading: list[str] = []
+    while words and _describes(words, leading):
+        leading.append(words.pop(0))
+    trailing: list[str] = []
+    while len(words) > 1 and _plain_word(words[-1]) in PREPARATION_WORDS and words[-1].endswith("ed"):
+        trailing.insert(0, words.pop())
+    return " ".join(words), [" ".join(w) for w in (leading, trailing) if w]
+
+
+def _plain_word(word: str) -> str:
+    return _grammar_name(word.strip(",."))
+
+
 def _describes(words: list[str], leading: list[str]) -> bool:
     """Whether words[0] describes the ingredient rather than names it."""
-    word = words[0].lower().strip(",.")
+    word = _plain_word(words[0])
     if len(words) == 1:
         return False  # the last word is the noun
     if " ".join(words).lower() in CATALOGUE or singular_name(" ".join(words).lower()) in CATALOGUE:
         return False  # "ground beef", "crushed tomatoes": the product's own name
     if word in ("and", "or", "of") and leading:
         return True  # "fresh or dried", "finely and freshly"
-    return word in PREPARATION_WORDS or word in SIZE_WORDS or word.endswith("ly") and len(word) > 4
+    return (word in PREPARATION_WORDS or word in SIZE_WORDS or word.endswith("ly") and len(word) > 4
+            or word.endswith("less") and len(word) > 6)  # "boneless", "skinless"
 
 
 def _trailing_unit(name: str) -> tuple[str, str | None]:

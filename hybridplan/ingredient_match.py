@@ -4,7 +4,7 @@ A cook writes "all-purpose flour", "yellow onion" or "kosher salt"; the kitchen 
 flour, onion and salt. A name is matched in this order:
 
 1. the catalogue's own spelling, singular or plural ("tomatoes" -> tomato);
-2. its head noun: English puts the head of a noun phrase last, so a catalogue name that
+2. its head noun (after a part word such as "breast" or "cubes" is set aside): English puts the head of a noun phrase last, so a catalogue name that
    ends the phrase ("granulated sugar" -> sugar, "yellow onion" -> onion) is the thing,
    unless the text encoder finds a much nearer entry ("jalapeno pepper" -> jalapeno); and
    a cook drops a head everyone knows ("parmesan" for parmesan cheese, "vanilla" for
@@ -37,6 +37,11 @@ CLOSE_SIMILARITY = 0.80
 HEAD_NOUN_SIMILARITY = 0.55
 # ... and loses to an encoder match this much nearer ("jalapeno pepper" -> jalapeno).
 HEAD_NOUN_MARGIN = 0.10
+# Words that name a part or a piece of an ingredient, not another ingredient: "chicken
+# breast" is chicken, "ice cubes" ice, "cod fillets" cod.
+PART_WORDS = frozenset("breast thigh leg wing drumstick fillet filet steak chop cutlet loin "
+                       "cube chunk floret piece strip slice wedge segment spear crown head "
+                       "leaf sprig stalk clove".split())
 
 
 @dataclass(frozen=True)
@@ -90,14 +95,14 @@ class IngredientMatcher:
         known = normal_name(name)
         if known in CATALOGUE:
             return IngredientMatch(name, Match(known, 1.0), True, known, CATALOGUE[known].kind)
-        singular = singular_name(name)
+        singular = _without_part(singular_name(name))
         # The encoder reads the name as written: "red pepper flakes" is nearer chili flakes
         # than "red pepper flake" is.
         nearest = self.resolver.nearest(name, self._catalogue)
-        heads = [c for c in self._catalogue
-                 if singular.endswith(" " + c) or c.startswith(singular + " ")]
+        heads = [c for c in self._catalogue if singular == c
+                 or singular.endswith(" " + c) or c.startswith(singular + " ")]
         if heads:
-            scores = self.resolver.similarities([singular], heads)[0]
+            scores = self.resolver.similarities([name], heads)[0]
             best = int(scores.argmax())
             head = Match(heads[best], float(scores[best]))
             if (head.similarity >= HEAD_NOUN_SIMILARITY
@@ -106,6 +111,12 @@ class IngredientMatcher:
         if nearest.similarity >= CLOSE_SIMILARITY:
             return IngredientMatch(name, nearest, True, nearest.name, CATALOGUE[nearest.name].kind)
         return IngredientMatch(name, nearest, False, _bounded(singular), CATALOGUE[nearest.name].kind)
+
+
+def _without_part(name: str) -> str:
+    """`name` without a trailing part word ("chicken breast" -> "chicken")."""
+    head, _, last = name.rpartition(" ")
+    return head if head and last in PART_WORDS else name
 
 
 def _bounded(name: str) -> str:

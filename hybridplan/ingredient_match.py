@@ -4,13 +4,14 @@ A cook writes "all-purpose flour", "yellow onion" or "kosher salt"; the kitchen 
 flour, onion and salt. A name is matched in this order:
 
 1. the catalogue's own spelling, singular or plural ("tomatoes" -> tomato);
-2. its head noun (after a part word such as "breast" or "cubes" is set aside): English puts the head of a noun phrase last, so a catalogue name that
-   ends the phrase ("granulated sugar" -> sugar, "yellow onion" -> onion) is the thing,
-   unless the text encoder finds a much nearer entry ("jalapeno pepper" -> jalapeno); and
-   a cook drops a head everyone knows ("parmesan" for parmesan cheese, "vanilla" for
-   vanilla extract), so a catalogue name that the phrase begins is a candidate too;
+2. its head noun, once a part word ("breast", "cubes") is set aside: English puts the
+   head of a noun phrase last, so a catalogue name that ends the phrase ("granulated
+   sugar" -> sugar, "yellow onion" -> onion) is the thing, unless the text encoder finds
+   a much nearer entry ("jalapeno pepper" -> jalapeno); and a cook drops a head everyone
+   knows ("parmesan" for parmesan cheese, "vanilla" for vanilla extract), so a catalogue
+   name that the phrase begins is a candidate too;
 3. the nearest catalogue name in the text encoder's space (`NameResolver`), taken when
-   it is close ("whipped topping" -> whipped cream at 0.80).
+   it is close ("red pepper flakes" -> chili flakes at 0.81).
 
 A name that matches nothing closely keeps its own cleaned name (singular, in the step
 grammar's spelling) and is typed by its nearest entry's kind: "butterscotch candies" is

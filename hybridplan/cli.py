@@ -24,6 +24,7 @@ COMMANDS: dict[str, str] = {
     "study": "compare the hybrid with pure symbolic planning (Fast Downward), recipe by recipe",
     "recipes": "list the known recipes, or show one, and whether each one plans",
     "foon": "check a FOON data set: how much of it the planner can use",
+    "learn": "turn recipes given as text into verified FOON recipes that plan can use",
     "train": "train a subgoal proposer on the cooking knowledge base",
     "evaluate": "measure a proposer's success rate on unseen ingredients and recipes",
 }

@@ -79,6 +79,24 @@ def read_recipe_texts(path: Path | str, url: str | None = None) -> list[RecipeTe
     return [_from_plain_text(text, str(path), url)]
 
 
+def parse_recipe_text(text: str, source: str = "<text>") -> RecipeText:
+    """One recipe given as a string: plain text, schema.org Recipe JSON or a recipes.jsonl
+    row (an HTML page needs its file and URL: `read_recipe_texts`)."""
+    if not text.strip():
+        raise InvalidInputError(f"{source}: empty, no recipe in it")
+    if len(text.encode("utf-8")) > MAX_FILE_BYTES:
+        raise InvalidInputError(f"{source}: more than the {MAX_FILE_BYTES} bytes a recipe may have")
+    form = _form(Path(source), text)
+    if form == "html":
+        raise InvalidInputError(f"{source}: an HTML page: save it and give its file and URL")
+    recipes = ([_from_plain_text(text, source, None)] if form == "text" else
+               list(_from_jsonl(text, Path(source))) if form == "jsonl" else
+               _from_json(_load_json(text, source), source, None))
+    if len(recipes) != 1:
+        raise InvalidInputError(f"{source}: holds {len(recipes)} recipes; give one")
+    return recipes[0]
+
+
 # ----------------------------------------------------------------------------- files
 
 

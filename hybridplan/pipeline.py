@@ -18,7 +18,7 @@ from domains.cooking.adapt import omit_ingredients
 from domains.cooking.catalogue import CATALOGUE, affordances_of
 from domains.cooking.kitchen import DEFAULT_KITCHEN, Kitchen
 from domains.cooking.mains import main_ingredients
-from domains.cooking.recipes import get_recipe, load_recipes
+from domains.cooking.recipes import load_recipes
 from domains.cooking.substitutions import ROLES, rename_ingredients
 from domains.core import Subgoal, Verdict
 from domains.errors import UnknownNameError
@@ -27,7 +27,9 @@ from domains.recipe import Recipe
 from hybridplan.report import FAILED, REPAIRED, VERIFIED, PlanReport, StepReport
 from hybridplan.request import check_limits, normal_request, shown
 from hybridplan.resolve import MIN_RECIPE_SIMILARITY, Match, NameResolver, Resolution
+from learned.convert import Converter
 from learned.decode import Proposer, load_proposer
+from verify.prune import prune_senseless
 from verify.repair import RepairOptions, repair_plan
 from verify.sense import SenseReport, check_sense
 from verify.symbolic import validate
@@ -55,6 +57,7 @@ class FittedRecipe:
     template: str
     extras: tuple[str, ...]  # given ingredients the recipe has no place for
     resolution: Resolution
+    original: Recipe  # the recipe as known, before the fitting
 
     def affordances(self, name: str) -> frozenset[str] | None:
         """What an ingredient affords; one outside the catalogue affords what its nearest
@@ -63,11 +66,13 @@ class FittedRecipe:
         return affordances_of(match.name if match else name)
 
 
-def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen | None = None,
-                    beams: int = 3, repair: bool = True, motion: bool = False,
-                    time_limit: float = 30.0, proposer: Proposer | None = None,
-                    resolver: NameResolver | None = None, snapshots: Path | None = None,
-                    planner_seconds: float = 0.0, verbose: bool = False) -> PlanReport:
+def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
+                    kitchen: Kitchen | None = None, beams: int = 3, repair: bool = True,
+                    motion: bool = False, time_limit: float = 30.0,
+                    proposer: Proposer | None = None, resolver: NameResolver | None = None,
+                    snapshots: Path | None = None, planner_seconds: float = 0.0,
+                    verbose: bool = False, recipe_text: str | None = None,
+                    converter: Converter | None = None) -> PlanReport:
     """Plan `recipe` with `ingredients` and check the plan; see PlanReport.status.
     With `motion`, every step is also run on the simulated arm, and with `snapshots` a
     picture of the scene after each step is saved in that folder (`verbose`: with
@@ -76,7 +81,25 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
     mend the plan; it is off by default because one call takes 5 to 50 s here. A custom
     `proposer` needs `candidates(recipe, ingredients, beams=...)`, called with the request
     already checked. Names are normalised first (`hybridplan.request`); `time_limit` bounds
-    the whole call, checked between stages (a stage already running is not cut short)."""
+    the whole call, checked between stages (a stage already running is not cut short).
+
+    A recipe the knowledge base lacks is planned from a `Recipe` (one `hybridplan learn`
+    wrote, read with `read_learned`) or from `recipe_text` (a recipe as text, learned
+    first with `converter`, by default the local language model); without `ingredients`
+    it is planned with its own."""
+    template: Recipe | None = None
+    if recipe_text is not None:
+        from hybridplan.learning import learn_text
+
+        learned = learn_text(recipe_text, converter, kitchen or DEFAULT_KITCHEN)
+        if learned.recipe is None:
+            return PlanReport(recipe=learned.title, ingredients=tuple(ingredients), status=FAILED,
+                              steps=(), reason=f"the recipe could not be learned: {learned.reason}",
+                              resolved={"learned": learned.summary()})
+        recipe = learned.recipe
+    if isinstance(recipe, Recipe):
+        template, recipe = recipe, recipe.name
+        ingredients = ingredients or template.ingredients
     request = normal_request(recipe, ingredients)
     recipe, ingredients = request.recipe, list(request.ingredients)
     check_limits(beams, time_limit, planner_seconds)
@@ -91,14 +114,15 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
         timings[stage] = timings.get(stage, 0.0) + now - clock
         clock = now
 
-    fitted = fit_recipe(recipe, list(ingredients), resolver or default_resolver())
+    fitted = fit_recipe(recipe, list(ingredients), resolver or default_resolver(), template)
     lap("resolve")
     normalised = {"normalised": request.renamed} if request.renamed else {}
+    origin = _origin(template)
     report = dict(recipe=recipe, ingredients=tuple(ingredients),
-                  resolved={**normalised, **fitted.resolution.to_dict()}, timings=timings)
+                  resolved={**normalised, **origin, **fitted.resolution.to_dict()}, timings=timings)
     if not fitted.recipe.ingredients:
         return PlanReport(status=FAILED, steps=(), reason=_nothing_kept(fitted), **report)
-    lost = [m for m in main_ingredients(get_recipe(fitted.template)) if m in fitted.resolution.omitted]
+    lost = [m for m in main_ingredients(fitted.original) if m in fitted.resolution.omitted]
     if lost:
         return PlanReport(status=FAILED, steps=(), reason=f"without {', '.join(lost)} there is no "
                           f"{fitted.template}: a main ingredient is not at hand", **report)
@@ -145,23 +169,38 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
                        reason=_out_of_time(time_limit, "validating, before repair"))
     result = repair_plan(compiled, best, fitted.recipe.subgoals,
                          RepairOptions(time_limit=left, planner_seconds=planner_seconds))
-    verdict, judged = result.verdict, sense(result.subgoals)
+    plan, verdict, pruned = result.subgoals, result.verdict, ()
+    if verdict.valid:  # valid, yet a step may still be one a cook would object to
+        plan, pruned = prune_senseless(compiled, plan, sense)
+        verdict = validate(compiled, plan) if pruned else verdict
+    judged = sense(plan)
     lap("repair")
-    edits = tuple(edit.to_dict() for edit in result.edits)
+    edits = tuple(edit.to_dict() for edit in (*result.edits, *pruned))
     status = REPAIRED if verdict.valid and judged.ok else FAILED
     reason = None if status == REPAIRED else (
         result.exhausted or verdict.reason or f"the sense check objects: {judged.findings[0].message}")
-    return _finish(status, compiled, result.subgoals, verdict, judged, edits, checks, report, lap,
-                   reason=reason)
+    return _finish(status, compiled, plan, verdict, judged, edits, checks, report, lap, reason=reason)
 
 
-def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver) -> FittedRecipe:
+def _origin(recipe: Recipe | None) -> dict:
+    """The report's word on how a recipe outside the knowledge base was learned."""
+    if recipe is None:
+        return {}
+    from hybridplan.learning import learned_note
+
+    note = learned_note(recipe)
+    return {"learned": note} if note else {}
+
+
+def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver,
+               known: Recipe | None = None) -> FittedRecipe:
     """The known recipe `name` names (or the nearest by title), with the given ingredients
     standing in for its own: first by the substitution table, then by similarity within
     one catalogue kind (milk, a dairy, never stands in for pepper, a spice). A given
     ingredient like no missing one of its kind is an extra, and the resolution says which
-    missing one it resembled and why it did not take its place."""
-    template, title_match = _template(name, resolver)
+    missing one it resembled and why it did not take its place. `known` is the recipe to
+    fit when it is not in the knowledge base (a learned one)."""
+    template, title_match = (known, None) if known is not None else _template(name, resolver)
     own = list(template.ingredients)
     missing = [i for i in own if i not in ingredients]
     extras = [i for i in ingredients if i not in own]
@@ -187,7 +226,7 @@ def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver) -> Fit
                             not_stand_ins=_unlike_kinds(extras, omitted, resolver, typed_by),
                             unused=tuple(extras))
     fitted = omit_ingredients(rename_ingredients(template, renamed), omitted)
-    return FittedRecipe(fitted, template.name, tuple(extras), resolution)
+    return FittedRecipe(fitted, template.name, tuple(extras), resolution, template)
 
 
 def _kind(name: str, typed_by: dict[str, Match]) -> str | None:

@@ -13,10 +13,12 @@ from hybridplan.request import MAX_BEAMS, check_limits, normal_request, split_co
 OPTION_NAMES = ("--beams", "--time-limit", "--planner-seconds")
 
 
-def add_request_options(p: argparse.ArgumentParser) -> None:
-    """The recipe, its ingredients and the limits of one plan_and_verify call."""
-    p.add_argument("recipe", help='a recipe name, e.g. "chocolate brownie"; unknown names use '
-                                  'the nearest known recipe')
+def add_request_options(p: argparse.ArgumentParser, recipe_optional: bool = False) -> None:
+    """The recipe, its ingredients and the limits of one plan_and_verify call
+    (`recipe_optional`: the recipe may come from a file instead of a name)."""
+    p.add_argument("recipe", nargs="?" if recipe_optional else None,
+                   help='a recipe name, e.g. "chocolate brownie"; unknown names use '
+                        'the nearest known recipe')
     p.add_argument("--ingredient", "-i", action="append", default=[], metavar="NAME",
                    help='an ingredient at hand (repeat; "bread, ham" is read as two). Names are '
                         "matched ignoring case, extra spaces and a plural ending")
@@ -35,7 +37,8 @@ def checked_ingredients(args: argparse.Namespace, planner_seconds: float = 0.0) 
     parts, notices = split_commas(args.ingredient)
     for notice in notices:
         print(f"notice: {notice}", file=sys.stderr)
-    normal_request(args.recipe, parts)
+    if args.recipe is not None or parts:
+        normal_request(args.recipe or "recipe", parts)
     return parts
 
 

@@ -1,16 +1,28 @@
-"""`hybridplan plan RECIPE --ingredient NAME ...`: propose, validate, repair and report one plan."""
+"""`hybridplan plan RECIPE --ingredient NAME ...`: propose, validate, repair and report one plan.
+
+`hybridplan plan --recipe-file FILE [-i NAME ...]` plans a recipe the knowledge base lacks:
+a FOON file that `hybridplan learn` wrote, or a recipe as text, learned first (see `learn`);
+without `-i`, with the recipe's own ingredients.
+"""
 
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
+from domains.errors import InvalidInputError
 from hybridplan.commands.common import add_request_options, checked_ingredients
+from hybridplan.commands.learn import add_converter_options, check_converter_options
 
 
 def register(p: argparse.ArgumentParser) -> None:
     """Add the options of `hybridplan plan` to its parser."""
     p.description = __doc__
-    add_request_options(p)
+    add_request_options(p, recipe_optional=True)
+    p.add_argument("--recipe-file", type=Path, metavar="FILE",
+                   help="plan the recipe in FILE (a learned FOON file, or a recipe as text) "
+                        "instead of a known one")
+    add_converter_options(p)
     p.add_argument("--format", choices=("text", "md", "json"), default="text",
                    help="text for a terminal, md for Markdown, json for a PlanReport (default text)")
     p.add_argument("--motion", action=argparse.BooleanOptionalAction, default=False,
@@ -22,13 +34,21 @@ def register(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if (args.recipe is None) == (args.recipe_file is None):
+        raise InvalidInputError("give a recipe name or --recipe-file FILE (one of the two)")
+    if args.recipe_file is not None:
+        check_converter_options(args)
     ingredients = checked_ingredients(args, args.planner_seconds)
     import torch
 
     from hybridplan.pipeline import plan_and_verify
 
     torch.set_num_threads(1)
-    report = plan_and_verify(args.recipe, ingredients, beams=args.beams, repair=not args.no_repair,
+    recipe = args.recipe if args.recipe_file is None else _recipe_from_file(args)
+    if isinstance(recipe, str) and args.recipe_file is not None:  # a text the filter refused
+        print(f"{args.recipe_file}: failed ({recipe})")
+        return 1
+    report = plan_and_verify(recipe, ingredients, beams=args.beams, repair=not args.no_repair,
                              motion=args.motion, time_limit=args.time_limit,
                              planner_seconds=args.planner_seconds, verbose=args.verbose)
     if args.format == "json":
@@ -38,6 +58,27 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(_text(report))
     return 0 if report.ok else 1
+
+
+def _recipe_from_file(args: argparse.Namespace):
+    """The Recipe in `--recipe-file`: read when `learn` wrote it, else learned from its text
+    now (the reason, a string, when the filter accepted no conversion)."""
+    from hybridplan.intake import read_recipe_texts
+    from hybridplan.learning import LearnOptions, is_recipe_file, learn_recipe, read_learned, with_header
+
+    path = args.recipe_file
+    if is_recipe_file(path):
+        return read_learned(path)
+    texts = read_recipe_texts(path, url=args.url)
+    if len(texts) != 1:
+        raise InvalidInputError(f"--recipe-file {path}: holds {len(texts)} recipes; plan one at a "
+                                "time, or learn them all with 'hybridplan learn'")
+    from hybridplan.commands.learn import converter_from
+
+    learned = learn_recipe(texts[0], converter_from(args), LearnOptions(attempts=args.attempts))
+    if learned.recipe is None:
+        return f"the recipe could not be learned: {learned.reason}"
+    return with_header(learned, str(path))
 
 
 def _text(report) -> str:

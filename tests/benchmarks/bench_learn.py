@@ -1,0 +1,128 @@
+"""Benchmark: learning recipes from text, per converter backend.
+
+Two sets:
+- `web`: web recipes of ../shared/recipes-web/recipes.jsonl. The selection rule: the rows of
+  its second half by file order (rows 343 to 684, which no rule of the rule-based converter
+  was written on), sorted by the SHA-256 of their title, the first N (default 100).
+- `authored`: the 12 plain-text recipes of data/recipes-text/, each describing a project
+  recipe; for them the learned structure's progress lines are compared with the project
+  recipe's own (`domains.foon.progress`), ingredient by ingredient.
+
+For each: accepted share, attempts per accepted recipe, seconds per recipe, refusals with
+their reasons, and for every accepted recipe whether `plan_and_verify` plans it (verified
+or repaired). Run from the checkout:
+
+    python tests/benchmarks/bench_learn.py --backend rules --web 100 --json /tmp/learn-rules.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import statistics
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+import torch
+
+from domains.cooking.recipes import get_recipe
+from domains.foon.progress import compare_progress_lines, progress_lines
+from hybridplan.intake import read_recipe_texts
+from hybridplan.learning import ACCEPTED, Learned, LearnOptions, learn_recipe
+from hybridplan.pipeline import plan_and_verify
+from hybridplan.resolve import NameResolver
+from learned.convert.backends import make_converter
+
+ROOT = Path(__file__).resolve().parents[2]
+WEB = ROOT.parent / "shared" / "recipes-web" / "recipes.jsonl"
+AUTHORED = ROOT / "data" / "recipes-text"
+
+
+def web_selection(count: int) -> list:
+    """The documented selection of web recipes (see the module's docstring)."""
+    rows = read_recipe_texts(WEB)
+    held_out = rows[len(rows) // 2:]
+    return sorted(held_out, key=lambda r: hashlib.sha256(r.title.encode()).hexdigest())[:count]
+
+
+def run_set(name: str, texts: list, backend: str, attempts: int, plan: bool) -> dict:
+    converter = make_converter(backend)
+    resolver = NameResolver()
+    rows = []
+    for index, text in enumerate(texts, start=1):
+        start = time.perf_counter()
+        learned = learn_recipe(text, converter, LearnOptions(attempts=attempts), resolver)
+        seconds = time.perf_counter() - start
+        row = {"title": text.title, "source": text.source, "status": learned.status,
+               "reason": learned.reason, "attempts": len(learned.attempts), "seconds": round(seconds, 2)}
+        if learned.recipe is not None and plan:
+            report = plan_and_verify(learned.recipe, time_limit=60.0)
+            row["plan"] = report.status
+        if name == "authored":
+            row["progress_line_success"] = authored_agreement(text.source, learned)
+        rows.append(row)
+        print(f"[{index}/{len(texts)}] {text.title[:50]:50s} {learned.status:8s} "
+              f"{len(learned.attempts)} try {seconds:6.1f}s {row.get('plan', '')}", file=sys.stderr)
+    return summarise(name, backend, rows)
+
+
+def authored_agreement(source: str, learned: Learned) -> float | None:
+    """Progress-line success of the learned recipe against the project recipe it describes
+    (the text file's stem names it); 0 when nothing was accepted."""
+    recipe = get_recipe(Path(source).stem.replace("_", " "))
+    if learned.recipe is None:
+        return 0.0
+    gold = progress_lines(recipe.subgraph)
+    return compare_progress_lines(progress_lines(learned.recipe.subgraph), gold).rate
+
+
+def summarise(name: str, backend: str, rows: list[dict]) -> dict:
+    accepted = [r for r in rows if r["status"] == ACCEPTED]
+    planned = [r for r in accepted if r.get("plan") in ("verified", "repaired")]
+    summary = {
+        "set": name, "backend": backend, "recipes": len(rows), "accepted": len(accepted),
+        "accepted_share": round(len(accepted) / len(rows), 3) if rows else 0.0,
+        "attempts_per_accepted": round(statistics.mean(r["attempts"] for r in accepted), 2)
+        if accepted else None,
+        "seconds_per_recipe_median": round(statistics.median(r["seconds"] for r in rows), 2)
+        if rows else None,
+        "planned_of_accepted": len(planned),
+        "statuses": dict(Counter(r["status"] for r in rows)),
+        "rows": rows,
+    }
+    if name == "authored":
+        rates = [r["progress_line_success"] for r in rows if r["progress_line_success"] is not None]
+        summary["progress_line_success_mean"] = round(statistics.mean(rates), 3) if rates else None
+    return summary
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--backend", default="rules")
+    parser.add_argument("--web", type=int, default=100, help="web recipes to learn (0: none)")
+    parser.add_argument("--authored", action=argparse.BooleanOptionalAction, default=True)
+    parser.add_argument("--attempts", type=int, default=5)
+    parser.add_argument("--no-plan", action="store_true", help="do not plan the accepted recipes")
+    parser.add_argument("--json", type=Path, help="write the figures here")
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    results = []
+    if args.authored:
+        texts = [t for path in sorted(AUTHORED.glob("*.txt")) for t in read_recipe_texts(path)]
+        results.append(run_set("authored", texts, args.backend, args.attempts, not args.no_plan))
+    if args.web:
+        if not WEB.is_file():
+            sys.exit(f"{WEB} is absent: the web set needs ../shared beside the checkout")
+        results.append(run_set("web", web_selection(args.web), args.backend, args.attempts,
+                               not args.no_plan))
+    for result in results:
+        print(json.dumps({k: v for k, v in result.items() if k != "rows"}))
+    if args.json:
+        args.json.write_text(json.dumps(results, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -22,6 +22,7 @@ ingredients when each part matches closely and the whole is no catalogue name.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 from domains.cooking.catalogue import CATALOGUE
@@ -80,11 +81,19 @@ class IngredientMatcher:
 
     def match_lines(self, lines: tuple[IngredientLine, ...]) -> tuple[IngredientMatch, ...]:
         """Every ingredient of `lines`, each step name once, in the order first named."""
+        self.warm(line.name for line in lines)
         seen: dict[str, IngredientMatch] = {}
         for line in lines:
             for match in self.match_line(line):
                 seen.setdefault(match.step_name, match)
         return tuple(seen.values())
+
+    def warm(self, names: Iterable[str]) -> None:
+        """Encode `names` (and their "and" parts) in one batch: one phrase at a time costs
+        a model call each, 2,000 names a batch a fraction of that."""
+        phrases = {p for n in names if n for p in (n, *re.split(r"\s+and\s+|\s*&\s*", n)) if p}
+        if phrases:
+            self.resolver.similarities(sorted(phrases), self._catalogue[:1])
 
     def match_name(self, name: str) -> IngredientMatch:
         """The catalogue match of one ingredient name (already in the grammar's spelling)."""

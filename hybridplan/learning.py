@@ -146,7 +146,9 @@ def judge(task: ConversionTask, output: str, kitchen: Kitchen, typing: Typing = 
     if not verdict.valid:
         return None, steps, f"its own steps do not validate: {verdict.reason}"
     allowed = {*task.ingredients, *kitchen.names()}
-    sense = check_sense(compiled.world, recipe.subgoals, allowed, recipe.subgoals)
+    # Without a gold sequence nothing counts as the recipe's own repeat: the converter's
+    # steps are what is being judged, so a dish cooked twice is refused, not excused.
+    sense = check_sense(compiled.world, recipe.subgoals, allowed)
     if not sense.ok:
         return None, steps, f"the sense check objects: {sense.findings[0].message}"
     return recipe, steps, None

@@ -97,7 +97,7 @@ def test_round_trip_progress_lines_reach_the_target():
           f"FOON progress lines identical {agreement.rate:.3f} "
           f"({agreement.identical}/{agreement.total})")
     assert measured.success_rate >= 0.9
-    assert agreement.rate >= 0.6
+    assert agreement.rate >= 0.85
 
 
 # ----------------------------------------------------------------------------- new dishes
@@ -116,8 +116,9 @@ def test_the_bruschetta_has_the_steps_a_cook_leaves_unsaid():
     _, gold = lifted_and_checked(BRUSCHETTA[0], BRUSCHETTA[1], parse_steps(BRUSCHETTA[2]))
     said = [str(s) for s in gold]
     # The bread goes into the toaster, which is switched on before and off after.
-    assert said[:4] == ["(pick-and-place, bread, in, toaster)", "(switch, toaster, on, toaster)",
-                        "(heat, bread, in, toaster)", "(switch, toaster, off, toaster)"]
+    assert said[:3] == ["(pick-and-place, bread, in, toaster)", "(switch, toaster, on, toaster)",
+                        "(heat, bread, in, toaster)"]
+    assert said.index("(switch, toaster, off, toaster)") > 2
     # A tomato is put on the board before it is diced.
     assert said.index("(pick-and-place, tomato, on, cutting board)") \
         < said.index("(cut, tomato, on, cutting board)")

@@ -49,6 +49,7 @@ from domains.kinds import (
     tool_skills,
 )
 from domains.motions import MotionReading, lemma, read_motion
+from domains.pddl.goal import CANONICAL_STATES
 from domains.recipe import Recipe
 from domains.skills import MOVING_SKILLS, TOOL_SKILLS
 from domains.steps import StepLine
@@ -66,9 +67,15 @@ FORMING_MOVES = frozenset({"crack", "squeeze"})
 # FOON reads "chill" as a move into the refrigerator; this kitchen has none, so chilling
 # is letting time pass, the wait FOON calls "refrigerate".
 WAIT_SPELLINGS = {"chill": "refrigerate"}
-# Form states a cut, melt or mash replaces (a whole banana is peeled, a stick melted).
-FORMS = frozenset({"whole", "stick", "block", "leaf", "clove", "uncooked", "raw", "frozen",
-                   "solid", "dry"})
+# The forms a skill ends: a cut ends a whole (a whole banana is peeled, a block of cheese
+# grated), heat ends raw (the bacon fried is no longer raw, the butter melted no stick).
+ENDED_FORMS = {"cut": frozenset({"whole", "block", "leaf", "clove"}),
+               "heat": frozenset({"raw", "uncooked", "frozen", "stick", "solid"})}
+# The canonical state of each skill's work (`domains.pddl.goal`): what a verb whose own
+# participle the world does not know leaves ("heat" leaves it cooked), and what any mixing
+# leaves, as FOON writes it.
+SKILL_STATES = {"cut": "cut", "heat": "cooked", "mix": "mixed"}
+PEELED = "peeled"  # a peel takes the skin, not the shape: a later cut keeps it
 # Tools a verb names, by the words of the kitchen tool's name or category, best first.
 VERB_TOOLS: dict[str, tuple[str, ...]] = {
     "peel": ("peeler",), "grate": ("grater",), "zest": ("zester", "grater"),
@@ -118,6 +125,17 @@ def participle(verb: str) -> str:
     return word + "ed"
 
 
+def work_state(verb: str, skills: set[str]) -> str:
+    """The state a work step leaves: "mixed" for any mixing, else the verb's participle
+    where the world knows it as a state ("fried", "sliced"), else its skill's ("cooked")."""
+    if skills == {"mix"}:
+        return SKILL_STATES["mix"]
+    word = participle(verb)
+    if word in CANONICAL_STATES:
+        return word
+    return next(SKILL_STATES[s] for s in ("heat", "cut", "mix") if s in skills)
+
+
 @dataclass
 class _Kitchen:
     """The kitchen as the units so far leave it. Names are ingredients, products, kitchen
@@ -148,14 +166,17 @@ class _Kitchen:
         return None
 
     def is_holder(self, name: str) -> bool:
-        """What lists its contents in FOON: vessels, packages and the appliances that
-        are no heat source (a blender); a stove or an oven does not."""
+        """What lists its contents in FOON: vessels, packages, a spoon that measured
+        something out, the appliances that are no heat source (a blender) and a heat
+        source that food lies in itself (bread in the toaster); a stove under a pan or an
+        oven around a tray does not."""
         kind = self.kind(name)
         if kind == CONTAINER:
             return True
         if kind == TOOL:
             return name in self.holds
-        return kind == APPLIANCE and not self.kitchen.get(name).is_heat_source
+        return kind == APPLIANCE and (not self.kitchen.get(name).is_heat_source
+                                      or any(self.kind(c) == "item" for c in self.holds.get(name, ())))
 
     def label(self, name: str) -> str:
         return self.labels.get(name, name)
@@ -171,9 +192,9 @@ class _Kitchen:
         if before is not None and name in self.holds.get(before[1], []):
             self.holds[before[1]].remove(name)
         self.where[name] = place
-        if self.kind(place[1]) == TOOL:  # a spoon measures out what is poured into it
-            self.holds.setdefault(place[1], [])
-        if self.is_holder(place[1]):
+        if self.kind(place[1]) in (TOOL, APPLIANCE):  # a spoon measures out, a toaster toasts
+            self.holds.setdefault(place[1], []).append(name)
+        elif self.is_holder(place[1]):
             self.holds.setdefault(place[1], []).append(name)
 
     def node(self, name: str, moves: bool = False) -> ObjectNode:
@@ -348,7 +369,7 @@ class _Lifter:
             inputs.append(state.node(target))
         state.put(thing, (relation, target))
         if lemma(motion.split()[0]) in FORMING_MOVES:
-            self.take_state(thing, participle(motion), replaces=True)
+            self.state.form[thing] = [participle(motion)]
         inputs += tools
         outputs = [state.node(thing, moves=True)]
         if source is not None and state.is_holder(source):
@@ -358,10 +379,16 @@ class _Lifter:
             outputs.append(state.node(target))
         self.add(inputs, motion, outputs)
 
-    def take_state(self, item: str, word: str, replaces: bool = False, first: bool = False) -> None:
-        form = [s for s in self.state.form[item] if not (replaces and s in FORMS)]
-        form = [s for s in form if s != word]
-        self.state.form[item] = [word, *form] if first else [*form, word]
+    def take_state(self, item: str, word: str, skills: set[str]) -> None:
+        """`item` in the state a work step leaves: a cut's state comes first and ends the
+        item's whole form and an earlier cut's shape (sliced bread halved is halved); a
+        heat's or a mix's comes last, and heat ends a raw form."""
+        ended = set().union(*(ENDED_FORMS.get(s, ()) for s in skills))
+        if "cut" in skills and word != PEELED:
+            ended |= {s for s in self.state.form[item] if CANONICAL_STATES.get(s) == "cut"
+                      and s != PEELED}
+        form = [s for s in self.state.form[item] if s not in ended and s != word]
+        self.state.form[item] = [word, *form] if "cut" in skills else [*form, word]
 
     # --------------------------------------------------------------- step lines
 
@@ -517,7 +544,7 @@ class _Lifter:
                 self.switch(source, True)
         elif state.kind(target) == APPLIANCE and target not in state.powered:
             self.switch(target, True)  # a blender blends once it is on
-        word = participle(step.verb)
+        word = work_state(step.verb, skills)
         inputs = [state.node(t, moves=True) for t in things]
         if state.kind(target) not in ("item", SURFACE) and target != source:
             inputs.append(state.node(target))
@@ -526,9 +553,8 @@ class _Lifter:
         inputs += self.tool(step.verb, skills, things[0])
         if step.product:
             return self.make(step, things, target, skills, inputs)
-        cut = "cut" in skills
         for thing in things:
-            self.take_state(thing, word, replaces=cut or word in ("melted", "mashed"), first=cut)
+            self.take_state(thing, word, skills)
         self.add(inputs, step.verb, [state.node(t, moves=True) for t in things])
 
     def reach_motion(self, thing: str) -> str:
@@ -569,7 +595,7 @@ class _Lifter:
             lies = state.where.pop(part, None)
             if lies is not None and part in state.holds.get(lies[1], []):
                 state.holds[lies[1]].remove(part)
-        state.form[product] = [participle(step.verb)] if skills & WORK_SKILLS else []
+        state.form[product] = [work_state(step.verb, skills)] if skills & WORK_SKILLS else []
         state.products.append(product)
         state.put(product, place)
         node = state.node(product, moves=True)

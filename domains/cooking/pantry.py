@@ -47,7 +47,7 @@ def catalogue_typing(name: str) -> Ingredient:
 def start_state(ingredient: Ingredient) -> str:
     """The form an ingredient is in when it comes out of its package, by its kind and
     affordances: what pours as liquid is liquid, a granular baking good a powder, a
-    granular sweet granulated, a spice ground, a cheese a block, butter a stick, what
+    granular sweet or salt granulated, a spice ground, a cheese a block, butter a stick, what
     spreads and is not cut creamy; herbs are leaves, grain and pasta uncooked, meat raw,
     bread sliced; anything else whole."""
     kind, affords = ingredient.kind, ingredient.affordances
@@ -55,6 +55,8 @@ def start_state(ingredient: Ingredient) -> str:
         return "liquid"
     if kind == "liquid":
         return "frozen"  # a liquid that does not pour is ice
+    if "granular" in affords and ingredient.name.split()[-1:] == ["salt"]:
+        return "granulated"  # salt is a mineral's crystals, not a ground seed or bark
     if "granular" in affords and kind in _GRANULAR_FORMS:
         return _GRANULAR_FORMS[kind]
     if kind == "dairy" and "sprinklable" in affords:

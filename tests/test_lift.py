@@ -21,6 +21,7 @@ from domains.foon.progress import compare_progress_lines, progress_lines
 from domains.foon.split import DEVELOP, HELD_OUT, split_names
 from domains.foon.subgoals import derive_subgoals
 from domains.kinds import ITEM, heat_relation, is_heat_source_label
+from domains.motions import read_motion
 from domains.pddl.compile import compile_recipe
 from domains.recipe import Recipe
 from domains.steps import StepLine, format_steps, parse_steps
@@ -98,6 +99,19 @@ def test_round_trip_progress_lines_reach_the_target():
           f"({agreement.identical}/{agreement.total})")
     assert measured.success_rate >= 0.9
     assert agreement.rate >= 0.85
+
+
+def test_the_28_written_as_a_cook_would_still_lift_to_their_gold():
+    """Without the lines a recipe text leaves out (every switch, every pan put on the
+    stove or tray in the oven) the lifter supplies them: each recipe still validates and
+    its gold stays nearly all the authored one."""
+    pairs = []
+    for recipe in load_recipes():
+        steps = [s for s in steps_of(recipe) if "switch" not in read_motion(s.verb).skills
+                 and not (s.objects[0] in DEFAULT_KITCHEN and s.target in ("stove", "oven"))]
+        _, gold = lifted_and_checked(recipe.name, recipe.ingredients, steps)
+        pairs.append((gold, list(recipe.subgoals)))
+    assert score(pairs).success_rate >= 0.95
 
 
 # ----------------------------------------------------------------------------- new dishes

@@ -29,6 +29,7 @@ from hybridplan.request import check_limits, normal_request, shown
 from hybridplan.resolve import MIN_RECIPE_SIMILARITY, Match, NameResolver, Resolution
 from learned.convert import Converter
 from learned.decode import Proposer, load_proposer
+from verify.align import align_to_suggestions
 from verify.prune import prune_senseless
 from verify.repair import RepairOptions, repair_plan
 from verify.sense import SenseReport, check_sense
@@ -173,9 +174,14 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
     if verdict.valid:  # valid, yet a step may still be one a cook would object to
         plan, pruned = prune_senseless(compiled, plan, sense)
         verdict = validate(compiled, plan) if pruned else verdict
-    judged = sense(plan)
+    judged, changes = sense(plan), (*result.edits, *pruned)
+    aligned = align_to_suggestions(compiled, best, fitted.recipe.subgoals)
+    if aligned.verdict.valid and (len(aligned.edits) < len(changes) or not (verdict.valid and judged.ok)):
+        # the recipe's own steps, reached from the proposal in fewer edits
+        if (aligned_sense := sense(aligned.subgoals)).ok:
+            plan, verdict, judged, changes = aligned.subgoals, aligned.verdict, aligned_sense, aligned.edits
     lap("repair")
-    edits = tuple(edit.to_dict() for edit in (*result.edits, *pruned))
+    edits = tuple(edit.to_dict() for edit in changes)
     status = REPAIRED if verdict.valid and judged.ok else FAILED
     reason = None if status == REPAIRED else (
         result.exhausted or verdict.reason or f"the sense check objects: {judged.findings[0].message}")

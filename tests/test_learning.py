@@ -9,8 +9,18 @@ import pytest
 
 from domains.steps import ConversionTask
 from hybridplan.intake import parse_recipe_text
-from hybridplan.learning import (ACCEPTED, FAILED, REFUSED, LearnOptions, declared_unused, is_recipe_file,
-                                 learn_recipe, learned_note, read_learned, save_learned)
+from hybridplan.learning import (
+    ACCEPTED,
+    FAILED,
+    REFUSED,
+    LearnOptions,
+    declared_unused,
+    is_recipe_file,
+    learn_recipe,
+    learned_note,
+    read_learned,
+    save_learned,
+)
 
 HERB_OMELETTE = """Herb Omelette
 

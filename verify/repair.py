@@ -38,8 +38,9 @@ class RepairOptions:
 
 @dataclass(frozen=True)
 class Edit:
-    """One change to the plan: `kind` is insert, drop, move or complete; `step` its index in
-    the repaired plan (for a drop, the index the dropped step had there)."""
+    """One change to the plan: `kind` is insert, drop, move, complete or (by
+    `verify.align`) replace; `step` its index in the repaired plan (for a drop, the index
+    the dropped step had there)."""
 
     kind: str
     step: int

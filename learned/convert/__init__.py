@@ -11,7 +11,12 @@ from __future__ import annotations
 
 from typing import Protocol
 
+from domains.errors import HybridPlanError
 from domains.steps import ConversionTask
+
+
+class ConverterError(HybridPlanError):
+    """A backend could not answer: the endpoint or model file it names, and why."""
 
 
 class Converter(Protocol):

@@ -370,7 +370,7 @@ class StepDecoder:
     def _product(self, run: ModelRun, chooser: Chooser, taken: set[str]) -> str | None:
         """A new product name from word tokens, ended by the newline it feeds; None when
         no new name fits the token bound."""
-        v, pieces = self.vocab, []
+        v, pieces = self.vocab, list[int]()
         newline = torch.tensor([v.newline], dtype=torch.long)
         while True:
             text = v.text(pieces).strip()

@@ -94,7 +94,7 @@ def convert_gguf(gguf: Path, folder: Path) -> None:
         raise ConverterError(f"{gguf}: cannot read the GGUF model ({error})") from error
     # The dequantised model still carries the GGUF quantizer, which refuses to save; its
     # weights are plain float tensors by now.
-    model.hf_quantizer = None
+    model.hf_quantizer = None  # type: ignore[assignment]
     if hasattr(model.config, "quantization_config"):
         del model.config.quantization_config
     folder.parent.mkdir(parents=True, exist_ok=True)

@@ -49,12 +49,15 @@ class OpenAIConverter:
     def write_steps(self, task: ConversionTask, attempt: int) -> str:
         sampling: dict[str, Any] = ({"temperature": 0.0} if attempt == 0 else
                                     {"temperature": self.temperature, "seed": attempt})
-        request = dict(model=self.model, messages=build_messages(task, self.prompt_version),
-                       max_tokens=self.max_tokens, **sampling)
+        messages: Any = build_messages(task, self.prompt_version)
+
+        def ask() -> Any:
+            return self.client.chat.completions.create(
+                model=self.model, messages=messages, max_tokens=self.max_tokens, **sampling)
+
         pool = ThreadPoolExecutor(max_workers=1)
         try:
-            response = pool.submit(self.client.chat.completions.create, **request).result(
-                timeout=self.timeout + 1.0)
+            response = pool.submit(ask).result(timeout=self.timeout + 1.0)
         except FutureTimeout as error:
             raise ConverterError(f"{self.base_url}: no answer within {self.timeout:g} s") from error
         except openai.OpenAIError as error:

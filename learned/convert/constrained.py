@@ -9,6 +9,11 @@ fed without asking the model, so a forward pass is spent only on real choices. A
 name (`=> name`) is the one free field: lower-case word tokens, bounded in number, ended
 by a newline only once the name is new.
 
+The cook's instructions guide it one at a time: each is fed as a comment line
+("# 3. Chop the onion.", which `parse_steps` skips) before the lines the model writes for
+it, and the model chooses when to move on to the next (at most
+`max_lines_per_instruction` lines each).
+
 What is live follows the grammar's meaning: the ingredients and the kitchen's objects at
 first; a line that makes a product uses up its food objects (and a food target) and adds
 the product. The model may end the method only when every ingredient has been named, and

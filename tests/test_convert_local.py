@@ -78,6 +78,7 @@ def check_method(text: str, task: ConversionTask, options: DecodeOptions) -> Non
     for step in steps:
         assert step.verb in verbs, step
         assert set(step.objects) | {step.target} <= live, (step, live)
+        assert len(step.objects) == 1 or not set(step.objects) & kitchen, step  # one utensil at a time
         if step.product:
             assert step.product not in taken, step
             live -= {n for n in (*step.objects, step.target) if n not in kitchen}
@@ -215,6 +216,7 @@ def test_the_packaged_model_converts_a_simple_recipe():
     "toast | bread | in | oven\n",                              # a name outside the task
     "toast | bread | in | toaster => toast\nspread | bread | on | plate\n",  # used up
     "toast | bread | in | toaster\n",                           # butter and jam never named
+    "place | knife, bread, butter, jam | on | plate\n",        # a utensil in a list
 ])
 def test_the_check_itself_fails_unconstrained_methods(text):
     with pytest.raises(AssertionError):

@@ -44,6 +44,9 @@ _WORD_PIECE = re.compile(r"^[a-z]+$")
 _MAX_WORD_TOKEN_CHARS = 16
 _LAST_WORD_BEFORE = MAX_NAME_CHARS - _MAX_WORD_TOKEN_CHARS
 _MAX_COMMENT_CHARS = 200
+# A product is a noun phrase: it does not end in an article, a preposition or a conjunction.
+_FUNCTION_WORDS = frozenset({"a", "an", "the", "and", "or", "with", "of", "in", "on", "to", "for",
+                             "at", "into", "onto", "from", "by"})
 
 
 @dataclass
@@ -184,6 +187,9 @@ class Chooser:
         self.temperature = temperature
         self.frequency_penalty = frequency_penalty
         self.counts: dict[int, int] = {}
+        # Delimiter tokens: the choice between them (another object or not, a product or
+        # not) is the grammar's, and a penalty on them would grow lists and products.
+        self.unpenalised: set[int] = set()
 
     def pick(self, logits: torch.Tensor, allowed: torch.Tensor, penalised: bool = False) -> int:
         """One of `allowed`; with `penalised`, each earlier penalised pick of a token lowers
@@ -192,6 +198,7 @@ class Chooser:
         if penalised and self.counts:
             scores = scores - self.frequency_penalty * torch.tensor(
                 [self.counts.get(int(t), 0) for t in allowed], dtype=scores.dtype)
+        penalised = penalised and not self.unpenalised.intersection(map(int, allowed))
         if self.generator is None:
             token = int(allowed[int(scores.argmax())])
         else:
@@ -285,6 +292,8 @@ class StepDecoder:
         self.stats = DecodeStats(prompt_tokens=len(prompt))
         run = self._start(prompt)
         chooser = Chooser(generator, self.options.temperature, self.options.frequency_penalty)
+        v = self.vocab
+        chooser.unpenalised = {v.separator[0], v.comma[0], v.arrow[0], v.newline, v.eos, *v.ids("#")[:1]}
         verbs = allowed_verbs(task.verbs)
         if not verbs:
             raise ValueError("the task allows no verb the grammar can spell")
@@ -345,11 +354,15 @@ class StepDecoder:
         objects: list[str] = []
         last = False
         while not last:
-            more = len(objects) + 1 < min(MAX_OBJECTS, len(names.live))
-            delimiters = [(v.separator, True)] + ([(v.comma, False)] if more else [])
+            foods = [n for n in names.live if n not in names.kitchen and n not in objects]
+            candidates = foods if objects else [n for n in names.live if n not in objects]
+            more = len(objects) + 1 < MAX_OBJECTS and len(foods) > 1  # one left after this
+            # One action moves one utensil, but may take several foods: a kitchen object
+            # stands alone, and a list goes on only while foods are left to add.
             name, last = walk(build_trie(
-                (v.ids(" " + n) + d, (n, end)) for n in names.live if n not in objects
-                for d, end in delimiters), run, chooser, True)
+                (v.ids(" " + n) + d, (n, end)) for n in candidates
+                for d, end in [(v.separator, True)] + ([(v.comma, False)] if more and n not in
+                                                       names.kitchen else [])), run, chooser, True)
             objects.append(name)
         relation = walk(build_trie([(v.ids(" in") + v.separator, "in"),
                                     (v.ids(" on") + v.separator, "on")]), run, chooser)
@@ -382,7 +395,8 @@ class StepDecoder:
             allowed = []
             if len(pieces) < self.options.max_product_tokens and len(text) < _LAST_WORD_BEFORE:
                 allowed.append(v.word_any if pieces else v.word_start)
-            if pieces and _PRODUCT.match(text) and text not in taken:
+            if pieces and _PRODUCT.match(text) and text not in taken \
+                    and text.rsplit(" ", 1)[-1] not in _FUNCTION_WORDS:
                 allowed.append(newline)
             if not allowed:
                 run.rewind(len(run.tokens) - len(pieces))

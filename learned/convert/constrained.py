@@ -312,6 +312,8 @@ class StepDecoder:
                 lines.append(pending.pop(0))
                 here = 0
             may_end = steps > 0 and not pending and not names.unnamed
+            if may_end and here >= self.options.max_lines_per_instruction and task.instructions:
+                break  # the last instruction is full and nothing is left unnamed
             line = self._line(run, chooser, verbs, names, seen, may_end=may_end,
                               may_move_on=bool(pending) and here > 0,
                               comment=pending[0] if pending else "")

@@ -112,6 +112,8 @@ def learn_recipe(text: RecipeText, converter: Converter, options: LearnOptions =
     typing = _typing({m.step_name: m for m in matches})
     deadline = time.perf_counter() + options.time_limit
     attempts: list[Attempt] = []
+    judged: dict[str, int] = {}  # output -> the attempt that gave it first
+    objection = "no attempt was made"  # the last judgement against an output
     for number in range(options.attempts):
         if attempts and time.perf_counter() > deadline:
             break
@@ -119,16 +121,21 @@ def learn_recipe(text: RecipeText, converter: Converter, options: LearnOptions =
         try:
             output = converter.write_steps(task, number)
         except HybridPlanError as error:
-            attempts.append(Attempt(number, "", f"the converter failed: {error}",
-                                    time.perf_counter() - start))
+            objection = f"the converter failed: {error}"
+            attempts.append(Attempt(number, "", objection, time.perf_counter() - start))
             continue
+        if output in judged:  # a deterministic converter: asking again gains nothing
+            attempts.append(Attempt(number, output, f"the same output as attempt {judged[output]}",
+                                    time.perf_counter() - start))
+            break
+        judged[output] = number
         recipe, steps, reason = judge(task, output, kitchen, typing)
         attempts.append(Attempt(number, output, reason, time.perf_counter() - start))
         if reason is None:
             return Learned(text.title, ACCEPTED, None, converter.name, tuple(attempts), recipe, steps)
-    reason = attempts[-1].reason if attempts else "no attempt was made"
+        objection = reason
     return Learned(text.title, FAILED, f"no output of {len(attempts)} passed the filter; "
-                   f"the last: {reason}", converter.name, tuple(attempts))
+                   f"the last: {objection}", converter.name, tuple(attempts))
 
 
 def judge(task: ConversionTask, output: str, kitchen: Kitchen, typing: Typing = catalogue_typing

@@ -93,10 +93,16 @@ REASONS = {"not step lines": "expected 'verb | objects | relation | target'",
 
 @pytest.mark.parametrize("stage", BROKEN)
 def test_a_broken_structure_is_never_accepted(stage):
-    learned = _learn(BROKEN[stage], attempts=2)
+    learned = _learn(BROKEN[stage], BROKEN[stage] + "\n# said again\n", attempts=2)
     assert learned.status == FAILED and learned.recipe is None
     assert len(learned.attempts) == 2 and all(REASONS[stage] in a.reason for a in learned.attempts)
-    assert "no output of 2 passed the filter" in learned.reason
+    assert "no output of 2 passed the filter" in learned.reason and REASONS[stage] in learned.reason
+
+
+def test_a_converter_that_repeats_itself_is_not_asked_again():
+    learned = _learn(BROKEN["not step lines"], attempts=5)
+    assert [a.reason.startswith("the same output") for a in learned.attempts] == [False, True]
+    assert REASONS["not step lines"] in learned.reason
 
 
 def test_the_converter_is_asked_again_and_every_attempt_is_kept():

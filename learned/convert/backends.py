@@ -25,10 +25,17 @@ def _openai(**options: Any) -> Converter:
     return OpenAIConverter(**options)
 
 
+def _rules(**options: Any) -> Converter:
+    from learned.convert.rules import RulesConverter
+
+    return RulesConverter(**options)
+
+
 # Imported on demand: the local backend pulls in torch and transformers, the other the client.
 BACKENDS: dict[str, Callable[..., Converter]] = {
     "local": _local,
     "openai": _openai,
+    "rules": _rules,
 }
 DEFAULT_BACKEND = "local"
 

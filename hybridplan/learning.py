@@ -239,11 +239,11 @@ def learned_note(recipe: Recipe) -> str | None:
 def learn_text(text: str, converter: Converter | None = None, kitchen: Kitchen = DEFAULT_KITCHEN,
                options: LearnOptions | None = None) -> Learned:
     """Learn one recipe given as a string (plain text or JSON, as `hybridplan.intake`
-    reads), with the local language model unless `converter` says otherwise."""
+    reads), with the default converter unless `converter` says otherwise."""
     if converter is None:
-        from learned.convert.backends import make_converter
+        from learned.convert.backends import DEFAULT_BACKEND, make_converter
 
-        converter = make_converter("local")
+        converter = make_converter(DEFAULT_BACKEND)
     learned = learn_recipe(parse_recipe_text(text), converter, options or LearnOptions(kitchen=kitchen))
     return replace(learned, recipe=with_header(learned)) if learned.recipe else learned
 

@@ -86,7 +86,7 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
 
     A recipe the knowledge base lacks is planned from a `Recipe` (one `hybridplan learn`
     wrote, read with `read_learned`) or from `recipe_text` (a recipe as text, learned
-    first with `converter`, by default the local language model); without `ingredients`
+    first with `converter`, by default the rule-based one); without `ingredients`
     it is planned with its own."""
     template: Recipe | None = None
     if recipe_text is not None:

@@ -63,3 +63,10 @@ def test_bad_requests_exit_2_with_one_line(capsys, argv, message):
     code, out, err = run(capsys, *argv)
     assert code == 2 and out == ""
     assert message in err and len(err.strip().splitlines()) == 1
+
+
+def test_the_cli_default_backend_is_the_library_default():
+    from hybridplan.commands.learn import DEFAULT_BACKEND
+    from learned.convert import backends
+
+    assert DEFAULT_BACKEND == backends.DEFAULT_BACKEND

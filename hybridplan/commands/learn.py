@@ -17,7 +17,8 @@ from pathlib import Path
 from domains.errors import InvalidInputError
 from hybridplan.commands.common import writable_folder
 
-BACKENDS = ("local", "openai", "rules")
+BACKENDS = ("rules", "local", "openai")
+DEFAULT_BACKEND = "rules"  # learned.convert.backends.DEFAULT_BACKEND, without importing it
 
 
 def default_folder() -> Path:
@@ -32,9 +33,10 @@ def default_folder() -> Path:
 
 def add_converter_options(p: argparse.ArgumentParser) -> None:
     """The options that choose and bound a converter (`learn` and `plan --recipe-file`)."""
-    p.add_argument("--backend", choices=BACKENDS, default="local",
-                   help="local: the packaged SmolLM2 (or --llm-model); openai: an OpenAI-compatible "
-                        "server at --llm-url; rules: the rule-based converter (default local)")
+    p.add_argument("--backend", choices=BACKENDS, default=DEFAULT_BACKEND,
+                   help="rules: the rule-based converter; local: the packaged SmolLM2 (or "
+                        "--llm-model); openai: an OpenAI-compatible server at --llm-url "
+                        f"(default {DEFAULT_BACKEND})")
     p.add_argument("--llm-model", metavar="NAME_OR_PATH",
                    help="local: a model folder or .gguf file; openai: the model name")
     p.add_argument("--llm-url", metavar="URL", help="openai: the server's base URL, e.g. "

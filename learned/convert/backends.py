@@ -37,7 +37,10 @@ BACKENDS: dict[str, Callable[..., Converter]] = {
     "openai": _openai,
     "rules": _rules,
 }
-DEFAULT_BACKEND = "local"
+# The rule-based converter is the default: on this kind of machine it is accepted by the
+# filter far more often than the packaged 135M model and takes milliseconds, not minutes
+# (docs/text.md). The language models are one option away.
+DEFAULT_BACKEND = "rules"
 
 
 def make_converter(backend: str, **options: Any) -> Converter:

@@ -14,11 +14,12 @@ import multiprocessing
 import multiprocessing.connection
 import multiprocessing.process
 import os
+import re
 import signal
 import tempfile
 import time
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from unified_planning.engines import PlanGenerationResultStatus as Status
@@ -46,6 +47,18 @@ _GRACE = 5.0  # seconds the child has, past the limit, to report its planner's o
 
 # A plan as it crosses the process boundary: (action name, object names) per step.
 RawPlan = list[tuple[str, tuple[str, ...]]]
+# What the child reports: status, plan, why there is none, the search statistics.
+Outcome = tuple[str, RawPlan, str | None, dict[str, float]]
+
+# Fast Downward's own figures in its log: the translator's wall time (its first "Done!"
+# line, which closes the translation), its ground operators, and the search's.
+_STATISTICS = {
+    "translator_seconds": re.compile(r"^Done! \[[\d.]+s CPU, ([\d.]+)s wall-clock\]", re.MULTILINE),
+    "operators": re.compile(r"^Translator operators: (\d+)", re.MULTILINE),
+    "expanded": re.compile(r"\] Expanded (\d+) state\(s\)\."),
+    "generated": re.compile(r"\] Generated (\d+) state\(s\)\."),
+    "search_seconds": re.compile(r"\] Search time: ([\d.]+)s"),
+}
 
 
 @dataclass(frozen=True)
@@ -70,6 +83,9 @@ class SymbolicResult:
     subgoals: tuple[Subgoal, ...]    # the plan, when solved
     seconds: float
     reason: str | None = None        # why there is no plan
+    # The planner's search statistics where its log gives them (Fast Downward's: expanded,
+    # generated, operators, translator_seconds, search_seconds); none on a timeout.
+    statistics: Mapping[str, float] = field(default_factory=dict)
 
     @property
     def solved(self) -> bool:
@@ -84,9 +100,9 @@ def plan_symbolic(compiled: CompiledProblem, options: SymbolicOptions = Symbolic
     fluents, replacing the recipe's goal), within `options.time_limit` seconds."""
     start = time.monotonic()
     problem = planning_problem(compiled, initial_state, goals, options.compounds)
-    status, raw, reason = _run_in_child(problem, options)
+    status, raw, reason, statistics = _run_in_child(problem, options)
     subgoals = tuple(_subgoal(compiled, name, args) for name, args in raw)
-    return SymbolicResult(status, subgoals, time.monotonic() - start, reason)
+    return SymbolicResult(status, subgoals, time.monotonic() - start, reason, statistics)
 
 
 def planning_problem(compiled: CompiledProblem, initial_state: Mapping[FNode, object] | State | None = None,
@@ -138,7 +154,7 @@ def _values(problem: Problem, state: Mapping[FNode, object] | State) -> dict[FNo
     raise InvalidInputError(f"initial state {state!r} is neither a dict of fluent values nor a state")
 
 
-def _run_in_child(problem: Problem, options: SymbolicOptions) -> tuple[str, RawPlan, str | None]:
+def _run_in_child(problem: Problem, options: SymbolicOptions) -> Outcome:
     """Plan in a child process that is killed, with its planner, at the time limit. It
     runs in a folder of its own: Fast Downward's driver writes its translation to
     output.sas in the working folder, so two planners started from one folder (parallel
@@ -152,9 +168,9 @@ def _run_in_child(problem: Problem, options: SymbolicOptions) -> tuple[str, RawP
         try:
             if receiver.poll(options.time_limit + _GRACE):
                 return receiver.recv()
-            return TIMEOUT, [], f"no plan within {options.time_limit:g} s"
+            return TIMEOUT, [], f"no plan within {options.time_limit:g} s", {}
         except EOFError:
-            return ERROR, [], f"the {options.planner} process died (exit code {child.exitcode})"
+            return ERROR, [], f"the {options.planner} process died (exit code {child.exitcode})", {}
         finally:
             _kill_tree(child)
             receiver.close()
@@ -166,10 +182,10 @@ def _child(problem: Problem, options: SymbolicOptions, sender: multiprocessing.c
     try:
         sender.send(_solve(problem, options))
     except Exception as error:  # reported to the parent, which has no other way to see it
-        sender.send((ERROR, [], f"{type(error).__name__}: {error}"))
+        sender.send((ERROR, [], f"{type(error).__name__}: {error}", {}))
 
 
-def _solve(problem: Problem, options: SymbolicOptions) -> tuple[str, RawPlan, str | None]:
+def _solve(problem: Problem, options: SymbolicOptions) -> Outcome:
     quiet_environment()
     params = {}
     if options.planner == "fast-downward":
@@ -182,11 +198,22 @@ def _solve(problem: Problem, options: SymbolicOptions) -> tuple[str, RawPlan, st
     with OneshotPlanner(name=options.planner, params=params) as planner:
         result = planner.solve(problem, timeout=options.time_limit)
     status = _STATUS.get(result.status, ERROR)
+    statistics = search_statistics("\n".join(m.message for m in result.log_messages or ()))
     if status == SOLVED:
         raw = [(a.action.name, tuple(p.object().name for p in a.actual_parameters))
                for a in result.plan.actions]
-        return status, raw, None
-    return status, [], f"{options.planner}: {result.status.name.lower()}"
+        return status, raw, None, statistics
+    return status, [], f"{options.planner}: {result.status.name.lower()}", statistics
+
+
+def search_statistics(log: str) -> dict[str, float]:
+    """The figures of `_STATISTICS` that a planner's log states (Fast Downward's does)."""
+    found = {}
+    for name, pattern in _STATISTICS.items():
+        match = pattern.search(log)
+        if match:
+            found[name] = float(match.group(1))
+    return found
 
 
 def _kill_tree(child: multiprocessing.process.BaseProcess) -> None:

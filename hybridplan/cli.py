@@ -21,7 +21,7 @@ COMMANDS: dict[str, str] = {
     "plan": "plan one dish with the ingredients at hand and check the plan",
     "simulate": "plan a dish, run each step on the simulated arm and save a picture of each",
     "report": "check a suite of cases and write Markdown, JUnit and JSON reports for CI",
-    "study": "compare the hybrid with pure symbolic planning (Fast Downward), recipe by recipe",
+    "study": "compare the hybrid with pure symbolic planners on recipes, variants, FOON and long meals",
     "recipes": "list the known recipes, or show one, and whether each one plans",
     "foon": "check a FOON data set: how much of it the planner can use",
     "train": "train a subgoal proposer on the cooking knowledge base",

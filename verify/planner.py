@@ -43,6 +43,7 @@ SOLVED, UNSOLVABLE, TIMEOUT, ERROR = "solved", "unsolvable", "timeout", "error"
 _STATUS = {Status.SOLVED_SATISFICING: SOLVED, Status.SOLVED_OPTIMALLY: SOLVED,
            Status.UNSOLVABLE_PROVEN: UNSOLVABLE, Status.UNSOLVABLE_INCOMPLETELY: UNSOLVABLE,
            Status.TIMEOUT: TIMEOUT}
+MAX_REASON = 200  # characters of a planner's error kept in the reason
 _GRACE = 5.0  # seconds the child has, past the limit, to report its planner's own timeout
 
 # A plan as it crosses the process boundary: (action name, object names) per step.
@@ -182,7 +183,9 @@ def _child(problem: Problem, options: SymbolicOptions, sender: multiprocessing.c
     try:
         sender.send(_solve(problem, options))
     except Exception as error:  # reported to the parent, which has no other way to see it
-        sender.send((ERROR, [], f"{type(error).__name__}: {error}", {}))
+        # The first line only: unified-planning's messages quote whole action schemas.
+        first = (str(error).splitlines() or [""])[0][:MAX_REASON]
+        sender.send((ERROR, [], f"{type(error).__name__}: {first}", {}))
 
 
 def _solve(problem: Problem, options: SymbolicOptions) -> Outcome:

@@ -128,7 +128,8 @@ def _row(approach: str, size: int, gold: int, seconds: float | None, reason: str
 
 
 def test_growth_exponent_fits_the_finished_rows_and_timeouts_stop_larger_sizes(tmp_path):
-    rows = [_row("fd-ff", s, s, 0.01 * s ** 2) for s in (20, 40, 80)] + [_row("fd-ff", 160, 160, 60.0, TIME_LIMIT)]
+    rows = [_row("fd-ff", s, s, 0.01 * s ** 2) for s in (20, 40, 80)]
+    rows.append(_row("fd-ff", 160, 160, 60.0, TIME_LIMIT))
     exponent, largest = growth(rows, "fd-ff")
     assert exponent == pytest.approx(2.0) and largest == 80
     assert growth(rows[:1], "fd-ff") is None

@@ -94,7 +94,8 @@ def _appliances(world: World, shared: frozenset[str]) -> list[str]:
     return sorted(n for n, k in world.kinds.items() if k == APPLIANCE and n in shared)
 
 
-def join(worlds: Sequence[World], plans: Sequence[Sequence[Subgoal]], kitchen: Kitchen) -> tuple[Subgoal, ...]:
+def join(worlds: Sequence[World], plans: Sequence[Sequence[Subgoal]],
+         kitchen: Kitchen) -> tuple[Subgoal, ...]:
     """The meal's plan: each dish's plan (in its own names) renamed and run in turn, with a
     switch step before a dish for each shared appliance set otherwise than that dish's
     world starts it. The setting a plan leaves is read off its own switch steps."""

@@ -34,7 +34,10 @@ class StudyPlan:
     foon_dir: Path = FOON_DIR
 
 
-def run_study(plan: StudyPlan, out: Path, options: StudyOptions = StudyOptions(),
+DEFAULT_OPTIONS = StudyOptions()
+
+
+def run_study(plan: StudyPlan, out: Path, options: StudyOptions = DEFAULT_OPTIONS,
               progress: Callable[[int, int], Callable[[], None]] | None = None,
               on_row: Callable[[dict], None] = lambda row: None) -> list[dict]:
     """Run (or resume) the study into the folder `out`; its rows."""

@@ -91,7 +91,8 @@ def to_markdown(rows: Sequence[dict], time_limit: float, unavailable: dict[str, 
                   "| median length / gold (valid) |", "|---|---|---|---|---|---|---|---|"]
         for a, c in cells.items():
             lines.append(f"| {a} | {c['cases']} | {_pct(c['valid'], c['cases'])} | "
-                         f"{_pct(c['sound'], c['cases'])} | {c['time_limit']} | {_num(c['median_seconds'])} | "
+                         f"{_pct(c['sound'], c['cases'])} | {c['time_limit']} | "
+                         f"{_num(c['median_seconds'])} | "
                          f"{_num(c['progress_line_success'], '.1%')} | {_num(c['median_length_ratio'])} |")
     if s["horizon"]:
         lines += ["", "## Horizon: sound plans and median seconds by meal size", "",

@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from hybridplan.study.approaches import TIME_LIMIT
 from hybridplan.study.summary import finished, growth, ordered, per_recipe, sound
 from hybridplan.study.workloads import HORIZON, RECIPES
 
@@ -84,14 +85,18 @@ def _time(rows: Sequence[dict], approaches: Sequence[str], time_limit: float):
     figure, ax = plt.subplots(figsize=(6, 4))
     for a in approaches:
         done = [r for r in rows if r["approach"] == a and finished(r) and r["seconds"] > 0]
-        late = [r for r in rows if r["approach"] == a and not finished(r)]
+        # Run and out of time; rows not run (out of time on a smaller size) and errors
+        # (pyperplan refusing the problem) are no timing, and study.md counts them.
+        late = [r for r in rows if r["approach"] == a and r["reason"] == TIME_LIMIT and r["seconds"]]
         if not done and not late:
             continue
         fit = growth(rows, a)
         label = f"{a} (b = {fit[0]:.2f})" if fit else f"{a} (b: n/a)"
-        line = ax.scatter([r["gold_steps"] for r in done], [r["seconds"] for r in done],
-                          marker=MARKERS.get(a, "o"), s=18, label=label)
-        colour = line.get_facecolor()[0] if done else None
+        colour = None
+        if done:
+            line = ax.scatter([r["gold_steps"] for r in done], [r["seconds"] for r in done],
+                              marker=MARKERS.get(a, "o"), s=18, label=label)
+            colour = line.get_facecolor()[0]
         if fit and done:
             xs = np.array(sorted({r["gold_steps"] for r in done}), dtype=float)
             logs = np.log([r["gold_steps"] for r in done]), np.log([r["seconds"] for r in done])
@@ -104,12 +109,21 @@ def _time(rows: Sequence[dict], approaches: Sequence[str], time_limit: float):
     ax.text(ax.get_xlim()[0], time_limit, f" time limit {time_limit:g} s", va="bottom", fontsize=7)
     ax.set_xscale("log")
     ax.set_yscale("log")
+    _plain_ticks(ax, sorted({r["size"] for r in rows}))
     ax.set_xlabel("gold plan length (steps)")
     ax.set_ylabel("seconds")
     ax.set_title("Time against horizon (x: out of time)")
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3, which="both")
     return figure
+
+
+def _plain_ticks(ax, values: Sequence[int]) -> None:
+    """Ticks at `values`, written plainly (a log axis would write 2 x 10^1)."""
+    from matplotlib.ticker import NullFormatter
+
+    ax.set_xticks(values, [str(v) for v in values])
+    ax.xaxis.set_minor_formatter(NullFormatter())
 
 
 def _lengths(rows: Sequence[dict], approaches: Sequence[str]):
@@ -138,7 +152,8 @@ def _table(rows: Sequence[dict], approaches: Sequence[str]):
     cells = per_recipe(rows, present)
     figure, ax = plt.subplots(figsize=(1.6 + 1.3 * len(present), 0.6 + 0.24 * len(cells)))
     ax.axis("off")
-    colours = [["white", "white"] + [CELL_COLOURS.get(c, "#fff3b0") for c in line[2:]] for line in cells]
+    colours = [["white", "white"] + [CELL_COLOURS.get(c, "#fff3b0") if c else "white" for c in line[2:]]
+               for line in cells]
     table = ax.table(cellText=cells, cellColours=colours, colLabels=["recipe", "gold", *present],
                      loc="center", cellLoc="center")
     table.auto_set_font_size(False)

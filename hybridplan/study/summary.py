@@ -3,7 +3,8 @@ approach's growth exponent, the per-recipe table; and study.md, which gives them
 
 A plan is *sound* when the validator accepts it and the sense check finds nothing: what
 the hybrid calls verified or repaired. The growth exponent b fits seconds = a * steps^b
-(least squares on logs) over an approach's horizon rows that finished (not out of time),
+(least squares on logs) over an approach's horizon rows that finished (not out of time,
+no error),
 against the gold plan's length: 1 is linear; it is given with the largest size it rests
 on, since a planner that runs out of time on larger meals has no points there.
 """
@@ -23,7 +24,9 @@ def sound(row: dict) -> bool:
 
 
 def finished(row: dict) -> bool:
-    return row["seconds"] is not None and row["reason"] != TIME_LIMIT
+    """A row whose time measures planning: run, within the time limit, and not an
+    approach's error (pyperplan refusing the problem's kind is no timing of a search)."""
+    return row["seconds"] is not None and row["reason"] != TIME_LIMIT and row["status"] != "error"
 
 
 def ordered(values: Sequence[str], order: Sequence[str]) -> list[str]:

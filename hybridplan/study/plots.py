@@ -18,7 +18,8 @@ from hybridplan.study.workloads import HORIZON, RECIPES
 
 FORMATS = ("png", "svg")
 MARKERS = {"hybrid": "o", "proposer": "s", "fd-lama": "^", "fd-ff": "v", "pyperplan": "D", "lpg": "P"}
-CELL_COLOURS = {"sound": "#b7e1b0", "out of time": "#f4c7a1", "no plan": "#f1a3a3", "invalid": "#f1a3a3"}
+CELL_COLOURS = {"sound": "#b7e1b0", "out of time": "#f4c7a1", "no plan": "#f1a3a3", "invalid": "#f1a3a3",
+                "error": "#d9d9d9"}
 
 
 def plot_all(rows: Sequence[dict], folder: Path, time_limit: float) -> list[str]:
@@ -159,5 +160,5 @@ def _table(rows: Sequence[dict], approaches: Sequence[str]):
     table.auto_set_font_size(False)
     table.set_fontsize(7)
     table.auto_set_column_width(list(range(len(present) + 2)))
-    ax.set_title("Per recipe: sound, valid with sense findings, out of time, no plan", fontsize=8)
+    ax.set_title("Per recipe: sound, valid with sense findings, invalid, out of time, error", fontsize=8)
     return figure

@@ -105,8 +105,9 @@ def to_markdown(rows: Sequence[dict], time_limit: float, unavailable: dict[str, 
             fit = s["growth"][a]
             exponent = "n/a (fewer than two sizes finished)" if fit is None \
                 else f"{fit[0]:.2f} (sizes up to {fit[1]})"
-            cells = [f"{c['sound']}/{c['cases']}, {_num(c['median_seconds'], '.1f')} s" if c["cases"] else ""
-                     for c in by_size.values()]
+            cells = [f"{c['sound']}/{c['cases']}, " + (
+                "not run" if c["median_seconds"] is None else f"{c['median_seconds']:.1f} s")
+                if c["cases"] else "" for c in by_size.values()]
             lines.append(f"| {a} | " + " | ".join(cells) + f" | {exponent} |")
     recipe_rows = [r for r in rows if r["workload"] == RECIPES]
     if recipe_rows:
@@ -124,7 +125,9 @@ def mark(row: dict | None) -> str:
         return "sound"
     if row["valid"]:
         return f"valid, {len(row['sense_findings'])} sense"
-    return "out of time" if row["reason"] == TIME_LIMIT else "invalid" if row["steps"] else "no plan"
+    if row["reason"] == TIME_LIMIT:
+        return "out of time"
+    return "invalid" if row["steps"] else "error" if row["status"] == "error" else "no plan"
 
 
 def per_recipe(rows: Sequence[dict], approaches: Sequence[str]) -> list[list[str]]:

@@ -158,6 +158,7 @@ def test_bad_names_exit_2_and_write_nothing(tmp_path, argv, capsys):
 
 @pytest.mark.slow
 def test_ray_gives_the_process_pools_rows(tmp_path):
+    pytest.importorskip("ray", reason="Ray is not installed (pip install ray==2.60.0)")
     plan = StudyPlan(("recipes", "horizon"), ("hybrid", "proposer", "pyperplan"), 1, SMALL[:1], (20,))
     rows = {}
     for backend in ("process", "ray"):

@@ -8,6 +8,7 @@ subgoal reads (switch, stove, on, stove).)
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,6 +20,7 @@ from domains.core import MAX_INGREDIENTS, Subgoal
 from domains.errors import InvalidInputError
 from learned.batch import Inputs, make_inputs
 from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, load_checkpoint
+from learned.compiled_decode import CompiledSteps, best_extensions, compile_decoder
 from learned.embedding_cache import EmbeddingCache
 from learned.fast_decode import FastContext, FastDecoder
 from learned.model import Proposal, StepLogits
@@ -86,6 +88,8 @@ class Proposer:
         self.outside_sets = (1 - sets).T.contiguous()  # (skills, sets): 1 where a skill is not in the set
         with torch.inference_mode():  # the tables every request shares (learned/fast_decode.py)
             self.fast = FastDecoder.from_model(self.model, self.cache.embed(list(self.vocab.fixed)))
+            # ours' step as one compiled graph (learned/compiled_decode.py); None: eager tables
+            self.compiled = compile_decoder(self.fast, sets, self.outside_sets)
 
     def inputs(self, recipes: Sequence[str], ingredients: Sequence[Sequence[str]]) -> Inputs:
         return make_inputs(recipes, ingredients, self.vocab, self.cache.embed)
@@ -111,7 +115,24 @@ class Proposer:
     @torch.inference_mode()
     def greedy(self, inputs: Inputs, max_steps: int = 60) -> list[Candidate]:
         """The most likely choice at every step (stop when stopping beats going on), for a
-        whole batch at once."""
+        whole batch at once: on the compiled graph where the model has one."""
+        if self.compiled is None:
+            return self.greedy_eager(inputs, max_steps)
+        odds, choices = self.compiled.greedy(self.fast.context(inputs), max_steps)
+        plans: list[list[Subgoal]] = [[] for _ in odds]
+        scores = [0.0] * len(odds)
+        for b, (row_odds, row_choices) in enumerate(zip(odds, choices, strict=True)):
+            for (stop, go, chosen), choice in zip(row_odds, row_choices, strict=True):
+                if stop > go:
+                    scores[b] += stop
+                    break
+                scores[b] += go + chosen
+                plans[b].append(self._subgoal(inputs.names[b], *choice))
+        return [Candidate(tuple(p), sc) for p, sc in zip(plans, scores, strict=True)]
+
+    @torch.inference_mode()
+    def greedy_eager(self, inputs: Inputs, max_steps: int = 60) -> list[Candidate]:
+        """`greedy` on the eager fast path (learned/fast_decode.py), a step at a time."""
         fast = self.fast
         ctx = fast.context(inputs)
         state, prev = fast.start(ctx), None
@@ -143,47 +164,41 @@ class Proposer:
 
     @torch.inference_mode()
     def beam(self, inputs: Inputs, beams: int, max_steps: int = 60) -> list[Candidate]:
-        """Beam search over whole subgoals for one request (inputs of batch size 1)."""
-        fast = self.fast
-        root = fast.context(inputs)
-        names = inputs.names[0]
-        ctx, state, prev = root, fast.start(root), None
+        """Beam search over whole subgoals for one request (inputs of batch size 1), on the
+        compiled graph where the model has one."""
+        root = self.fast.context(inputs)
+        steps = EagerSteps(self, root) if self.compiled is None else self.compiled.steps(root, max_steps)
+        return self._beam(steps, inputs.names[0], int(root.plain.candidate_mask[0].sum()), beams, max_steps)
+
+    def beam_eager(self, inputs: Inputs, beams: int, max_steps: int = 60) -> list[Candidate]:
+        """`beam` on the eager fast path (learned/fast_decode.py)."""
+        with torch.inference_mode():
+            root = self.fast.context(inputs)
+            choosable = int(root.plain.candidate_mask[0].sum())
+            return self._beam(EagerSteps(self, root), inputs.names[0], choosable, beams, max_steps)
+
+    def _beam(self, steps: EagerSteps | CompiledSteps, names: list[str], choosable: int, beams: int,
+              max_steps: int) -> list[Candidate]:
         scores = torch.zeros(1)
         plans: list[tuple[tuple[int, int, int, int], ...]] = [()]
         done: list[Candidate] = []
         for t in range(max_steps):
-            m, state = fast.step(ctx, state, prev, t)
-            s = self._scores(fast.logits(ctx, state, m), t)
-            for b in range(len(plans)):
-                if torch.isfinite(s.stop[b]):
-                    done.append(Candidate(self._decode(names, plans[b]), float(scores[b] + s.stop[b])))
-            k = beams
-            ta, ia = s.actions.topk(min(k, s.actions.shape[1]), -1)
-            to, io = s.objects.topk(min(k, int(ctx.plain.candidate_mask[0].sum())), -1)
-            tr, ir = s.relations.topk(min(k, s.relations.shape[1]), -1)
-            tg, ig = s.targets.topk(min(k, int(ctx.plain.candidate_mask[0].sum())), -1)
-            total = (scores + s.go)[:, None, None, None, None] + ta[:, :, None, None, None] \
-                + to[:, None, :, None, None] + tr[:, None, None, :, None] + tg[:, None, None, None, :]
-            flat = total.reshape(-1)
-            best = flat.topk(min(k, int(torch.isfinite(flat).sum())))
+            sets, objects, relations, targets, stop, go = steps.scores(t)
+            for plan, ended in zip(plans, (scores + stop).tolist(), strict=True):
+                if math.isfinite(ended):
+                    done.append(Candidate(self._decode(names, plan), ended))
+            best, rows, a, o, r, g = steps.extend(sets, objects, relations, targets, go, scores, beams,
+                                                  choosable)
             done.sort(key=lambda c: -c.score)
-            if not best.values.numel() or (len(done) >= k and done[k - 1].score >= best.values[0]):
+            if not best.numel() or (len(done) >= beams and done[beams - 1].score >= best[0]):
                 break
-            shape = total.shape
-            picks = torch.stack(torch.unravel_index(best.indices, shape), 1)
-            rows = picks[:, 0]
-            a, o = ia[rows, picks[:, 1]], io[rows, picks[:, 2]]
-            r, g = ir[rows, picks[:, 3]], ig[rows, picks[:, 4]]
-            plans = [plans[int(p)] + ((int(a[i]), int(o[i]), int(r[i]), int(g[i])),)
-                     for i, p in enumerate(rows)]
-            scores = best.values
-            ctx = root.repeat(len(plans))
-            state = state.select(rows)
-            prev = self._feed(ctx, a, o, r, g)
-            state = fast.record(state, o, prev)
+            plans = [plans[p] + (tuple(choice),) for p, choice in
+                     zip(rows.tolist(), torch.stack([a, o, r, g], 1).tolist(), strict=True)]
+            scores = best
+            steps.advance(rows, a, o, r, g)
         else:
-            done.extend(Candidate(self._decode(names, p), float(sc))
-                        for p, sc in zip(plans, scores, strict=True))
+            done.extend(Candidate(self._decode(names, p), sc)
+                        for p, sc in zip(plans, scores.tolist(), strict=True))
         done.sort(key=lambda c: -c.score)
         return done[:beams]
 
@@ -202,6 +217,33 @@ class Proposer:
         """`propose` for a request its caller has checked (`check_request`)."""
         inputs = self.inputs([recipe_name], [list(ingredients)])
         return self.greedy(inputs, max_steps) if beams == 1 else self.beam(inputs, beams, max_steps)
+
+
+class EagerSteps:
+    """Beam search's hypotheses on the eager fast path: `scores` runs a step of every
+    hypothesis, `advance` keeps the chosen ones and feeds their subgoals back."""
+
+    def __init__(self, proposer: Proposer, root: FastContext) -> None:
+        self.proposer, self.fast, self.root = proposer, proposer.fast, root
+        self.ctx, self.state = root, proposer.fast.start(root)
+        self.prev: torch.Tensor | None = None
+
+    def scores(self, t: int) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor,
+                                      torch.Tensor]:
+        m, self.state = self.fast.step(self.ctx, self.state, self.prev, t)
+        s = self.proposer._scores(self.fast.logits(self.ctx, self.state, m), t)
+        return s.actions, s.objects, s.relations, s.targets, s.stop, s.go
+
+    @staticmethod
+    def extend(*args: torch.Tensor | int) -> tuple[torch.Tensor, ...]:
+        return best_extensions(*args)  # type: ignore[arg-type]
+
+    def advance(self, rows: torch.Tensor, a: torch.Tensor, o: torch.Tensor, r: torch.Tensor,
+                g: torch.Tensor) -> None:
+        self.ctx = self.root.repeat(len(rows))
+        self.state = self.state.select(rows)
+        self.prev = self.proposer._feed(self.ctx, a, o, r, g)
+        self.state = self.fast.record(self.state, o, self.prev)
 
 
 def load_proposer(path: Path | None = None) -> Proposer:

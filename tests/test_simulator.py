@@ -31,6 +31,7 @@ def _stock(compiled: CompiledProblem) -> CompiledProblem:
     """The same problem validated by the stock simulator."""
     stock = replace(compiled)
     stock._simulator = UPSequentialSimulator(compiled.problem)
+    stock._compact = (None,)  # walked in the simulator, not on compact states
     return stock
 
 

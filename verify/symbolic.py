@@ -18,6 +18,7 @@ from unified_planning.model.walkers import StateEvaluator
 from unified_planning.plans import ActionInstance
 
 from domains.core import Subgoal, Verdict
+from domains.pddl.compact import CompactProblem, NotCompact
 from domains.pddl.compile import CompiledProblem
 from domains.pddl.simulator import ExpandingSimulator
 
@@ -38,6 +39,44 @@ def validate(compiled: CompiledProblem, subgoals: Sequence[Subgoal]) -> Verdict:
 
 def _walk(compiled: CompiledProblem, instances: list[ActionInstance],
           failing: tuple[int, str, str] | None = None) -> Verdict:
+    """Replay the plan: on the compact states where the problem has them, else (or for a
+    step whose action the simulator finds never applicable, whose failure it names from
+    the schema) in the simulator. Both give the same verdict (tests/test_compact.py)."""
+    compact = compiled.compact()
+    if compact is not None:
+        try:
+            verdict = _walk_compact(compact, instances, failing)
+        except NotCompact:
+            verdict = None
+        if verdict is not None:
+            return verdict
+    return _walk_simulator(compiled, instances, failing)
+
+
+def _walk_compact(compact: CompactProblem, instances: list[ActionInstance],
+                  failing: tuple[int, str, str] | None) -> Verdict | None:
+    """The verdict from the compact states; None where the simulator must answer."""
+    state, actions = compact.initial, []
+    for instance in instances:
+        action = compact.action(instance)
+        if action is None:
+            return None
+        actions.append(action)
+    steps = tuple(a.text for a in actions)
+    for index, action in enumerate(actions):
+        unmet = action.unmet(state)
+        if unmet:
+            return Verdict(False, index, action.text, tuple(str(c) for c in unmet), steps=steps)
+        state = action.apply(state)
+    if failing is not None:
+        index, action_name, reason = failing
+        return Verdict(False, index, action_name, (reason,), steps=steps)
+    goals = tuple(str(goal) for goal in compact.unmet_goals(state))
+    return Verdict(not goals, unsatisfied_goals=goals, steps=steps)
+
+
+def _walk_simulator(compiled: CompiledProblem, instances: list[ActionInstance],
+                    failing: tuple[int, str, str] | None = None) -> Verdict:
     """Replay the plan in the simulator: the verdict, and where and why it fails."""
     steps = tuple(str(a) for a in instances)
     simulator = compiled.simulator()

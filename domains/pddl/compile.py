@@ -19,6 +19,7 @@ from domains.core import Subgoal
 from domains.errors import CompileError
 from domains.kinds import APPLIANCE, CONTAINER, ITEM, TOOL, is_cookware, is_tableware
 from domains.motions import MOTION_SKILLS, unit_skills
+from domains.pddl.compact import CompactProblem, compact_problem
 from domains.pddl.environment import quiet_environment
 from domains.pddl.schemas import (
     Facts,
@@ -76,6 +77,9 @@ class CompiledProblem:
     actions: dict[tuple[str, ...], InstantaneousAction]
     names: dict[str, str] = field(default_factory=dict)  # object name -> instance name
     _simulator: ExpandingSimulator | None = field(default=None, init=False, repr=False, compare=False)
+    # made on first use; a one-tuple, as the compact form itself may be None
+    _compact: tuple[CompactProblem | None, ...] = field(default=(), init=False, repr=False, compare=False)
+    _groundings: dict[Subgoal, Grounding] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def simulator(self) -> ExpandingSimulator:
         """unified-planning's sequential simulator of this problem, made once and shared:
@@ -86,7 +90,22 @@ class CompiledProblem:
             self._simulator = ExpandingSimulator(self.problem)
         return self._simulator
 
+    def compact(self) -> CompactProblem | None:
+        """The problem's facts as bits and its actions as masks (domains/pddl/compact.py),
+        made once, on the shared simulator's groundings; None for a problem outside that form."""
+        if not self._compact:
+            self._compact = (compact_problem(self.problem, self.simulator()),)
+        return self._compact[0]
+
     def ground(self, subgoal: Subgoal) -> Grounding:
+        """The subgoal's action instance, made once per problem (validation, repair and
+        beams ask for the same subgoals again), or why it has none."""
+        grounding = self._groundings.get(subgoal)
+        if grounding is None:
+            grounding = self._groundings[subgoal] = self._ground(subgoal)
+        return grounding
+
+    def _ground(self, subgoal: Subgoal) -> Grounding:
         action = self.actions.get(subgoal.actions)
         if action is None:
             return Grounding(None, f"no skill combines {'+'.join(subgoal.actions)}")

@@ -181,26 +181,24 @@ class Proposer:
               max_steps: int) -> list[Candidate]:
         scores = torch.zeros(1)
         plans: list[tuple[tuple[int, int, int, int], ...]] = [()]
-        done: list[Candidate] = []
+        done: list[tuple[float, tuple[tuple[int, int, int, int], ...]]] = []  # ended plans, undecoded
         for t in range(max_steps):
             sets, objects, relations, targets, stop, go = steps.scores(t)
-            for plan, ended in zip(plans, (scores + stop).tolist(), strict=True):
-                if math.isfinite(ended):
-                    done.append(Candidate(self._decode(names, plan), ended))
+            done.extend((ended, plan) for plan, ended in zip(plans, (scores + stop).tolist(), strict=True)
+                        if math.isfinite(ended))
             best, rows, a, o, r, g = steps.extend(sets, objects, relations, targets, go, scores, beams,
                                                   choosable)
-            done.sort(key=lambda c: -c.score)
-            if not best.numel() or (len(done) >= beams and done[beams - 1].score >= best[0]):
+            done.sort(key=lambda c: -c[0])
+            if not best.numel() or (len(done) >= beams and done[beams - 1][0] >= best[0]):
                 break
             plans = [plans[p] + (tuple(choice),) for p, choice in
                      zip(rows.tolist(), torch.stack([a, o, r, g], 1).tolist(), strict=True)]
             scores = best
             steps.advance(rows, a, o, r, g)
         else:
-            done.extend(Candidate(self._decode(names, p), sc)
-                        for p, sc in zip(plans, scores.tolist(), strict=True))
-        done.sort(key=lambda c: -c.score)
-        return done[:beams]
+            done.extend(zip(scores.tolist(), plans, strict=True))
+        done.sort(key=lambda c: -c[0])
+        return [Candidate(self._decode(names, plan), score) for score, plan in done[:beams]]
 
     def _decode(self, names: list[str], plan: tuple[tuple[int, int, int, int], ...]) -> tuple[Subgoal, ...]:
         return tuple(self._subgoal(names, *choice) for choice in plan)

@@ -75,11 +75,10 @@ def bench_ik(checker: MotionChecker, samples: int = 300) -> None:
 
 
 if __name__ == "__main__":
-    try:
-        import torch
-        torch.set_num_threads(1)
-    except ImportError:
-        pass
+    from host_probe import HostProbe  # sets one torch thread
+
+    probe = HostProbe()
     with MotionChecker() as motion:
         bench_steps(motion)
         bench_ik(motion)
+    print(f"host probe {probe.median_ms():.1f} ms (tests/benchmarks/host_probe.py)")

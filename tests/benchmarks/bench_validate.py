@@ -2,9 +2,11 @@
 time on every project recipe (its plan validated).
 
 Validation times come in two: the first validation of a freshly compiled problem (it makes
-the problem's simulator and grounds every action: what one plan_and_verify call pays) and
-a repeated one (the simulator and its grounded actions reused: what repair, beams and
-further plans of the same problem pay).
+the problem's simulator, grounds every action and translates it to the compact states of
+domains/pddl/compact.py: what a request never seen before pays) and a repeated one (all of
+that reused: what repair, beams and a request seen before pay, plan_and_verify keeping its
+compiled problems). Targets, warm: a 20-step plan in 10 ms, 100 steps in 30 ms. Every
+figure is printed beside the host probe (tests/benchmarks/host_probe.py).
 
 The 100-step plan is a recipe's gold plan padded with switch on / switch off pairs of an
 appliance the goal does not mention, so it stays valid and exercises the simulator.
@@ -18,6 +20,8 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+
+from host_probe import HostProbe
 
 from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.cooking.recipes import get_recipe, load_recipes
@@ -55,19 +59,24 @@ def timed_validations(compiled: CompiledProblem, plan: list[Subgoal], repeats: i
     return times[0], statistics.median(times[1:])
 
 
-def bench_long_plan(name: str = "chicken noodle soup", repeats: int = 5) -> None:
+def bench_plan(name: str, length: int | None, probe: HostProbe, repeats: int = 20) -> None:
+    """A recipe's gold plan (padded to `length` steps where given): first and warm."""
     start = time.perf_counter()
     compiled = compile_recipe(get_recipe(name), DEFAULT_KITCHEN, extra_places=("stove",))
     compile_seconds = time.perf_counter() - start
-    plan = padded_plan(compiled, get_recipe(name).subgoals, LONG_PLAN)
+    gold = get_recipe(name).subgoals
+    plan = padded_plan(compiled, gold, length) if length else list(gold)
     first, again = timed_validations(compiled, plan, repeats)
-    print(f"validate a {len(plan)}-step plan ({name}, padded, {len(compiled.world.kinds)} things; "
-          f"compile {compile_seconds:.3f} s): first {first:.3f} s "
-          f"({1000 * first / len(plan):.2f} ms a step), again {again:.3f} s "
-          f"({1000 * again / len(plan):.2f} ms a step)")
+    probe_ms = probe.median_ms()
+    print(f"validate a {len(plan)}-step plan ({name}{', padded' if length else ''}, "
+          f"{len(compiled.world.kinds)} things; compile {1000 * compile_seconds:.0f} ms): "
+          f"first {1000 * first:.1f} ms, warm {1000 * again:.2f} ms "
+          f"({1000 * again / len(plan):.3f} ms a step); "
+          f"host probe {probe_ms:.1f} ms: first {first * 1000 / probe_ms:.2f} probes, "
+          f"warm {again * 1000 / probe_ms:.3f} probes")
 
 
-def bench_gold_plans() -> None:
+def bench_gold_plans(probe: HostProbe) -> None:
     steps, first, again = 0, 0.0, 0.0
     recipes = load_recipes()
     for recipe in recipes:
@@ -76,7 +85,7 @@ def bench_gold_plans() -> None:
         first, again, steps = first + cold, again + warm, steps + len(recipe.subgoals)
     print(f"validate {len(recipes)} gold plans, {steps} steps: first {first:.2f} s "
           f"({1000 * first / steps:.2f} ms a step), again {again:.2f} s "
-          f"({1000 * again / steps:.2f} ms a step)")
+          f"({1000 * again / steps:.3f} ms a step); host probe {probe.median_ms():.1f} ms")
 
 
 def bench_planning(names: list[str], time_limit: float, search: str) -> None:
@@ -107,8 +116,10 @@ def main() -> None:
     args = parser.parse_args()
     quiet_environment()
     if not args.no_validate:
-        bench_long_plan()
-        bench_gold_plans()
+        probe = HostProbe()
+        bench_plan("chocolate chip cookies", None, probe)
+        bench_plan("chicken noodle soup", LONG_PLAN, probe)
+        bench_gold_plans(probe)
     if not args.no_plan:
         bench_planning(args.recipe or [r.name for r in load_recipes()], args.time_limit, args.search)
 

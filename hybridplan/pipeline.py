@@ -91,7 +91,7 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
         timings[stage] = timings.get(stage, 0.0) + now - clock
         clock = now
 
-    fitted = fit_recipe(recipe, list(ingredients), resolver or default_resolver())
+    fitted = _fitted(recipe, tuple(ingredients), resolver or default_resolver())
     lap("resolve")
     normalised = {"normalised": request.renamed} if request.renamed else {}
     report = dict(recipe=recipe, ingredients=tuple(ingredients),
@@ -114,8 +114,7 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
     named = {n for c in candidates for s in c.subgoals for n in (s.object, s.target)}
     # An extra with no role in the recipe is reported unused (`resolved["unused"]`), not
     # forced into the dish where no step of the recipe would put it.
-    compiled = compile_recipe(fitted.recipe, kitchen, fitted.affordances, (),
-                              named & set(kitchen.names()))
+    compiled = compiled_problem(fitted, kitchen, frozenset(named & set(kitchen.names())))
     lap("compile")
     report["candidates"] = len(candidates)
     checks = MotionRequest(motion, snapshots, kitchen, deadline, verbose)
@@ -153,6 +152,30 @@ def plan_and_verify(recipe: str, ingredients: Sequence[str], *, kitchen: Kitchen
         result.exhausted or verdict.reason or f"the sense check objects: {judged.findings[0].message}")
     return _finish(status, compiled, result.subgoals, verdict, judged, edits, checks, report, lap,
                    reason=reason)
+
+
+def compiled_problem(fitted: FittedRecipe, kitchen: Kitchen, places: frozenset[str]) -> CompiledProblem:
+    """compile_recipe of the fitted recipe in `kitchen` with the kitchen objects `places`,
+    shared by the calls that ask for the same: a compiled problem keeps what validating
+    it grounded, so a request seen before compiles and validates warm."""
+    typed_by = frozenset((name, match.name) for name, match in fitted.resolution.typed_by.items() if match)
+    return _compiled(fitted.recipe, kitchen, typed_by, places)
+
+
+@lru_cache(maxsize=32)
+def _compiled(recipe: Recipe, kitchen: Kitchen, typed_by: frozenset[tuple[str, str]],
+              places: frozenset[str]) -> CompiledProblem:
+    """One compiled problem per key; `typed_by` maps an ingredient outside the catalogue to
+    the catalogue entry whose affordances it takes (FittedRecipe.affordances)."""
+    nearest = dict(typed_by)
+    return compile_recipe(recipe, kitchen, lambda name: affordances_of(nearest.get(name, name)), (), places)
+
+
+@lru_cache(maxsize=64)
+def _fitted(name: str, ingredients: tuple[str, ...], resolver: NameResolver) -> FittedRecipe:
+    """fit_recipe, once per request: the fitted recipe keeps its FOON reading and subgoals
+    (the sense check reads them), which cost more to derive than the rest of a warm call."""
+    return fit_recipe(name, list(ingredients), resolver)
 
 
 def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver) -> FittedRecipe:

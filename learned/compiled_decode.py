@@ -262,6 +262,26 @@ class CompiledDecoder:
         with warnings.catch_warnings():  # torch.jit.script is deprecated in favour of torch.compile
             warnings.simplefilter("ignore", DeprecationWarning)
             self.graph = torch.jit.script(StepGraph(fast, action_sets, outside_sets))
+        self.warm_up(fast.hidden, int(fast.shared.begin.shape[0]))
+
+    @torch.inference_mode()
+    def warm_up(self, hidden: int, row: int) -> None:
+        """Run every method once on a made-up request (two candidates, one an ingredient):
+        TorchScript's executor profiles a graph's first run and optimises it after, which
+        made the first proposal several times slower than the next."""
+        graph, candidates = self.graph, 2
+        e_tgt, gates = torch.zeros(1, row), None
+        pointers, bias = torch.zeros(1, 2 * candidates, hidden), torch.zeros(1, 2 * candidates, 1)
+        blocked, feeds = torch.zeros(1, 1, candidates, dtype=torch.bool), torch.zeros(1, 2, candidates, row)
+        graph.greedy(e_tgt, gates, pointers, bias, blocked, feeds, 1, 2)
+        memory, records = graph.start(1, 2, 1)
+        for t in range(2):  # beam search's calls, with two hypotheses after the first step
+            m = graph.step(e_tgt, None if t == 0 else feeds[0, 0, :2], t, memory, gates)
+            sets, objects, relations, targets, stop, go = graph.scores(m, t, pointers, bias, blocked, records)
+            best, rows, a, o, r, g = graph.extend(sets, objects, relations, targets, go, torch.zeros(len(m)), 2,
+                                                  candidates)
+            memory, records = memory[rows], records[rows]
+            records = graph.record(records, o, graph.feed(feeds, a, o, r, g))
 
     @staticmethod
     def request(fctx: FastContext) -> tuple[Tensor, Tensor, Tensor, Tensor]:

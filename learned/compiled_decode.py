@@ -270,18 +270,21 @@ class CompiledDecoder:
         TorchScript's executor profiles a graph's first run and optimises it after, which
         made the first proposal several times slower than the next."""
         graph, candidates = self.graph, 2
-        e_tgt, gates = torch.zeros(1, row), None
+        # the request gives the GRU's input gates where the gate reads e_tgt alone (no "gates" columns)
+        e_tgt, gates = torch.zeros(1, row), None if graph.gates_at[1] else torch.zeros(1, 3 * hidden)
         pointers, bias = torch.zeros(1, 2 * candidates, hidden), torch.zeros(1, 2 * candidates, 1)
         blocked, feeds = torch.zeros(1, 1, candidates, dtype=torch.bool), torch.zeros(1, 2, candidates, row)
         graph.greedy(e_tgt, gates, pointers, bias, blocked, feeds, 1, 2)
         memory, records = graph.start(1, 2, 1)
+        prev: Tensor | None = None
         for t in range(2):  # beam search's calls, with two hypotheses after the first step
-            m = graph.step(e_tgt, None if t == 0 else feeds[0, 0, :2], t, memory, gates)
+            m = graph.step(e_tgt, prev, t, memory, gates)
             sets, objects, relations, targets, stop, go = graph.scores(m, t, pointers, bias, blocked, records)
-            best, rows, a, o, r, g = graph.extend(sets, objects, relations, targets, go, torch.zeros(len(m)), 2,
-                                                  candidates)
+            _, rows, a, o, r, g = graph.extend(sets, objects, relations, targets, go, torch.zeros(len(m)),
+                                               2, candidates)
             memory, records = memory[rows], records[rows]
-            records = graph.record(records, o, graph.feed(feeds, a, o, r, g))
+            prev = graph.feed(feeds, a, o, r, g)
+            records = graph.record(records, o, prev)
 
     @staticmethod
     def request(fctx: FastContext) -> tuple[Tensor, Tensor, Tensor, Tensor]:

@@ -135,13 +135,23 @@ def shipped_samples():
     return proposer, dataset.splits["test"] + dataset.splits["unseen"]
 
 
-def test_shipped_models_greedy_plans_are_the_eager_paths_on_every_test_sample(shipped_samples):
-    proposer, samples = shipped_samples
-    assert len(samples) > 1000
+def _greedy_as_eager(proposer, samples):
     for start in range(0, len(samples), 64):
         chunk = samples[start:start + 64]
         inputs = proposer.inputs([s.recipe for s in chunk], [s.ingredients for s in chunk])
         _assert_same(proposer.greedy(inputs, 80), proposer.greedy_eager(inputs, 80), tolerance=1e-3)
+
+
+def test_shipped_models_greedy_plans_are_the_eager_paths_on_test_samples(shipped_samples):
+    proposer, samples = shipped_samples
+    _greedy_as_eager(proposer, samples[::8])
+
+
+@pytest.mark.slow
+def test_shipped_models_greedy_plans_are_the_eager_paths_on_every_test_sample(shipped_samples):
+    proposer, samples = shipped_samples
+    assert len(samples) > 1000
+    _greedy_as_eager(proposer, samples)
 
 
 def test_shipped_models_beams_are_the_eager_paths(shipped_samples):

@@ -115,7 +115,7 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
         timings[stage] = timings.get(stage, 0.0) + now - clock
         clock = now
 
-    fitted = fit_recipe(recipe, list(ingredients), resolver or default_resolver(), template)
+    fitted = _fitted(recipe, tuple(ingredients), resolver or default_resolver(), template)
     lap("resolve")
     normalised = {"normalised": request.renamed} if request.renamed else {}
     origin = _origin(template)
@@ -139,8 +139,7 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
     named = {n for c in candidates for s in c.subgoals for n in (s.object, s.target)}
     # An extra with no role in the recipe is reported unused (`resolved["unused"]`), not
     # forced into the dish where no step of the recipe would put it.
-    compiled = compile_recipe(fitted.recipe, kitchen, fitted.affordances, (),
-                              named & set(kitchen.names()))
+    compiled = compiled_problem(fitted, kitchen, frozenset(named & set(kitchen.names())))
     lap("compile")
     report["candidates"] = len(candidates)
     checks = MotionRequest(motion, snapshots, kitchen, deadline, verbose)
@@ -196,6 +195,31 @@ def _origin(recipe: Recipe | None) -> dict:
 
     note = learned_note(recipe)
     return {"learned": note} if note else {}
+
+
+def compiled_problem(fitted: FittedRecipe, kitchen: Kitchen, places: frozenset[str]) -> CompiledProblem:
+    """compile_recipe of the fitted recipe in `kitchen` with the kitchen objects `places`,
+    shared by the calls that ask for the same: a compiled problem keeps what validating
+    it grounded, so a request seen before compiles and validates warm."""
+    typed_by = frozenset((name, match.name) for name, match in fitted.resolution.typed_by.items() if match)
+    return _compiled(fitted.recipe, kitchen, typed_by, places)
+
+
+@lru_cache(maxsize=32)
+def _compiled(recipe: Recipe, kitchen: Kitchen, typed_by: frozenset[tuple[str, str]],
+              places: frozenset[str]) -> CompiledProblem:
+    """One compiled problem per key; `typed_by` maps an ingredient outside the catalogue to
+    the catalogue entry whose affordances it takes (FittedRecipe.affordances)."""
+    nearest = dict(typed_by)
+    return compile_recipe(recipe, kitchen, lambda name: affordances_of(nearest.get(name, name)), (), places)
+
+
+@lru_cache(maxsize=64)
+def _fitted(name: str, ingredients: tuple[str, ...], resolver: NameResolver,
+            known: Recipe | None) -> FittedRecipe:
+    """fit_recipe, once per request: the fitted recipe keeps its FOON reading and subgoals
+    (the sense check reads them), which cost more to derive than the rest of a warm call."""
+    return fit_recipe(name, list(ingredients), resolver, known)
 
 
 def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver,

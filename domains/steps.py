@@ -133,7 +133,10 @@ class ConversionTask:
 
     `ingredients` are catalogue-matched names (the names step lines must use); `kitchen`
     the kitchen's objects; `verbs` the verbs allowed; `instructions` the recipe's steps as
-    the cook wrote them; `examples` worked examples, most similar title first.
+    the cook wrote them; `examples` worked examples, most similar title first; `typed_as`,
+    when given, the catalogue entry each ingredient is typed as, in the order of
+    `ingredients` (the filter checks what a step does to an ingredient by that entry's
+    affordances: a converter that knows it writes only moves the ingredient allows).
     """
 
     title: str
@@ -142,6 +145,11 @@ class ConversionTask:
     kitchen: tuple[str, ...]
     verbs: tuple[str, ...]
     examples: tuple[WorkedExample, ...] = ()
+    typed_as: tuple[str, ...] = ()
+
+    def typing(self) -> dict[str, str]:
+        """Each ingredient's catalogue entry, where `typed_as` gives one."""
+        return dict(zip(self.ingredients, self.typed_as))
 
     def allowed_names(self) -> tuple[str, ...]:
         """Names a step may use before it defines products: ingredients and kitchen objects."""

@@ -178,7 +178,12 @@ def conversion_task(text: RecipeText, matches: Sequence[IngredientMatch], kitche
     ranked = resolver.similarities([text.title], [r.name for r in known])[0].argsort(descending=True)
     shown = tuple(_example(known[int(i)]) for i in ranked[:examples])
     return ConversionTask(text.title, tuple(m.step_name for m in matches), text.instructions,
-                          kitchen.names(), VERBS, shown)
+                          kitchen.names(), VERBS, shown, tuple(_typed_as(m) for m in matches))
+
+
+def _typed_as(match: IngredientMatch) -> str:
+    """The catalogue entry `_typing` types an ingredient as: its own, else its nearest."""
+    return match.step_name if match.step_name in CATALOGUE else match.catalogue.name
 
 
 def _example(recipe: Recipe) -> WorkedExample:

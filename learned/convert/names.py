@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 
-from domains.cooking.catalogue import CATALOGUE
+from domains.cooking.catalogue import CATALOGUE, Ingredient
 from domains.kinds import is_tool_label
 from learned.convert.kitchen_words import KITCHEN_SYNONYMS, MAX_PHRASE, SERVING_PLURALS
 from learned.convert.words import name_words, singular
@@ -84,11 +84,34 @@ cilantro dill rosemary sage chive zest seed sprinkle""".split())
 _SPRINKLED_KINDS = frozenset({"spice", "herb"})
 
 
-def add_verb(name: str, is_product: bool, cracked: bool) -> str:
+def entry_of(name: str, typed: str | None = None) -> Ingredient | None:
+    """What `name` is: its catalogue entry, else the entry it is typed as (`typed`, the
+    task's `typed_as`), else None."""
+    return CATALOGUE.get(name) or (CATALOGUE.get(typed) if typed else None)
+
+
+# The affordance a moving or cutting skill asks of a raw ingredient (a product affords
+# them all; a cracked egg and a heated solid pour, a heated solid scoops).
+SKILL_AFFORDANCE = {"pour": "pourable", "sprinkle": "sprinklable", "cut": "cuttable",
+                    "spread": "spreadable", "scoop": "scoopable"}
+
+
+def affords(skill: str, entry: Ingredient | None, cracked: bool = False, heated: bool = False) -> bool:
+    """Whether an ingredient typed as `entry` can undergo `skill` (True for a skill that
+    asks nothing, and for a name the catalogue does not type: nothing says it cannot)."""
+    wanted = SKILL_AFFORDANCE.get(skill)
+    if wanted is None or entry is None or entry.affords(wanted):
+        return True
+    if skill == "pour" and (cracked or heated or entry.affords("crackable")):
+        return True
+    return skill == "scoop" and heated
+
+
+def add_verb(name: str, is_product: bool, cracked: bool, typed: str | None = None) -> str:
     """How a cook's "add" moves `name`: crack an egg not yet cracked, sprinkle a spice or
-    herb, pour what pours, place anything else (the catalogue's kind and affordances,
-    else the name's words)."""
-    entry = CATALOGUE.get(name)
+    herb, pour what pours, place anything else (the kind and affordances of its catalogue
+    entry or of the entry it is `typed` as, else the name's words)."""
+    entry = None if is_product else entry_of(name, typed)
     if entry is not None:
         if entry.affords("crackable") and not cracked:
             return "crack"
@@ -105,17 +128,17 @@ def add_verb(name: str, is_product: bool, cracked: bool) -> str:
     return "pour" if words & _POURED_WORDS else "place"
 
 
-def is_seasoning(name: str) -> bool:
+def is_seasoning(name: str, typed: str | None = None) -> bool:
     """A spice or herb (sprinkled), by the catalogue or the name's words."""
-    entry = CATALOGUE.get(name)
+    entry = entry_of(name, typed)
     if entry is not None:
-        return entry.kind in _SPRINKLED_KINDS
+        return entry.kind in _SPRINKLED_KINDS and entry.affords("sprinklable")
     return bool(set(name_words(name)) & _SPRINKLED_WORDS)
 
 
-def is_dry(name: str) -> bool:
+def is_dry(name: str, typed: str | None = None) -> bool:
     """A dry ingredient of baking: granular or powdered (flour, sugar, salt, baking soda)."""
-    entry = CATALOGUE.get(name)
+    entry = entry_of(name, typed)
     if entry is not None:
         return entry.affords("granular") or entry.kind in ("baking", "spice")
     return bool(set(name_words(name)) & {"flour", "sugar", "salt", "powder", "soda", "cocoa",

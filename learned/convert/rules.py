@@ -34,6 +34,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from domains.cooking.catalogue import Ingredient
 from domains.errors import InvalidInputError
 from domains.motions import LEXICON, WAITS, read_motion
 from domains.skills import SKILLS
@@ -53,7 +54,9 @@ from learned.convert.names import (
     PRODUCT_WORDS,
     WHOLE_NAME,
     add_verb,
+    affords,
     best_name,
+    entry_of,
     is_dry,
     is_seasoning,
     kitchen_object,
@@ -113,6 +116,7 @@ class _Scene:
     merged: dict[str, str] = field(default_factory=dict)       # thing -> product it went into
     powered: set[str] = field(default_factory=set)
     cracked: set[str] = field(default_factory=set)
+    heated: set[str] = field(default_factory=set)  # what a heat line worked (a melted solid pours)
 
     def live(self, name: str) -> str:
         """What `name` is now: the product it went into, followed to the end."""
@@ -158,6 +162,7 @@ class _Writer:
         self.task = task
         self.kitchen = tuple(dict.fromkeys(task.kitchen))
         self.ingredients = tuple(n for n in dict.fromkeys(task.ingredients) if _is_name(n))
+        self.typed = task.typing()
         self.verbs = set(task.verbs)
         self.extra = extra or {}
         self.scene = _Scene()
@@ -212,6 +217,9 @@ class _Writer:
             self.emit(verb, head, relation, target, part)
             objects.insert(0, part)
         self.lines.append(StepLine(written, tuple(objects), relation, target, product))
+        reading = read_motion(written)
+        if reading is not None and "heat" in reading.skills:
+            self.scene.heated.update(objects, self.scene.contents.get(target, []))
         self.used.update(o for o in objects if o in self.ingredients)
         if product:
             self.products.append(product)
@@ -331,7 +339,7 @@ class _Writer:
         if "dry" in words or "wet" in words or "liquid" in words:
             dry = "dry" in words
             made = [p for p in live if (self.dry_share(p) > 0.5) == dry]
-            fresh = [i for i in unused if is_dry(i) == dry]
+            fresh = [i for i in unused if is_dry(i, self.typed.get(i)) == dry]
             return made[:1] or fresh or None
         if words & _REST_WORDS:
             return unused or live[:1] or None
@@ -339,7 +347,7 @@ class _Writer:
 
     def dry_share(self, product: str) -> float:
         made_of = self.scene.ingredients_in(product)
-        return sum(is_dry(i) for i in made_of) / max(len(made_of), 1)
+        return sum(is_dry(i, self.typed.get(i)) for i in made_of) / max(len(made_of), 1)
 
     def segments(self, words: tuple[str, ...], particles: bool) -> list[tuple[str, list[str]]]:
         """(preposition, words) pieces of a clause; "" for the direct objects. With
@@ -389,10 +397,12 @@ class _Writer:
                 continue
             written = verb
             if verb in ("add", "combine", "mix", "stir", "whisk", "fold", "beat", "toss"):
-                written = add_verb(thing, thing in self.products, thing in self.scene.cracked)
+                written = add_verb(thing, thing in self.products, thing in self.scene.cracked,
+                                   self.typed.get(thing))
             elif verb in ("place", "put", "transfer", "return", "top", "layer", "set") and \
                     thing in self.products and category(self.vessel_of(thing) or "") != "board":
                 written = "pour" if category(self.vessel_of(thing) or "") in ("bowl", "pot") else verb
+            written = self.fit(written, thing)
             if batch and written != batch_verb:
                 self.flush_move(batch_verb, batch, target, relation)
                 batch = []
@@ -400,6 +410,25 @@ class _Writer:
             batch_verb = written
         if batch:
             self.flush_move(batch_verb, batch, target, relation)
+
+    def entry(self, thing: str) -> Ingredient | None:
+        """What an ingredient is typed as (None for a product or a kitchen object)."""
+        if thing in self.products or thing in self.kitchen:
+            return None
+        return entry_of(thing, self.typed.get(thing))
+
+    def allows(self, verb: str, thing: str) -> bool:
+        """Whether `thing` affords every skill of `verb` (the kitchen's typing of it)."""
+        reading = read_motion(verb)
+        entry = self.entry(thing)
+        return reading is None or entry is None or all(
+            affords(skill, entry, thing in self.scene.cracked, thing in self.scene.heated)
+            for skill in reading.skills)
+
+    def fit(self, verb: str, thing: str) -> str:
+        """`verb` as `thing` allows it: a move that asks what the thing does not afford
+        (butter scattered, a stick of butter poured) is the cook's plain placing of it."""
+        return verb if self.allows(verb, thing) else "place"
 
     def inside(self, thing: str) -> set[str]:
         """Everything that lies in or on `thing`, at any depth (a pan holds its oil)."""
@@ -605,6 +634,12 @@ class _Writer:
     def cut(self, verb: str, named: list[str]) -> None:
         board = self.default_vessel("cut")
         things = self.things(named)
+        uncut = [t for t in things if not self.allows(verb, t)]
+        if uncut:
+            self.comment(f"{', '.join(uncut)}: the kitchen cannot {verb} it; left whole")
+            things = [t for t in things if t not in uncut]
+            if not things:
+                return
         for thing in things:
             if self.place_of(thing) != board:
                 self.move("place", [thing], board, relation_to(board))
@@ -699,7 +734,7 @@ class _Writer:
         """Add the ingredients the text never names where their kind suggests."""
         vessel = self.main_vessel or self.default_vessel("mix")
         for name in missing:
-            how = "sprinkled" if is_seasoning(name) else "added"
+            how = "sprinkled" if is_seasoning(name, self.typed.get(name)) else "added"
             self.comment(f"{name}: not named in the steps; {how} into the {vessel}")
             last = self.last
             self.move("add", [name], vessel)

@@ -92,12 +92,16 @@ def verb_of(word: str) -> str | None:
     return None
 
 
-def _verb_at(words: list[str], i: int, loose: bool = False
+def _verb_at(words: list[str], i: int, loose: bool = False, tail: bool = False
              ) -> tuple[str, int, tuple[str, ...]] | None:
     """(verb, words it spans, words it carries as objects) for a verb starting at `i`;
-    `loose`: any word before it will do (after an opening place)."""
-    if i > 0 and not loose and words[i - 1] not in _BEFORE_VERB \
-            and not words[i - 1].endswith("ly"):
+    `loose`: any word before it will do (after an opening place); `tail`: the words
+    before it since the last verb say when to stop ("until the butter begins to melt"),
+    where a verb after "to" is the state awaited, not a step."""
+    before = words[i - 1] if i > 0 else ""
+    if i > 0 and not loose and before not in _BEFORE_VERB and not before.endswith("ly"):
+        return None
+    if tail and before == "to":
         return None
     for phrase, meaning in _PHRASES:
         if tuple(words[i:i + len(phrase)]) == phrase:
@@ -116,6 +120,13 @@ def _verb_at(words: list[str], i: int, loose: bool = False
     return (verb, 1, ()) if verb is not None else None
 
 
+def _in_tail(words: list[str]) -> bool:
+    """The clause's words end in a tail ("until it begins"): a tail word after the last
+    comma."""
+    comma = max((k for k, w in enumerate(words) if w == ","), default=-1)
+    return any(w in TAIL_WORDS for w in words[comma + 1:])
+
+
 def split_sentence(sentence: str) -> list[Clause]:
     """The clauses of one sentence (see the module's docstring); a verb in NON_STEP_VERBS
     ends the clause before it and starts none. A sentence that opens with a place ("In a
@@ -128,7 +139,9 @@ def split_sentence(sentence: str) -> list[Clause]:
         current: tuple[str, list[str], tuple[str, ...]] | None = None
         i = 0
         while i < len(words):
-            found = _verb_at(words, i, loose=bool(opener) and current is None and not clauses)
+            tail = current is not None and _in_tail(current[1])
+            found = _verb_at(words, i, loose=bool(opener) and current is None and not clauses,
+                             tail=tail)
             if found is None:
                 if current is not None:
                     current[1].append(words[i])

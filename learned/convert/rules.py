@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 from domains.cooking.catalogue import Ingredient
 from domains.errors import InvalidInputError
 from domains.motions import LEXICON, WAITS, read_motion
-from domains.skills import SKILLS
+from domains.skills import MOVING_SKILLS, SKILLS
 from domains.steps import MAX_OBJECTS, ConversionTask, StepLine, format_steps, parse_step
 from learned.convert.clauses import Clause, split_clauses
 from learned.convert.kitchen_words import (
@@ -211,11 +211,8 @@ class _Writer:
             return
         if not product and self.repeats(written, objects, relation, target):
             return
-        while len(objects) > MAX_OBJECTS:  # the grammar's limit: mix in rounds
-            head, objects = objects[:MAX_OBJECTS], objects[MAX_OBJECTS:]
-            part = self.new_product(f"{head[0]} mixture")
-            self.emit(verb, head, relation, target, part)
-            objects.insert(0, part)
+        if len(objects) > MAX_OBJECTS:
+            objects = self.within_limit(written, objects, relation, target)
         self.lines.append(StepLine(written, tuple(objects), relation, target, product))
         reading = read_motion(written)
         if reading is not None and "heat" in reading.skills:
@@ -223,6 +220,28 @@ class _Writer:
         self.used.update(o for o in objects if o in self.ingredients)
         if product:
             self.products.append(product)
+
+    def within_limit(self, verb: str, objects: list[str], relation: str, target: str) -> list[str]:
+        """The objects of a line over more things than the grammar lists, made few enough:
+        a move goes in rounds (the earlier rounds written here, the last returned); a mix
+        names the first ones, since mixing works the whole vessel (all it holds goes into
+        its product); a heat over what a vessel holds first stirs it into one mixture and
+        heats that; any other work names the first ones."""
+        reading = read_motion(verb)
+        skills = set(reading.skills) if reading is not None else set()
+        if skills & MOVING_SKILLS:
+            while len(objects) > MAX_OBJECTS:
+                head, objects = objects[:MAX_OBJECTS], objects[MAX_OBJECTS:]
+                self.lines.append(StepLine(verb, tuple(head), relation, target))
+                self.used.update(o for o in head if o in self.ingredients)
+            return objects
+        held = [t for t in self.scene.contents.get(target, []) if t not in self.kitchen]
+        if "heat" in skills and set(objects) <= set(held) and self.verb("stir") is not None:
+            part = self.new_product(f"{objects[0]} mixture")
+            self.emit("stir", objects[:MAX_OBJECTS], relation, target, part)
+            self.scene.merge(held, part, target)
+            return [part]
+        return objects[:MAX_OBJECTS]
 
     def repeats(self, verb: str, objects: list[str], relation: str, target: str) -> bool:
         """The line would do again what the line before it did (cook, then simmer the same
@@ -528,7 +547,7 @@ class _Writer:
     def things(self, named: list[str]) -> list[str]:
         """What a verb acts on: what it names (kitchen vessels aside), else the last thing."""
         food = [n for n in named if n not in self.kitchen]
-        return food or [self.scene.live(t) for t in self.last if t not in self.kitchen]
+        return food or list(dict.fromkeys(self.scene.live(t) for t in self.last if t not in self.kitchen))
 
     def add(self, verb: str, named: list[str], target: str | None, onto_food: str | None) -> None:
         vessels = [n for n in named if n in self.kitchen and category(n) not in APPLIANCES]

@@ -175,6 +175,7 @@ class _Writer:
         self.first_work: dict[str, int] = {}  # vessel -> clause that first mixed or heated in it
         self.clause_index = 0
         self.main_vessel: str | None = None  # where unnamed ingredients go (second reading)
+        self.clause_direct: list[str] = []  # what the clause at hand names as its objects
 
     # ------------------------------------------------------------------ names and lines
 
@@ -313,17 +314,38 @@ class _Writer:
 
     def recent(self, content: list[str]) -> list[str]:
         """The thing a pronoun or a product word means: the latest live product that has
-        the word, else the latest product, else what the last line worked."""
+        the word; for the dish's own word, the dish, else the dish as it stands (what the
+        vessel holding the most ingredients holds); else the latest product, else what
+        the last line worked."""
         live = [p for p in reversed(self.products) if self.scene.live(p) == p]
         for product in live:
             if set(content) & set(name_words(product)) - {"mixture"}:
                 return [product]
-        if set(content) & self.dish_words() and self.dish_now():
-            return [self.products[-1]]
+        if set(content) & self.dish_words():
+            if self.dish_now():
+                return [self.products[-1]]
+            standing = self.dish_so_far()
+            if standing:
+                return standing
         if live and (not self.last or self.last[-1] in self.scene.merged or
                      set(content) & PRODUCT_WORDS):
             return [live[0]]
         return [self.scene.live(t) for t in self.last]
+
+    def dish_so_far(self) -> list[str]:
+        """The dish before it is finished ("pour the dressing over the salad"): what the
+        vessel holding the most ingredients holds, a vessel that holds what the clause
+        moves aside (the dressing is not the salad)."""
+        skip = {self.vessel_of(d) for d in self.clause_direct}
+        best: tuple[int, list[str]] = (0, [])
+        for vessel in self.kitchen:
+            if vessel in skip or category(vessel) in APPLIANCES:
+                continue
+            held = [t for t in self.scene.contents.get(vessel, []) if t not in self.kitchen]
+            count = len({i for t in held for i in self.scene.ingredients_in(t)})
+            if count > best[0]:
+                best = (count, held)
+        return best[1]
 
     def dish_now(self) -> bool:
         """The text names the dish ("the omelette", "the cake"): the last heat line made it
@@ -338,10 +360,16 @@ class _Writer:
             if reading is None or reading.skills != ("heat",):
                 continue
             live = [o for o in line.objects if self.scene.live(o) == o]
-            if line.product or len(live) != len(line.objects):
-                return False
+            if line.product or len(live) != len(line.objects) or \
+                    any(self.place_of(o) != line.target for o in live):
+                return False  # what it heated went on since: it is no dish yet
             dish = self.new_product(self.dish)
             self.lines[index] = StepLine(line.verb, line.objects, line.relation, line.target, dish)
+            gone = set(line.objects)
+            for later in range(index + 1, len(self.lines)):
+                step = self.lines[later]
+                if isinstance(step, StepLine) and gone & set(step.names()):
+                    self.lines[later] = self.renamed(step, gone, dish)
             self.products.append(dish)
             self.dish = dish
             self.scene.merge(list(line.objects), dish, line.target)
@@ -506,6 +534,7 @@ class _Writer:
         skills = reading.skills if reading is not None else ()
         pieces = self.segments(clause.words, skills == ("mix",) or verb in ("add", "pour"))
         direct = self.phrases(pieces[0][1], direct=True)
+        self.clause_direct = direct
         with_names = [n for prep, ws in pieces if prep == "with"
                       for n in self.phrases(ws, direct=True)]
         target, onto_food = self.target(pieces)
@@ -808,13 +837,13 @@ def convert(task: ConversionTask) -> list[StepLine | str]:
         text = (" ".join(text)[:MAX_TEXT_CHARS],)
     clauses = split_clauses(text)
     first = _Writer(task)
-    first.write(clauses)
+    written = first.write(clauses)
     missing = [i for i in first.ingredients if i not in first.used]
     if not missing:
-        if not any(isinstance(s, StepLine) for s in first.lines):
+        if not any(isinstance(s, StepLine) for s in written):
             raise InvalidInputError(f"recipe {task.title!r}: no step of its text names a thing "
                                     "this converter can write, and it has no ingredient to add")
-        return first.lines
+        return written
     main = _main_vessel(first)
     at = first.first_work.get(main, len(clauses)) if main else len(clauses)
     second = _Writer(task, {at: missing})

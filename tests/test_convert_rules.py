@@ -2,14 +2,18 @@
 ingredient used, no name invented, and output that always parses, in bounded time."""
 
 import time
+from dataclasses import replace
 
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from domains.cooking.catalogue import CATALOGUE
 from domains.cooking.kitchen import DEFAULT_KITCHEN
+from domains.cooking.lift import lift_recipe
+from domains.cooking.pantry import catalogue_typing
 from domains.errors import InvalidInputError
-from domains.steps import ConversionTask, StepLine, parse_steps
+from domains.steps import MAX_OBJECTS, ConversionTask, StepLine, parse_steps
 from learned.convert.clauses import split_clauses
 from learned.convert.rules import DEFAULT_VERBS, RulesConverter, equipment_missing
 
@@ -255,3 +259,77 @@ def test_any_text_gives_lines_that_parse_and_invent_no_name(steps):
 ])
 def test_equipment_the_kitchen_lacks_is_named(text, missing):
     assert equipment_missing(task(["corn"], text)) == missing
+
+
+# ----------------------------------------------------------------------------- what the kitchen allows
+
+
+def lifted(t: ConversionTask):
+    """The converter's output lifted into FOON units, with the task's typing (LiftError when
+    a line cannot be done: a thing used after it went into a product, a move that changes
+    nothing)."""
+    typed = t.typing()
+    return lift_recipe(t.title, t.ingredients, lines(t),
+                       typing=lambda n: replace(CATALOGUE[typed.get(n, n)], name=n)
+                       if typed.get(n, n) in CATALOGUE else catalogue_typing(n))
+
+
+def test_a_move_is_the_one_the_ingredients_typing_affords():
+    # butter is no sprinkle (it is spread or placed), by its own entry or the one it is typed as
+    t = ConversionTask("test dish", ("flour", "cultured butter"),
+                       ("Whisk the flour in a bowl.", "Scatter the cultured butter over the flour."),
+                       KITCHEN, DEFAULT_VERBS, typed_as=("flour", "butter"))
+    moved = next(s for s in lines(t) if "cultured butter" in s.objects)
+    assert moved.verb == "place"
+    assert next(s for s in lines(task(["salt"], "Sprinkle the salt into a bowl."))).verb == "sprinkle"
+
+
+def test_what_the_kitchen_cannot_cut_is_left_whole_and_said():
+    t = ConversionTask("test dish", ("flaky salt", "onion"), ("Chop the flaky salt and the onion.",),
+                       KITCHEN, DEFAULT_VERBS, typed_as=("salt", "onion"))
+    text = RulesConverter().write_steps(t, 0)
+    cuts = [s for s in parse_steps(text) if s.verb == "chop"]
+    assert cuts == [StepLine("chop", ("onion",), "on", "cutting board")]
+    assert "# flaky salt: the kitchen cannot chop it; left whole" in text
+
+
+def test_a_verb_in_an_until_clause_is_the_state_awaited_not_a_step():
+    clauses = split_clauses(("Cook until the butter begins to melt, then add the garlic.",))
+    assert [c.verb for c in clauses] == ["cook", "add"]
+    assert [c.verb for c in split_clauses(("Whisk until smooth and pour into the pan.",))] == \
+        ["whisk", "pour"]
+
+
+def test_a_pot_of_more_things_than_a_line_lists_is_stirred_into_one_before_it_boils():
+    names = ["onion", "carrot", "celery", "garlic", "potato", "tomato", "peas", "rice", "water",
+             "salt", "pepper", "thyme", "basil", "parsley"]
+    t = task(names, f"Put the {', '.join(names[:-1])} and {names[-1]} in a pot.", "Bring to a boil.",
+             "Serve.", title="Soup")
+    steps = lines(t)
+    assert all(len(s.objects) <= MAX_OBJECTS for s in steps)
+    boil = next(s for s in steps if s.verb == "boil")
+    stir = steps[steps.index(boil) - 1]
+    assert stir.verb == "stir" and stir.product in boil.objects and stir.target == "pot"
+    assert lifted(t).subgraph.units  # every line can be done: nothing used after it is gone
+
+
+def test_the_dish_is_not_named_on_a_heating_whose_food_moved_on():
+    # the pasta boiled, then went into the salad bowl: "the salad" is that bowl, not the pot
+    t = task(["pasta", "spinach", "olive oil", "vinegar"], "Boil the pasta.",
+             "Put the spinach and the pasta in a large bowl.", "Whisk the oil and vinegar in a small bowl.",
+             "Pour the dressing over the salad and toss.", title="Pasta salad")
+    steps = lines(t)
+    assert next(s for s in steps if s.verb == "boil").product is None
+    dressing = next(s for s in steps if s.verb == "whisk").product
+    assert StepLine("pour", (dressing,), "in", "large bowl") in steps
+    assert steps[-1].product == "pasta salad" and "pasta" in steps[-1].objects
+    assert lifted(t).subgraph.units
+
+
+def test_the_dish_served_after_it_is_named_is_served_once():
+    t = task(["tomato", "cheddar cheese", "cilantro"], "Place the tomato in a baking dish.",
+             "Sprinkle with the cheese and bake until melted.",
+             "Remove from the oven, serve immediately garnished with fresh cilantro.", title="Tomato bake")
+    steps = lines(t)
+    assert all(a != b for a, b in zip(steps, steps[1:]))
+    assert lifted(t).subgraph.units

@@ -85,6 +85,7 @@ _PREPS = frozenset(_TARGET_PREPS) | {"with", "from", "off", "using", "by", "with
 _PARTICLES = frozenset({"in", "together", "up", "out", "off", "down"})
 _PRONOUNS = frozenset({"it", "them", "this", "these", "that", "everything", "mixture"})
 _REST_WORDS = frozenset({"remaining", "rest", "other", "everything", "all"})
+_INDEFINITE = frozenset({"a", "an", "another", "second", "separate", "clean", "new"})
 
 
 def _is_name(name: str) -> bool:
@@ -176,6 +177,7 @@ class _Writer:
         self.clause_index = 0
         self.main_vessel: str | None = None  # where unnamed ingredients go (second reading)
         self.clause_direct: list[str] = []  # what the clause at hand names as its objects
+        self.injected: set[str] = set()  # ingredients added unnamed (`inject`)
 
     # ------------------------------------------------------------------ names and lines
 
@@ -253,7 +255,7 @@ class _Writer:
         now, then = read_motion(verb), read_motion(before.verb)
         if now is None or then is None or now.skills != then.skills or now.wait != then.wait:
             return False
-        same = set(objects) == set(before.objects)
+        same = set(objects) == set(before.objects) and (now.skills != ("cut",) or verb == before.verb)
         remixed = now.skills == ("mix",) and objects == [before.product]
         return (same and not before.product) or remixed
 
@@ -289,7 +291,11 @@ class _Writer:
         found = best_name(content, candidates, self.used) if content else None
         place = kitchen_object(plain, self.kitchen)
         if place is not None and (found is None or found[1] < WHOLE_NAME):
-            return [self.pan() if place[1] else place[0]]
+            if place[1]:
+                return [self.pan()]
+            if set(plain) & _INDEFINITE:
+                return [self.free_like(place[0])]
+            return [place[0]]
         if found is not None:
             name, how_well = found
             if direct and how_well >= EXACT and name in self.scene.merged:
@@ -298,6 +304,17 @@ class _Writer:
         if set(plain) & _PRONOUNS or (content and set(content) <= PRODUCT_WORDS | self.dish_words()):
             return self.recent(content)
         return []
+
+    def free_like(self, vessel: str) -> str:
+        """The vessel "a bowl" means: `vessel` when it holds no food, else the first one of
+        its kind that holds none (an indefinite article names a vessel not yet in use: the
+        icing's bowl is not the cake's), else `vessel` itself. What the second reading
+        added unnamed is waiting there for the text's first use of the vessel: no food."""
+        kind = category(vessel)
+        for name in (vessel, *(k for k in self.kitchen if category(k) == kind)):
+            if not any(t not in self.kitchen and t not in self.injected for t in self.inside(name)):
+                return name
+        return vessel
 
     def pan(self) -> str:
         """What a bare "pan" is: the pan last worked in, else the baking pan once the oven
@@ -620,9 +637,11 @@ class _Writer:
         food = next((c for c in covered if c not in self.kitchen), None) or onto_food
         if food is None and with_names and not covered and self.last:
             # "dust with sugar": onto the thing last worked where it lies on a board or a
-            # plate; into its vessel where it is one of what a bowl or a pan holds
+            # plate, into its vessel where it is one of what a bowl or a pan holds; "top
+            # with the tomato", "garnish with parsley": onto the food, wherever it lies
             last = self.scene.live(self.last[-1])
-            if last not in self.kitchen and category(self.vessel_of(last) or "") in ("board", "plate"):
+            if last not in self.kitchen and (verb in ("top", "garnish") or
+                                             category(self.vessel_of(last) or "") in ("board", "plate")):
                 food = last
         written = {"top": "place", "season": "sprinkle", "layer": "place"}.get(verb, verb)
         if food is not None:
@@ -786,6 +805,7 @@ class _Writer:
             self.comment(f"{name}: not named in the steps; {how} into the {vessel}")
             last = self.last
             self.move("add", [name], vessel)
+            self.injected.add(name)
             self.last = last
 
     def name_dish(self) -> None:
@@ -829,7 +849,8 @@ class _Writer:
 def convert(task: ConversionTask) -> list[StepLine | str]:
     """The task's lines (and `#` comments), read twice: the second reading adds the
     ingredients the first left unnamed before the first mixing or heating in the vessel
-    the dish is made in, so that they join it."""
+    the dish is made in, so that they join it (and a third, rarely, adds at the end what
+    the second still left unused)."""
     if not task.ingredients and not task.instructions:
         raise InvalidInputError(f"recipe {task.title!r}: no ingredients and no steps to convert")
     text = tuple(task.instructions)
@@ -849,6 +870,15 @@ def convert(task: ConversionTask) -> list[StepLine | str]:
     second = _Writer(task, {at: missing})
     second.main_vessel = main
     lines = second.write(clauses)
+    # Adding the unnamed ones can change what a later phrase means (the bowl they went
+    # into is no longer free): a third reading adds what the second left unused at the end.
+    still = [i for i in second.ingredients if i not in second.used]
+    if still:
+        extra = {at: missing}
+        extra[len(clauses)] = extra.get(len(clauses), []) + still
+        third = _Writer(task, extra)
+        third.main_vessel = main
+        lines = third.write(clauses)
     if not any(isinstance(s, StepLine) for s in lines):
         raise InvalidInputError(f"recipe {task.title!r}: none of its ingredients can be "
                                 "written as a name")

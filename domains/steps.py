@@ -148,8 +148,9 @@ class ConversionTask:
     typed_as: tuple[str, ...] = ()
 
     def typing(self) -> dict[str, str]:
-        """Each ingredient's catalogue entry, where `typed_as` gives one."""
-        return dict(zip(self.ingredients, self.typed_as))
+        """Each ingredient's catalogue entry, where `typed_as` gives one (it gives one for
+        every ingredient or none)."""
+        return dict(zip(self.ingredients, self.typed_as, strict=True)) if self.typed_as else {}
 
     def allowed_names(self) -> tuple[str, ...]:
         """Names a step may use before it defines products: ingredients and kitchen objects."""

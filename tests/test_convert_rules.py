@@ -331,5 +331,26 @@ def test_the_dish_served_after_it_is_named_is_served_once():
              "Sprinkle with the cheese and bake until melted.",
              "Remove from the oven, serve immediately garnished with fresh cilantro.", title="Tomato bake")
     steps = lines(t)
-    assert all(a != b for a, b in zip(steps, steps[1:]))
+    assert all(a != b for a, b in zip(steps, steps[1:], strict=False))
     assert lifted(t).subgraph.units
+
+
+def test_a_bowl_named_with_an_indefinite_article_is_one_not_yet_in_use():
+    steps = lines(task(["flour", "sugar", "butter", "egg"], "Whisk the flour and sugar in a bowl.",
+                       "Beat the butter and egg in a bowl."))
+    first, second = [s for s in steps if s.verb in ("whisk", "beat")]
+    assert first.target != second.target
+    assert {first.target, second.target} <= {"mixing bowl", "large bowl", "small bowl", "salad bowl"}
+    # "the bowl" is the one in use
+    again = lines(task(["flour", "sugar"], "Whisk the flour in a bowl.", "Add the sugar to the bowl."))
+    assert again[-1].target == again[0].target
+
+
+def test_top_with_puts_the_topping_on_the_food_wherever_it_lies():
+    steps = lines(task(["bread", "tomato"], "Toast the bread in a skillet.", "Top with the tomato."))
+    assert steps[-1] == StepLine("place", ("tomato",), "on", "bread")
+
+
+def test_peeling_then_cutting_the_same_thing_are_two_steps():
+    steps = lines(task(["mango"], "Peel the mango and cut it into cubes."))
+    assert [s.verb for s in steps if s.target == "cutting board"][-2:] == ["peel", "cut"]

@@ -85,6 +85,7 @@ _PREPS = frozenset(_TARGET_PREPS) | {"with", "from", "off", "using", "by", "with
 _PARTICLES = frozenset({"in", "together", "up", "out", "off", "down"})
 _PRONOUNS = frozenset({"it", "them", "this", "these", "that", "everything", "mixture"})
 _REST_WORDS = frozenset({"remaining", "rest", "other", "everything", "all"})
+_DANGLING = frozenset({"and", "with", "or", "of", "in", "on", "for", "a", "the", "to", "de", "&"})
 _INDEFINITE = frozenset({"a", "an", "another", "second", "separate", "clean", "new"})
 
 
@@ -100,10 +101,12 @@ def _is_name(name: str) -> bool:
 def clean_name(text: str, words: int = 5) -> str:
     """A product or dish name the grammar can write, from free text (a title)."""
     kept = [w for w in tokens(text.split("(")[0]) if w.isalpha() or "-" in w or "'" in w]
-    for stop in ("recipe", "with", "and"):
-        if stop in kept[1:]:
-            kept = kept[:kept.index(stop, 1)] if stop == "recipe" else kept
-    name = " ".join(kept[:words]).strip(" '-")
+    if "recipe" in kept[1:]:
+        kept = kept[:kept.index("recipe", 1)]
+    kept = kept[:words]
+    while len(kept) > 1 and kept[-1] in _DANGLING:  # "pasta with eggplant and" -> "... eggplant"
+        kept.pop()
+    name = " ".join(kept).strip(" '-")
     return name if name and _is_name(name) else ""
 
 

@@ -15,7 +15,7 @@ from domains.cooking.pantry import catalogue_typing
 from domains.errors import InvalidInputError
 from domains.steps import MAX_OBJECTS, ConversionTask, StepLine, parse_steps
 from learned.convert.clauses import split_clauses
-from learned.convert.rules import DEFAULT_VERBS, RulesConverter, equipment_missing
+from learned.convert.rules import DEFAULT_VERBS, RulesConverter, clean_name, equipment_missing
 
 KITCHEN = DEFAULT_KITCHEN.names()
 
@@ -354,3 +354,8 @@ def test_top_with_puts_the_topping_on_the_food_wherever_it_lies():
 def test_peeling_then_cutting_the_same_thing_are_two_steps():
     steps = lines(task(["mango"], "Peel the mango and cut it into cubes."))
     assert [s.verb for s in steps if s.target == "cutting board"][-2:] == ["peel", "cut"]
+
+
+def test_a_dish_name_from_its_title_ends_on_a_word_of_its_own():
+    assert clean_name("Tomato Pasta with Eggplant and Ricotta") == "tomato pasta with eggplant"
+    assert clean_name("Restaurant Ranch Dressing Recipe") == "restaurant ranch dressing"

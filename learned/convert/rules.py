@@ -34,9 +34,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from domains.cooking.catalogue import Ingredient
 from domains.errors import InvalidInputError
 from domains.motions import LEXICON, WAITS, read_motion
-from domains.skills import SKILLS
+from domains.skills import MOVING_SKILLS, SKILLS
 from domains.steps import MAX_OBJECTS, ConversionTask, StepLine, format_steps, parse_step
 from learned.convert.clauses import Clause, split_clauses
 from learned.convert.kitchen_words import (
@@ -53,7 +54,9 @@ from learned.convert.names import (
     PRODUCT_WORDS,
     WHOLE_NAME,
     add_verb,
+    affords,
     best_name,
+    entry_of,
     is_dry,
     is_seasoning,
     kitchen_object,
@@ -82,6 +85,8 @@ _PREPS = frozenset(_TARGET_PREPS) | {"with", "from", "off", "using", "by", "with
 _PARTICLES = frozenset({"in", "together", "up", "out", "off", "down"})
 _PRONOUNS = frozenset({"it", "them", "this", "these", "that", "everything", "mixture"})
 _REST_WORDS = frozenset({"remaining", "rest", "other", "everything", "all"})
+_DANGLING = frozenset({"and", "with", "or", "of", "in", "on", "for", "a", "the", "to", "de", "&"})
+_INDEFINITE = frozenset({"a", "an", "another", "second", "separate", "clean", "new"})
 
 
 def _is_name(name: str) -> bool:
@@ -96,10 +101,12 @@ def _is_name(name: str) -> bool:
 def clean_name(text: str, words: int = 5) -> str:
     """A product or dish name the grammar can write, from free text (a title)."""
     kept = [w for w in tokens(text.split("(")[0]) if w.isalpha() or "-" in w or "'" in w]
-    for stop in ("recipe", "with", "and"):
-        if stop in kept[1:]:
-            kept = kept[:kept.index(stop, 1)] if stop == "recipe" else kept
-    name = " ".join(kept[:words]).strip(" '-")
+    if "recipe" in kept[1:]:
+        kept = kept[:kept.index("recipe", 1)]
+    kept = kept[:words]
+    while len(kept) > 1 and kept[-1] in _DANGLING:  # "pasta with eggplant and" -> "... eggplant"
+        kept.pop()
+    name = " ".join(kept).strip(" '-")
     return name if name and _is_name(name) else ""
 
 
@@ -113,6 +120,7 @@ class _Scene:
     merged: dict[str, str] = field(default_factory=dict)       # thing -> product it went into
     powered: set[str] = field(default_factory=set)
     cracked: set[str] = field(default_factory=set)
+    heated: set[str] = field(default_factory=set)  # what a heat line worked (a melted solid pours)
 
     def live(self, name: str) -> str:
         """What `name` is now: the product it went into, followed to the end."""
@@ -158,6 +166,7 @@ class _Writer:
         self.task = task
         self.kitchen = tuple(dict.fromkeys(task.kitchen))
         self.ingredients = tuple(n for n in dict.fromkeys(task.ingredients) if _is_name(n))
+        self.typed = task.typing()
         self.verbs = set(task.verbs)
         self.extra = extra or {}
         self.scene = _Scene()
@@ -170,6 +179,8 @@ class _Writer:
         self.first_work: dict[str, int] = {}  # vessel -> clause that first mixed or heated in it
         self.clause_index = 0
         self.main_vessel: str | None = None  # where unnamed ingredients go (second reading)
+        self.clause_direct: list[str] = []  # what the clause at hand names as its objects
+        self.injected: set[str] = set()  # ingredients added unnamed (`inject`)
 
     # ------------------------------------------------------------------ names and lines
 
@@ -206,15 +217,37 @@ class _Writer:
             return
         if not product and self.repeats(written, objects, relation, target):
             return
-        while len(objects) > MAX_OBJECTS:  # the grammar's limit: mix in rounds
-            head, objects = objects[:MAX_OBJECTS], objects[MAX_OBJECTS:]
-            part = self.new_product(f"{head[0]} mixture")
-            self.emit(verb, head, relation, target, part)
-            objects.insert(0, part)
+        if len(objects) > MAX_OBJECTS:
+            objects = self.within_limit(written, objects, relation, target)
         self.lines.append(StepLine(written, tuple(objects), relation, target, product))
+        reading = read_motion(written)
+        if reading is not None and "heat" in reading.skills:
+            self.scene.heated.update(objects, self.scene.contents.get(target, []))
         self.used.update(o for o in objects if o in self.ingredients)
         if product:
             self.products.append(product)
+
+    def within_limit(self, verb: str, objects: list[str], relation: str, target: str) -> list[str]:
+        """The objects of a line over more things than the grammar lists, made few enough:
+        a move goes in rounds (the earlier rounds written here, the last returned); a mix
+        names the first ones, since mixing works the whole vessel (all it holds goes into
+        its product); a heat over what a vessel holds first stirs it into one mixture and
+        heats that; any other work names the first ones."""
+        reading = read_motion(verb)
+        skills = set(reading.skills) if reading is not None else set()
+        if skills & MOVING_SKILLS:
+            while len(objects) > MAX_OBJECTS:
+                head, objects = objects[:MAX_OBJECTS], objects[MAX_OBJECTS:]
+                self.lines.append(StepLine(verb, tuple(head), relation, target))
+                self.used.update(o for o in head if o in self.ingredients)
+            return objects
+        held = [t for t in self.scene.contents.get(target, []) if t not in self.kitchen]
+        if "heat" in skills and set(objects) <= set(held) and self.verb("stir") is not None:
+            part = self.new_product(f"{objects[0]} mixture")
+            self.emit("stir", objects[:MAX_OBJECTS], relation, target, part)
+            self.scene.merge(held, part, target)
+            return [part]
+        return objects[:MAX_OBJECTS]
 
     def repeats(self, verb: str, objects: list[str], relation: str, target: str) -> bool:
         """The line would do again what the line before it did (cook, then simmer the same
@@ -225,7 +258,7 @@ class _Writer:
         now, then = read_motion(verb), read_motion(before.verb)
         if now is None or then is None or now.skills != then.skills or now.wait != then.wait:
             return False
-        same = set(objects) == set(before.objects)
+        same = set(objects) == set(before.objects) and (now.skills != ("cut",) or verb == before.verb)
         remixed = now.skills == ("mix",) and objects == [before.product]
         return (same and not before.product) or remixed
 
@@ -261,7 +294,11 @@ class _Writer:
         found = best_name(content, candidates, self.used) if content else None
         place = kitchen_object(plain, self.kitchen)
         if place is not None and (found is None or found[1] < WHOLE_NAME):
-            return [self.pan() if place[1] else place[0]]
+            if place[1]:
+                return [self.pan()]
+            if set(plain) & _INDEFINITE:
+                return [self.free_like(place[0])]
+            return [place[0]]
         if found is not None:
             name, how_well = found
             if direct and how_well >= EXACT and name in self.scene.merged:
@@ -270,6 +307,17 @@ class _Writer:
         if set(plain) & _PRONOUNS or (content and set(content) <= PRODUCT_WORDS | self.dish_words()):
             return self.recent(content)
         return []
+
+    def free_like(self, vessel: str) -> str:
+        """The vessel "a bowl" means: `vessel` when it holds no food, else the first one of
+        its kind that holds none (an indefinite article names a vessel not yet in use: the
+        icing's bowl is not the cake's), else `vessel` itself. What the second reading
+        added unnamed is waiting there for the text's first use of the vessel: no food."""
+        kind = category(vessel)
+        for name in (vessel, *(k for k in self.kitchen if category(k) == kind)):
+            if not any(t not in self.kitchen and t not in self.injected for t in self.inside(name)):
+                return name
+        return vessel
 
     def pan(self) -> str:
         """What a bare "pan" is: the pan last worked in, else the baking pan once the oven
@@ -286,17 +334,38 @@ class _Writer:
 
     def recent(self, content: list[str]) -> list[str]:
         """The thing a pronoun or a product word means: the latest live product that has
-        the word, else the latest product, else what the last line worked."""
+        the word; for the dish's own word, the dish, else the dish as it stands (what the
+        vessel holding the most ingredients holds); else the latest product, else what
+        the last line worked."""
         live = [p for p in reversed(self.products) if self.scene.live(p) == p]
         for product in live:
             if set(content) & set(name_words(product)) - {"mixture"}:
                 return [product]
-        if set(content) & self.dish_words() and self.dish_now():
-            return [self.products[-1]]
+        if set(content) & self.dish_words():
+            if self.dish_now():
+                return [self.products[-1]]
+            standing = self.dish_so_far()
+            if standing:
+                return standing
         if live and (not self.last or self.last[-1] in self.scene.merged or
                      set(content) & PRODUCT_WORDS):
             return [live[0]]
         return [self.scene.live(t) for t in self.last]
+
+    def dish_so_far(self) -> list[str]:
+        """The dish before it is finished ("pour the dressing over the salad"): what the
+        vessel holding the most ingredients holds, a vessel that holds what the clause
+        moves aside (the dressing is not the salad)."""
+        skip = {self.vessel_of(d) for d in self.clause_direct}
+        best: tuple[int, list[str]] = (0, [])
+        for vessel in self.kitchen:
+            if vessel in skip or category(vessel) in APPLIANCES:
+                continue
+            held = [t for t in self.scene.contents.get(vessel, []) if t not in self.kitchen]
+            count = len({i for t in held for i in self.scene.ingredients_in(t)})
+            if count > best[0]:
+                best = (count, held)
+        return best[1]
 
     def dish_now(self) -> bool:
         """The text names the dish ("the omelette", "the cake"): the last heat line made it
@@ -311,10 +380,16 @@ class _Writer:
             if reading is None or reading.skills != ("heat",):
                 continue
             live = [o for o in line.objects if self.scene.live(o) == o]
-            if line.product or len(live) != len(line.objects):
-                return False
+            if line.product or len(live) != len(line.objects) or \
+                    any(self.place_of(o) != line.target for o in live):
+                return False  # what it heated went on since: it is no dish yet
             dish = self.new_product(self.dish)
             self.lines[index] = StepLine(line.verb, line.objects, line.relation, line.target, dish)
+            gone = set(line.objects)
+            for later in range(index + 1, len(self.lines)):
+                step = self.lines[later]
+                if isinstance(step, StepLine) and gone & set(step.names()):
+                    self.lines[later] = self.renamed(step, gone, dish)
             self.products.append(dish)
             self.dish = dish
             self.scene.merge(list(line.objects), dish, line.target)
@@ -331,7 +406,7 @@ class _Writer:
         if "dry" in words or "wet" in words or "liquid" in words:
             dry = "dry" in words
             made = [p for p in live if (self.dry_share(p) > 0.5) == dry]
-            fresh = [i for i in unused if is_dry(i) == dry]
+            fresh = [i for i in unused if is_dry(i, self.typed.get(i)) == dry]
             return made[:1] or fresh or None
         if words & _REST_WORDS:
             return unused or live[:1] or None
@@ -339,7 +414,7 @@ class _Writer:
 
     def dry_share(self, product: str) -> float:
         made_of = self.scene.ingredients_in(product)
-        return sum(is_dry(i) for i in made_of) / max(len(made_of), 1)
+        return sum(is_dry(i, self.typed.get(i)) for i in made_of) / max(len(made_of), 1)
 
     def segments(self, words: tuple[str, ...], particles: bool) -> list[tuple[str, list[str]]]:
         """(preposition, words) pieces of a clause; "" for the direct objects. With
@@ -389,10 +464,12 @@ class _Writer:
                 continue
             written = verb
             if verb in ("add", "combine", "mix", "stir", "whisk", "fold", "beat", "toss"):
-                written = add_verb(thing, thing in self.products, thing in self.scene.cracked)
+                written = add_verb(thing, thing in self.products, thing in self.scene.cracked,
+                                   self.typed.get(thing))
             elif verb in ("place", "put", "transfer", "return", "top", "layer", "set") and \
                     thing in self.products and category(self.vessel_of(thing) or "") != "board":
                 written = "pour" if category(self.vessel_of(thing) or "") in ("bowl", "pot") else verb
+            written = self.fit(written, thing)
             if batch and written != batch_verb:
                 self.flush_move(batch_verb, batch, target, relation)
                 batch = []
@@ -400,6 +477,25 @@ class _Writer:
             batch_verb = written
         if batch:
             self.flush_move(batch_verb, batch, target, relation)
+
+    def entry(self, thing: str) -> Ingredient | None:
+        """What an ingredient is typed as (None for a product or a kitchen object)."""
+        if thing in self.products or thing in self.kitchen:
+            return None
+        return entry_of(thing, self.typed.get(thing))
+
+    def allows(self, verb: str, thing: str) -> bool:
+        """Whether `thing` affords every skill of `verb` (the kitchen's typing of it)."""
+        reading = read_motion(verb)
+        entry = self.entry(thing)
+        return reading is None or entry is None or all(
+            affords(skill, entry, thing in self.scene.cracked, thing in self.scene.heated)
+            for skill in reading.skills)
+
+    def fit(self, verb: str, thing: str) -> str:
+        """`verb` as `thing` allows it: a move that asks what the thing does not afford
+        (butter scattered, a stick of butter poured) is the cook's plain placing of it."""
+        return verb if self.allows(verb, thing) else "place"
 
     def inside(self, thing: str) -> set[str]:
         """Everything that lies in or on `thing`, at any depth (a pan holds its oil)."""
@@ -458,6 +554,7 @@ class _Writer:
         skills = reading.skills if reading is not None else ()
         pieces = self.segments(clause.words, skills == ("mix",) or verb in ("add", "pour"))
         direct = self.phrases(pieces[0][1], direct=True)
+        self.clause_direct = direct
         with_names = [n for prep, ws in pieces if prep == "with"
                       for n in self.phrases(ws, direct=True)]
         target, onto_food = self.target(pieces)
@@ -499,7 +596,7 @@ class _Writer:
     def things(self, named: list[str]) -> list[str]:
         """What a verb acts on: what it names (kitchen vessels aside), else the last thing."""
         food = [n for n in named if n not in self.kitchen]
-        return food or [self.scene.live(t) for t in self.last if t not in self.kitchen]
+        return food or list(dict.fromkeys(self.scene.live(t) for t in self.last if t not in self.kitchen))
 
     def add(self, verb: str, named: list[str], target: str | None, onto_food: str | None) -> None:
         vessels = [n for n in named if n in self.kitchen and category(n) not in APPLIANCES]
@@ -543,9 +640,11 @@ class _Writer:
         food = next((c for c in covered if c not in self.kitchen), None) or onto_food
         if food is None and with_names and not covered and self.last:
             # "dust with sugar": onto the thing last worked where it lies on a board or a
-            # plate; into its vessel where it is one of what a bowl or a pan holds
+            # plate, into its vessel where it is one of what a bowl or a pan holds; "top
+            # with the tomato", "garnish with parsley": onto the food, wherever it lies
             last = self.scene.live(self.last[-1])
-            if last not in self.kitchen and category(self.vessel_of(last) or "") in ("board", "plate"):
+            if last not in self.kitchen and (verb in ("top", "garnish") or
+                                             category(self.vessel_of(last) or "") in ("board", "plate")):
                 food = last
         written = {"top": "place", "season": "sprinkle", "layer": "place"}.get(verb, verb)
         if food is not None:
@@ -605,6 +704,12 @@ class _Writer:
     def cut(self, verb: str, named: list[str]) -> None:
         board = self.default_vessel("cut")
         things = self.things(named)
+        uncut = [t for t in things if not self.allows(verb, t)]
+        if uncut:
+            self.comment(f"{', '.join(uncut)}: the kitchen cannot {verb} it; left whole")
+            things = [t for t in things if t not in uncut]
+            if not things:
+                return
         for thing in things:
             if self.place_of(thing) != board:
                 self.move("place", [thing], board, relation_to(board))
@@ -699,10 +804,11 @@ class _Writer:
         """Add the ingredients the text never names where their kind suggests."""
         vessel = self.main_vessel or self.default_vessel("mix")
         for name in missing:
-            how = "sprinkled" if is_seasoning(name) else "added"
+            how = "sprinkled" if is_seasoning(name, self.typed.get(name)) else "added"
             self.comment(f"{name}: not named in the steps; {how} into the {vessel}")
             last = self.last
             self.move("add", [name], vessel)
+            self.injected.add(name)
             self.last = last
 
     def name_dish(self) -> None:
@@ -746,7 +852,8 @@ class _Writer:
 def convert(task: ConversionTask) -> list[StepLine | str]:
     """The task's lines (and `#` comments), read twice: the second reading adds the
     ingredients the first left unnamed before the first mixing or heating in the vessel
-    the dish is made in, so that they join it."""
+    the dish is made in, so that they join it (and a third, rarely, adds at the end what
+    the second still left unused)."""
     if not task.ingredients and not task.instructions:
         raise InvalidInputError(f"recipe {task.title!r}: no ingredients and no steps to convert")
     text = tuple(task.instructions)
@@ -754,18 +861,27 @@ def convert(task: ConversionTask) -> list[StepLine | str]:
         text = (" ".join(text)[:MAX_TEXT_CHARS],)
     clauses = split_clauses(text)
     first = _Writer(task)
-    first.write(clauses)
+    written = first.write(clauses)
     missing = [i for i in first.ingredients if i not in first.used]
     if not missing:
-        if not any(isinstance(s, StepLine) for s in first.lines):
+        if not any(isinstance(s, StepLine) for s in written):
             raise InvalidInputError(f"recipe {task.title!r}: no step of its text names a thing "
                                     "this converter can write, and it has no ingredient to add")
-        return first.lines
+        return written
     main = _main_vessel(first)
     at = first.first_work.get(main, len(clauses)) if main else len(clauses)
     second = _Writer(task, {at: missing})
     second.main_vessel = main
     lines = second.write(clauses)
+    # Adding the unnamed ones can change what a later phrase means (the bowl they went
+    # into is no longer free): a third reading adds what the second left unused at the end.
+    still = [i for i in second.ingredients if i not in second.used]
+    if still:
+        extra = {at: missing}
+        extra[len(clauses)] = extra.get(len(clauses), []) + still
+        third = _Writer(task, extra)
+        third.main_vessel = main
+        lines = third.write(clauses)
     if not any(isinstance(s, StepLine) for s in lines):
         raise InvalidInputError(f"recipe {task.title!r}: none of its ingredients can be "
                                 "written as a name")

@@ -15,7 +15,7 @@ from domains.cooking.pantry import catalogue_typing
 from domains.errors import InvalidInputError
 from domains.steps import MAX_OBJECTS, ConversionTask, StepLine, parse_steps
 from learned.convert.clauses import split_clauses
-from learned.convert.rules import DEFAULT_VERBS, RulesConverter, clean_name, equipment_missing
+from learned.convert.rules import DEFAULT_VERBS, RulesConverter, clean_name
 
 KITCHEN = DEFAULT_KITCHEN.names()
 
@@ -242,23 +242,6 @@ def test_any_text_gives_lines_that_parse_and_invent_no_name(steps):
     parsed = lines(t)
     assert names_outside(t, parsed) == []
     assert {o for s in parsed for o in s.objects} >= set(t.ingredients)
-
-
-# ----------------------------------------------------------------------------- equipment
-
-
-@pytest.mark.parametrize("text, missing", [
-    ("Preheat the grill to high and grill the corn.", "a grill"),
-    ("Beat the butter in a stand mixer.", "a stand mixer"),
-    ("Cook on low in the slow cooker for 8 hours.", "a slow cooker"),
-    ("Air fry at 400°F. Use your air fryer basket.", "an air fryer"),
-    ("Heat a grill pan and sear the steak.", None),
-    ("Beat with a whisk or an electric mixer.", None),
-    ("Grate the cheese over the pasta.", None),
-    ("Brush with bbq sauce and bake.", None),
-])
-def test_equipment_the_kitchen_lacks_is_named(text, missing):
-    assert equipment_missing(task(["corn"], text)) == missing
 
 
 # ----------------------------------------------------------------------------- what the kitchen allows

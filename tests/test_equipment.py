@@ -16,6 +16,12 @@ from domains.cooking.kitchen import DEFAULT_KITCHEN
     ("Heat a grill pan over medium heat and cook the sandwich.", ()),
     ("Butter the bread and make a grilled cheese in a skillet.", ()),
     ("Beat the eggs with a hand mixer, then chill in the refrigerator.", ()),
+    ("Air fry at 400 F. Use your air fryer basket.", ("air fryer",)),
+    ("Beat with a whisk or an electric mixer.", ()),
+    ("Cook in a slow cooker or a heavy pot for 8 hours.", ()),
+    ("Grate the cheese over the pasta.", ()),
+    ("Brush with bbq sauce and bake.", ()),
+    ("Fire up the barbecue.", ("grill",)),
 ])
 def test_equipment_is_read_from_what_the_steps_say(step, needed):
     assert equipment_needed([step]) == needed

@@ -1,11 +1,11 @@
-"""Kitchen words: what a cook calls the kitchen's objects, and the equipment this kitchen lacks.
+"""Kitchen words: what a cook calls the kitchen's objects.
 
 `KITCHEN_SYNONYMS` maps a cook's word for a vessel or an appliance onto the kitchen objects
 that serve for it, best first ("skillet" is the frying pan; "dutch oven" a pot, not the
-oven); a converter takes the first one the task's kitchen has. `EQUIPMENT` names what a
-recipe may need that no kitchen object stands in for (a grill, a stand mixer): a recipe
-whose text needs one cannot be made here, and `equipment_missing` says which.
-These are kitchen facts, not any one recipe's wording.
+oven); a converter takes the first one the task's kitchen has.
+These are kitchen facts, not any one recipe's wording. (Equipment the kitchen lacks, a
+grill or a stand mixer, is `domains.cooking.equipment`'s: the learning filter refuses such
+a recipe before any converter runs.)
 """
 
 from __future__ import annotations
@@ -62,32 +62,6 @@ MAX_PHRASE = max(len(k) for k in KITCHEN_SYNONYMS)
 # Plural vessels a dish is shared out into: one person's bowl is a small bowl.
 SERVING_PLURALS = {"bowls": "small bowl", "plates": "plate", "glasses": "glass", "mugs": "mug"}
 
-# Equipment no kitchen object stands in for: phrase -> what it is called in a refusal.
-EQUIPMENT: dict[tuple[str, ...], str] = {
-    ("grill",): "a grill", ("grate",): "a grill", ("barbecue",): "a grill",
-    ("bbq",): "a grill", ("smoker",): "a smoker", ("air", "fryer"): "an air fryer",
-    ("deep", "fryer"): "a deep fryer", ("fryer",): "a deep fryer",
-    ("slow", "cooker"): "a slow cooker", ("crock", "pot"): "a slow cooker",
-    ("crockpot",): "a slow cooker", ("instant", "pot"): "a pressure cooker",
-    ("pressure", "cooker"): "a pressure cooker", ("rice", "cooker"): "a rice cooker",
-    ("stand", "mixer"): "a stand mixer", ("hand", "mixer"): "an electric mixer",
-    ("electric", "mixer"): "an electric mixer", ("mixer",): "an electric mixer",
-    ("food", "processor"): "a food processor", ("waffle", "iron"): "a waffle iron",
-    ("waffle", "maker"): "a waffle iron", ("ice", "cream", "maker"): "an ice cream maker",
-    ("ice", "cream", "machine"): "an ice cream maker", ("creami",): "an ice cream maker",
-    ("dehydrator",): "a dehydrator", ("sous", "vide"): "a sous vide cooker",
-    ("bread", "machine"): "a bread machine", ("torch",): "a kitchen torch",
-    ("spiralizer",): "a spiralizer", ("juicer",): "a juicer",
-    ("pizza", "stone"): "a pizza stone", ("campfire",): "a fire",
-}
-# Words after an equipment word that make it something else ("grill pan" is a pan, "bbq
-# sauce" a sauce).
-_NOT_EQUIPMENT_BEFORE = frozenset({"pan", "sauce", "seasoning", "marks", "rub", "flavor",
-                                   "flavour", "spice", "pans"})
-# An equipment word this near an "or" is one of two ways ("a stand mixer or a bowl").
-_ALTERNATIVE_REACH = 4
-_EQUIPMENT_VERBS = {"grill": "a grill", "barbecue": "a grill", "smoke": "a smoker"}
-
 # The kind of vessel a kitchen object is, by the default kitchen, else by its words.
 _CATEGORY_WORDS = (("board", "board"), ("plate", "plate"), ("platter", "plate"),
                    ("bowl", "bowl"), ("cup", "cup"), ("glass", "cup"), ("mug", "cup"),
@@ -115,22 +89,3 @@ def category(name: str) -> str:
 def relation_to(name: str) -> str:
     """"on" a board, a plate or the stove; "in" anything else."""
     return "on" if category(name) in ON_CATEGORIES else "in"
-
-
-def equipment_in(words: list[str]) -> str | None:
-    """The missing equipment `words` (folded tokens) name, or None."""
-    for i, word in enumerate(words):
-        if word in _EQUIPMENT_VERBS and (i == 0 or words[i - 1] in (",", "and", "then")):
-            return _EQUIPMENT_VERBS[word]
-        for phrase, what in sorted(EQUIPMENT.items(), key=lambda item: -len(item[0])):
-            if tuple(words[i:i + len(phrase)]) != phrase:
-                continue
-            after = words[i + len(phrase)] if i + len(phrase) < len(words) else ""
-            if after in _NOT_EQUIPMENT_BEFORE:
-                continue
-            if "or" in words[max(0, i - _ALTERNATIVE_REACH):i + len(phrase) + _ALTERNATIVE_REACH]:
-                continue  # "with a whisk or an electric mixer": the kitchen has the other
-            if phrase == ("grate",) and (i == 0 or words[i - 1] not in ("the", "a", "hot")):
-                continue  # "grate the cheese" is a verb; "the grate" a grill
-            return what
-    return None

@@ -45,7 +45,6 @@ from learned.convert.kitchen_words import (
     HEATED_IN_OVEN,
     HEATED_ON_STOVE,
     category,
-    equipment_in,
     relation_to,
 )
 from learned.convert.names import (
@@ -61,7 +60,7 @@ from learned.convert.names import (
     is_seasoning,
     kitchen_object,
 )
-from learned.convert.words import fold, name_words, sentences, tokens
+from learned.convert.words import name_words, tokens
 
 MAX_TEXT_CHARS = 20_000  # longer instructions are cut here: the time a recipe takes is bounded
 MAX_LINES = 400
@@ -896,16 +895,6 @@ def _main_vessel(writer: _Writer) -> str | None:
             reading = read_motion(line.verb)
             if reading is not None and set(reading.skills) & {"mix", "heat"}:
                 return line.target
-    return None
-
-
-def equipment_missing(task: ConversionTask) -> str | None:
-    """The equipment the recipe's steps need that the task's kitchen lacks ("a grill"), or
-    None: the learning filter refuses such a recipe with this reason."""
-    for sentence in sentences(tuple(task.instructions)):
-        what = equipment_in(tokens(sentence))
-        if what is not None and not any(fold(what).endswith(k) for k in task.kitchen):
-            return what
     return None
 
 

@@ -11,7 +11,7 @@ line, else the line's last three words), standing in for the real intake
 Figures a half: the share of recipes whose output parses, the share whose lines use every
 ingredient, the share of ingredients the text names (not added by the fallback), names
 outside the task's ingredients, kitchen and defined products (must be 0), lines a recipe,
-seconds a recipe (median), and the share `equipment_missing` refuses.
+seconds a recipe (median), and the share `domains.cooking.equipment` refuses.
 
 Own recipes: three short descriptions written for this script, converted and compared with
 the recipe's derived gold subgoals, each line read as subgoals (a mix or heat line that
@@ -33,13 +33,14 @@ import time
 from pathlib import Path
 
 from domains.cooking.catalogue import CATALOGUE
+from domains.cooking.equipment import missing_equipment
 from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.cooking.recipes import get_recipe
 from domains.core import Subgoal
 from domains.errors import HybridPlanError
 from domains.motions import read_motion
 from domains.steps import ConversionTask, StepLine, parse_steps
-from learned.convert.rules import DEFAULT_VERBS, RulesConverter, equipment_missing
+from learned.convert.rules import DEFAULT_VERBS, RulesConverter
 from learned.convert.words import STOP_WORDS, fold, singular
 
 RECIPES = Path(__file__).resolve().parents[3] / "shared" / "recipes-web" / "recipes.jsonl"
@@ -134,7 +135,7 @@ def measure(rows: list[dict], show: int) -> dict[str, float]:
             unwritable += 1
             continue
         seconds.append(time.perf_counter() - start)
-        refused += equipment_missing(task) is not None
+        refused += bool(missing_equipment(task.instructions, DEFAULT_KITCHEN))
         try:
             steps = parse_steps(text)
         except HybridPlanError:

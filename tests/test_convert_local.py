@@ -25,6 +25,7 @@ from learned.convert.constrained import (
     line_budget,
 )
 from learned.convert.local_backend import LocalConverter
+from learned.convert.mentions import focus, read_instruction
 from learned.convert.prompt import build_messages, system_prompt
 
 CHAT_TEMPLATE = ("{% for m in messages %}<|im_start|>{{ m['role'] }}\n{{ m['content'] }}<|im_end|>\n"
@@ -110,7 +111,7 @@ def test_each_instruction_heads_its_lines_and_unspellable_verbs_are_never_used(t
     comments = [line for line in text.splitlines() if line.startswith("#")]
     assert comments[0] == "# 1. Toast the bread."
     assert all(f"{n}. " in c for n, c in enumerate(comments, start=1))
-    assert "sauté" not in text and "sauté" in system_prompt(TOAST)
+    assert "sauté" not in text and "sauté" in system_prompt(TOAST, "steps-v1")
 
 
 def test_the_line_budget_and_the_time_limit_bound_the_method(tiny):
@@ -221,3 +222,60 @@ def test_the_packaged_model_converts_a_simple_recipe():
 def test_the_check_itself_fails_unconstrained_methods(text):
     with pytest.raises(AssertionError):
         check_method(text, TOAST, DecodeOptions(max_lines=12))
+
+
+def sections(text: str) -> list[tuple[str, list]]:
+    """The method's `#` headings with the step lines under each."""
+    found: list[tuple[str, list]] = []
+    for line in text.splitlines():
+        if line.startswith("#"):
+            found.append((line, []))
+        else:
+            found[-1][1].append(parse_steps(line + "\n")[0])
+    return found
+
+
+@pytest.mark.parametrize("task", [TOAST, OMELETTE_TASK], ids=["toast", "omelette"])
+def test_each_instructions_lines_use_only_what_it_mentions(tiny, task):
+    """Under instruction n: its verbs (or the moves its work needs), the ingredients it
+    names, products made before, kitchen objects; the closing lines name only ingredients
+    no instruction named. No move leaves a thing where it lay; nothing is switched on twice."""
+    backend = LocalConverter(tiny, options=DecodeOptions(max_lines=14))
+    for attempt in range(3):
+        text = backend.write_steps(task, attempt)
+        products: set[str] = set()
+        named: set[str] = set()
+        where: dict[str, str] = {}
+        for heading, steps in sections(text):
+            if heading.startswith("# stopped"):
+                continue
+            if heading.startswith("# the ingredients"):
+                allowed_foods = set(task.ingredients) - named
+                verbs = None
+            else:
+                mentions = read_instruction(heading.split(". ", 1)[1], task)
+                allowed_foods, verbs = set(mentions.foods), set(mentions.verbs)
+            for step in steps:
+                assert verbs is None or step.verb in verbs, (heading, step)
+                foods = {o for o in step.objects if o not in task.kitchen}
+                assert foods <= allowed_foods | products or not allowed_foods, (heading, step)
+                if step.verb in ("place", "pour", "sprinkle", "crack"):
+                    assert all(where.get(o) != step.target for o in step.objects), step
+                    where.update((o, step.target) for o in step.objects)
+                named |= set(step.names())
+                if step.product:
+                    products.add(step.product)
+        switches = [s for _, steps in sections(text) for s in steps if s.verb == "preheat"]
+        assert len({s.objects for s in switches}) == len(switches)
+
+
+def test_the_focused_prompt_lists_only_what_the_text_needs_and_one_example():
+    task = OMELETTE_TASK
+    focused = focus(task)
+    assert len(focused.examples) == 1
+    assert set(focused.verbs) <= set(task.verbs) and "whisk" in focused.verbs
+    assert set(focused.kitchen) == {"mixing bowl", "frying pan", "stove", "plate"}
+    assert read_instruction("Fry them in butter.", task).kitchen == ("frying pan", "stove")
+    assert read_instruction("Fry them in butter.", task).foods == ("butter",)
+    # steps-v2: the system message is the same for every recipe (its cache serves the next)
+    assert build_messages(task)[0] == build_messages(TOAST)[0]

@@ -62,16 +62,18 @@ from learned.convert.words import fold, name_words, sentences, tokens
 
 MAX_TEXT_CHARS = 20_000  # longer instructions are cut here: the time a recipe takes is bounded
 MAX_LINES = 400
-_DEFAULT_VESSEL = {"mix": ("mixing bowl", "large bowl", "small bowl"),
-                   "cut": ("cutting board",), "serve": ("plate", "serving plate"),
-                   "fry": ("frying pan", "saucepan", "pot"), "boil": ("pot", "saucepan"),
-                   "bake": ("baking pan", "baking dish"), "melt": ("saucepan", "frying pan"),
-                   "microwave": ("mixing bowl", "small bowl")}
-_HEAT_DEFAULT = {"fry": "fry", "saute": "fry", "sear": "fry", "toast": "fry", "cook": "fry",
-                 "scramble": "fry", "stir-fry": "fry", "brown": "fry", "heat": "fry",
-                 "warm": "melt", "boil": "boil", "simmer": "boil", "poach": "boil",
-                 "steam": "boil", "bake": "bake", "roast": "bake", "broil": "bake",
-                 "melt": "melt", "microwave": "microwave", "grill": "fry"}
+# The vessel a kind of work is done in when the text names none, best first.
+DEFAULT_VESSEL = {"mix": ("mixing bowl", "large bowl", "small bowl"),
+                  "cut": ("cutting board",), "serve": ("plate", "serving plate"),
+                  "fry": ("frying pan", "saucepan", "pot"), "boil": ("pot", "saucepan"),
+                  "bake": ("baking pan", "baking dish"), "melt": ("saucepan", "frying pan"),
+                  "microwave": ("mixing bowl", "small bowl")}
+# The kind of vessel each heating verb works in (a key of DEFAULT_VESSEL).
+HEAT_DEFAULT = {"fry": "fry", "saute": "fry", "sear": "fry", "toast": "fry", "cook": "fry",
+                "scramble": "fry", "stir-fry": "fry", "brown": "fry", "heat": "fry",
+                "warm": "melt", "boil": "boil", "simmer": "boil", "poach": "boil",
+                "steam": "boil", "bake": "bake", "roast": "bake", "broil": "bake",
+                "melt": "melt", "microwave": "microwave", "grill": "fry"}
 _MOVE_VERBS = frozenset({"add", "place", "put", "transfer", "move", "layer", "arrange",
                          "stack", "remove", "set", "top", "divide"})
 _ON_FOOD_VERBS = frozenset({"sprinkle", "season", "garnish", "dust", "spread", "brush", "coat",
@@ -233,7 +235,7 @@ class _Writer:
         self.lines.append("# " + " ".join(text.split())[:200])
 
     def default_vessel(self, kind: str) -> str:
-        for name in _DEFAULT_VESSEL.get(kind, ()):
+        for name in DEFAULT_VESSEL.get(kind, ()):
             if name in self.kitchen:
                 return name
         containers = [k for k in self.kitchen if category(k) not in APPLIANCES]
@@ -614,7 +616,7 @@ class _Writer:
     def heat(self, verb: str, named: list[str], target: str | None) -> None:
         vessels = [n for n in named if n in self.kitchen and category(n) not in APPLIANCES]
         things = [n for n in named if n not in self.kitchen]
-        kind = _HEAT_DEFAULT.get(verb, "fry")
+        kind = HEAT_DEFAULT.get(verb, "fry")
         vessel = target if target is not None and category(target) not in APPLIANCES else None
         vessel = vessel or (vessels[0] if vessels else None)
         if vessel is None:

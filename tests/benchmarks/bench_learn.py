@@ -3,7 +3,8 @@
 Two sets:
 - `web`: web recipes of ../shared/recipes-web/recipes.jsonl. The selection rule: the rows of
   its second half by file order (rows 343 to 684, which no rule of the rule-based converter
-  was written on), sorted by the SHA-256 of their title, the first N (default 100).
+  was written on), sorted by the SHA-256 of their title, the first N (default 100). `--dev N`
+  takes the same rule over the first half (rows 1 to 342), for development.
 - `authored`: the 12 plain-text recipes of data/recipes-text/, each describing a project
   recipe; for them the learned structure's progress lines are compared with the project
   recipe's own (`domains.foon.progress`), ingredient by ingredient.
@@ -37,15 +38,17 @@ from hybridplan.resolve import NameResolver
 from learned.convert.backends import make_converter
 
 ROOT = Path(__file__).resolve().parents[2]
-WEB = ROOT.parent / "shared" / "recipes-web" / "recipes.jsonl"
+WEB = Path("/work/shared/recipes-web/recipes.jsonl")
 AUTHORED = ROOT / "data" / "recipes-text"
 
 
-def web_selection(count: int) -> list:
-    """The documented selection of web recipes (see the module's docstring)."""
+def web_selection(count: int, development: bool = False) -> list:
+    """The documented selection of web recipes (see the module's docstring); with
+    `development`, the same rule over the first half (rows 1 to 342), which converters may
+    be tuned on."""
     rows = read_recipe_texts(WEB)
-    held_out = rows[len(rows) // 2:]
-    return sorted(held_out, key=lambda r: hashlib.sha256(r.title.encode()).hexdigest())[:count]
+    half = rows[:len(rows) // 2] if development else rows[len(rows) // 2:]
+    return sorted(half, key=lambda r: hashlib.sha256(r.title.encode()).hexdigest())[:count]
 
 
 def run_set(name: str, texts: list, backend: str, attempts: int, plan: bool) -> dict:
@@ -103,6 +106,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--backend", default="rules")
     parser.add_argument("--web", type=int, default=100, help="web recipes to learn (0: none)")
+    parser.add_argument("--dev", type=int, default=0,
+                        help="development web recipes to learn (rows 1 to 342, same rule)")
     parser.add_argument("--authored", action=argparse.BooleanOptionalAction, default=True)
     parser.add_argument("--attempts", type=int, default=5)
     parser.add_argument("--no-plan", action="store_true", help="do not plan the accepted recipes")
@@ -118,6 +123,9 @@ def main() -> None:
             sys.exit(f"{WEB} is absent: the web set needs ../shared beside the checkout")
         results.append(run_set("web", web_selection(args.web), args.backend, args.attempts,
                                not args.no_plan))
+    if args.dev:
+        results.append(run_set("dev", web_selection(args.dev, development=True), args.backend,
+                               args.attempts, not args.no_plan))
     for result in results:
         print(json.dumps({k: v for k, v in result.items() if k != "rows"}))
     if args.json:

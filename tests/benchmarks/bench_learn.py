@@ -38,7 +38,7 @@ from hybridplan.resolve import NameResolver
 from learned.convert.backends import make_converter
 
 ROOT = Path(__file__).resolve().parents[2]
-WEB = Path("/work/shared/recipes-web/recipes.jsonl")
+WEB = ROOT.parent / "shared" / "recipes-web" / "recipes.jsonl"
 AUTHORED = ROOT / "data" / "recipes-text"
 
 

@@ -65,8 +65,8 @@ def step(text: str) -> Subgoal:
 
 
 def test_every_project_gold_plan_makes_sense():
-    """With the recipe as reference, and even without it, but for the one recipe that
-    heats a thing twice."""
+    """With the recipe as reference, and even without it: the one recipe that heats a
+    thing twice (the frittata, on the stove, then in the oven) moves it in between."""
     alone = {}
     for recipe in load_recipes():
         problem = compile_recipe(recipe, DEFAULT_KITCHEN)
@@ -74,16 +74,21 @@ def test_every_project_gold_plan_makes_sense():
         assert report.ok, (recipe.name, report.findings)
         findings = check_sense(problem.world, recipe.subgoals, allowed_for(recipe)).findings
         alone.update({recipe.name: [f.kind for f in findings]} if findings else {})
-    assert alone == {"vegetable frittata": [NO_OP]}
+    assert alone == {}
 
 
-def test_without_the_gold_a_second_heat_is_a_no_op():
-    """The frittata heats its egg mixture twice (set, then finished): the recipe says so,
-    and without the recipe nothing does."""
-    recipe, problem = compiled("vegetable frittata")
-    assert sense("vegetable frittata", recipe.subgoals).ok
-    finding = only(check_sense(problem.world, recipe.subgoals, allowed_for(recipe)))
-    assert finding.kind == NO_OP and "already cooked" in finding.message
+def test_heating_again_makes_sense_only_after_something_was_added_or_moved():
+    recipe = get_recipe("omelette")
+    problem = compile_recipe(recipe, DEFAULT_KITCHEN)
+    gold = list(recipe.subgoals)
+    heat = next(i for i, s in enumerate(gold) if "heat" in s.actions and s.object == "omelette mixture")
+    again = gold[:heat + 1] + [gold[heat]] + gold[heat + 1:]
+    findings = check_sense(problem.world, again, allowed_for(recipe)).findings
+    assert [f.kind for f in findings] == [NO_OP] and "nothing was added or moved" in findings[0].message
+    sprinkled = next(i for i, s in enumerate(gold)
+                     if s.object == "cheddar cheese" and "sprinkle" in s.actions)
+    warmed = gold[:sprinkled + 1] + [gold[heat]] + gold[sprinkled + 1:]
+    assert check_sense(problem.world, warmed, allowed_for(recipe)).findings == ()
 
 
 def foon_gold(foon_dir: Path, limit: int | None = None) -> Iterator[tuple[Recipe, CompiledProblem]]:

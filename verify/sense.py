@@ -96,6 +96,8 @@ class _Kitchen:
     regathered: dict[str, set[str]] = field(default_factory=dict)  # product -> places
     stirred: dict[str, int] = field(default_factory=dict)      # thing -> step last mixed
     arrived: dict[str, int] = field(default_factory=dict)      # place -> step last added to
+    moved: dict[str, int] = field(default_factory=dict)        # thing -> step last moved
+    heated: dict[str, int] = field(default_factory=dict)       # thing -> step last heated
 
 
 def check_sense(world: World, plan: Sequence[Subgoal], allowed: Iterable[str],
@@ -214,7 +216,7 @@ def _no_op(kitchen: _Kitchen, subgoal: Subgoal, step: Step) -> Found:
         return (NO_OP, f"{subgoal.object!r} is already {relation}") \
             if (relation == "closed") == shut else None
     if "heat" in actions:
-        return (NO_OP, f"{subgoal.object!r} is already cooked") if x in kitchen.cooked else None
+        return _reheated(kitchen, subgoal, x, t)
     here = kitchen.where.get(x) == t
     if set(actions) <= MOVING_SKILLS and here:
         return NO_OP, f"{subgoal.object!r} already lies {relation} {subgoal.target!r}"
@@ -222,6 +224,21 @@ def _no_op(kitchen: _Kitchen, subgoal: Subgoal, step: Step) -> Found:
             and kitchen.arrived.get(t, -1) <= kitchen.stirred[x]:  # nothing arrived after the stir
         return NO_OP, f"{subgoal.object!r} was stirred at step {kitchen.stirred[x]}, nothing added since"
     return None
+
+
+def _reheated(kitchen: _Kitchen, subgoal: Subgoal, x: str, t: str) -> Found:
+    """Heating what is cooked changes nothing, unless something went into its vessel or onto
+    it, or the vessel moved (onto another heat source), since it was last heated: the
+    onions cooked on with the garlic added, the omelette warmed under its cheese, the
+    frittata finished in the oven."""
+    if x not in kitchen.cooked:
+        return None
+    last = kitchen.heated.get(x)
+    if last is not None and max(kitchen.arrived.get(t, -1), kitchen.arrived.get(x, -1),
+                                kitchen.moved.get(t, -1)) > last:
+        return None
+    since = f" and nothing was added or moved since step {last}" if last is not None else ""
+    return NO_OP, f"{subgoal.object!r} is already cooked{since}"
 
 
 # ----------------------------------------------------------------------------- the effects
@@ -249,7 +266,9 @@ def _apply(kitchen: _Kitchen, world: World, index: int, step: Step) -> None:
     if kitchen.where.get(x) != t:
         kitchen.where[x] = t
         kitchen.arrived[t] = index
+        kitchen.moved[x] = index
     if "mix" in actions:
         kitchen.stirred[x] = index
     if "heat" in actions:
         kitchen.cooked.add(x)
+        kitchen.heated[x] = index

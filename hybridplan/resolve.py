@@ -4,14 +4,15 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from functools import cached_property
 
 import torch
 
-from learned.encoders import TextEncoder, get_encoder
+from learned.embedding_cache import EmbeddingCache
+from learned.encoders import TextEncoder
 
 # Below this cosine similarity a recipe title resembles nothing we know.
 MIN_RECIPE_SIMILARITY = 0.45
+RESOLVER_ENCODER = "minilm-mean"
 
 
 @dataclass(frozen=True)
@@ -58,24 +59,26 @@ class Resolution:
 
 class NameResolver:
     """Nearest names by cosine similarity of mean-pooled MiniLM embeddings (mean pooling
-    is what the model was trained for, so it ranks names better than the CLS token)."""
+    is what the model was trained for, so it ranks names better than the CLS token).
+    By default the catalogue's and the titles' vectors come shipped with the model and a
+    new name's are cached on disk (`learned.embedding_cache`), so MiniLM starts only for a
+    name never seen on this machine; a given `encoder` is used as it is, cached in memory."""
 
     def __init__(self, encoder: TextEncoder | None = None) -> None:
-        self._encoder = encoder
-        self._vectors: dict[str, torch.Tensor] = {}  # phrase -> unit vector, encoded once
-
-    @cached_property
-    def encoder(self) -> TextEncoder:
-        return self._encoder or get_encoder("minilm-mean")
+        if encoder is None:
+            self.cache = EmbeddingCache(RESOLVER_ENCODER)
+        else:
+            self.cache = EmbeddingCache(encoder.name, root=None, factory=lambda _: encoder, shipped=None)
+        self._vectors: dict[str, torch.Tensor] = {}  # phrase -> unit vector, normalised once
 
     def similarities(self, phrases: Sequence[str], choices: Sequence[str]) -> torch.Tensor:
         return self._unit(phrases) @ self._unit(choices).T
 
     def _unit(self, phrases: Sequence[str]) -> torch.Tensor:
-        """Unit vectors of `phrases`; the catalogue and the titles are encoded only once."""
+        """Unit vectors of `phrases`."""
         new = list(dict.fromkeys(p for p in phrases if p not in self._vectors))
         if new:
-            encoded = torch.nn.functional.normalize(self.encoder.encode(new), dim=-1)
+            encoded = torch.nn.functional.normalize(self.cache.embed(new), dim=-1)
             self._vectors.update(zip(new, encoded, strict=True))
         return torch.stack([self._vectors[p] for p in phrases])
 

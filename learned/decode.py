@@ -170,7 +170,7 @@ class Proposer:
             if not best.values.numel() or (len(done) >= k and done[k - 1].score >= best.values[0]):
                 break
             shape = total.shape
-            picks = torch.stack(torch.unravel_index(best.indices, shape), 1)
+            picks = _unravel(best.indices, shape)
             rows = picks[:, 0]
             a, o = ia[rows, picks[:, 1]], io[rows, picks[:, 2]]
             r, g = ir[rows, picks[:, 3]], ig[rows, picks[:, 4]]
@@ -202,6 +202,17 @@ class Proposer:
         """`propose` for a request its caller has checked (`check_request`)."""
         inputs = self.inputs([recipe_name], [list(ingredients)])
         return self.greedy(inputs, max_steps) if beams == 1 else self.beam(inputs, beams, max_steps)
+
+
+def _unravel(flat: torch.Tensor, shape: Sequence[int]) -> torch.Tensor:
+    """(n, len(shape)) coordinates of the flat indices `flat` into a tensor of `shape`.
+    torch.unravel_index does the same, but its first call imports sympy (0.7 s of a cold
+    `hybridplan plan`)."""
+    coords = []
+    for size in reversed(shape):
+        coords.append(flat % size)
+        flat = flat // size
+    return torch.stack(coords[::-1], 1)
 
 
 def load_proposer(path: Path | None = None) -> Proposer:

@@ -17,8 +17,13 @@ from pathlib import Path
 import torch
 
 from learned.encoders import TextEncoder, _check_phrases, get_encoder
+from learned.shipped_embeddings import shipped_vectors
 
-DEFAULT_ROOT = Path(__file__).resolve().parents[1] / "data" / "cache" / "embeddings"
+# HYBRIDPLAN_CACHE_DIR moves the caches out of the checkout (a read-only install, or a
+# benchmark of a first call on a fresh machine).
+CACHE_DIR = Path(os.environ.get("HYBRIDPLAN_CACHE_DIR")
+                 or Path(__file__).resolve().parents[1] / "data" / "cache")
+DEFAULT_ROOT = CACHE_DIR / "embeddings"
 
 
 def _file_for(root: Path, encoder_name: str) -> Path:
@@ -42,11 +47,14 @@ def atomic_save(obj: object, path: Path) -> None:
 @dataclass
 class EmbeddingCache:
     """Phrase -> vector for one encoder. The encoder is built only when a phrase is missing,
-    so a warm cache never loads the language model. `root=None` keeps it in memory only."""
+    so a warm cache never loads the language model. `root=None` keeps it in memory only.
+    A phrase missing from the cache is looked up in `shipped` (name -> vector; by default
+    the knowledge base's names shipped beside the model) before anything is encoded."""
 
     encoder_name: str
     root: Path | None = DEFAULT_ROOT
     factory: Callable[[str], TextEncoder] = get_encoder
+    shipped: Callable[[str], dict[str, torch.Tensor]] | None = shipped_vectors
     vectors: dict[str, torch.Tensor] = field(default_factory=dict)
     _encoder: TextEncoder | None = field(default=None, repr=False)
 
@@ -70,6 +78,10 @@ class EmbeddingCache:
         """(len(phrases), dim) float32; encodes and stores only the phrases not cached yet."""
         phrases = _check_phrases(phrases)
         missing = sorted({p for p in phrases if p not in self.vectors})
+        if missing and self.shipped is not None:
+            known = self.shipped(self.encoder_name)
+            self.vectors.update({p: known[p] for p in missing if p in known})
+            missing = [p for p in missing if p not in known]
         if missing:
             encoded = self.encoder.encode(missing)
             self.vectors.update({p: v.clone() for p, v in zip(missing, encoded, strict=True)})

@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Protocol
 
@@ -59,6 +60,22 @@ def _mean_pool(hidden: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
     return (hidden * weights).sum(1) / weights.sum(1).clamp(min=1.0)
 
 
+@lru_cache(maxsize=4)
+def _load_hf(source: str):
+    """The tokenizer and frozen model at `source`, loaded once a process: the proposer
+    (CLS pooling) and the name resolver (mean pooling) read the same MiniLM, and a request
+    with a new name would otherwise load it twice (a second or more each)."""
+    from transformers import AutoModel, AutoTokenizer
+    from transformers.utils import logging as hf_logging
+
+    hf_logging.disable_progress_bar()  # a bar per load would clutter every CLI call
+    local = Path(source).is_dir()
+    tokenizer = AutoTokenizer.from_pretrained(source, local_files_only=local)
+    model = AutoModel.from_pretrained(source, local_files_only=local).eval()
+    model.requires_grad_(False)
+    return tokenizer, model
+
+
 @dataclass
 class HFTextEncoder:
     """A transformers encoder (BERT, DistilBERT, MiniLM) pooled by its CLS token or the mean.
@@ -75,14 +92,7 @@ class HFTextEncoder:
     def __post_init__(self) -> None:
         if self.pooling not in POOLINGS:
             raise UnknownNameError(f"unknown pooling {self.pooling!r}; choose from {POOLINGS}")
-        from transformers import AutoModel, AutoTokenizer
-        from transformers.utils import logging as hf_logging
-
-        hf_logging.disable_progress_bar()  # a bar per load would clutter every CLI call
-        local = Path(self.source).is_dir()
-        self.tokenizer = AutoTokenizer.from_pretrained(self.source, local_files_only=local)
-        self.model = AutoModel.from_pretrained(self.source, local_files_only=local).eval()
-        self.model.requires_grad_(False)
+        self.tokenizer, self.model = _load_hf(self.source)
         self.dim = int(self.model.config.hidden_size)
 
     def encode(self, phrases: Sequence[str]) -> torch.Tensor:

@@ -26,6 +26,7 @@ COMMANDS: dict[str, str] = {
     "foon": "check a FOON data set: how much of it the planner can use",
     "train": "train a subgoal proposer on the cooking knowledge base",
     "evaluate": "measure a proposer's success rate on unseen ingredients and recipes",
+    "serve": "plan over HTTP on this machine (POST /plan), the model kept loaded",
 }
 EPILOG = "Run 'hybridplan COMMAND --help' for a command's options. Errors in the input exit with code 2."
 

@@ -50,15 +50,21 @@ def run_show(args: argparse.Namespace) -> int:
 
 def run_list(args: argparse.Namespace) -> int:
     time_limit = _time_limit(args)
+    found = listing(check=args.check or args.plan, time_limit=time_limit)
+    print(json.dumps(found, indent=2) if args.json else render(found))
+    return 0
+
+
+def listing(check: bool, time_limit: float | None) -> dict:
+    """Every recipe's entry, and the knowledge base's sizes (`hybridplan recipes --json`,
+    and the service's GET /recipes)."""
     recipes = load_recipes()
-    if args.check or args.plan:
+    if check:
         from tqdm import tqdm  # a progress bar only where there is something to wait for
 
         recipes = tqdm(recipes, desc="recipes", unit="recipe", file=sys.stderr)
-    entries = [entry(recipe, check=args.check or args.plan, time_limit=time_limit) for recipe in recipes]
-    listing = {"recipes": entries, "ingredients": len(ingredient_names()), "skills": len(SKILLS)}
-    print(json.dumps(listing, indent=2) if args.json else render(listing))
-    return 0
+    entries = [entry(recipe, check=check, time_limit=time_limit) for recipe in recipes]
+    return {"recipes": entries, "ingredients": len(ingredient_names()), "skills": len(SKILLS)}
 
 
 def _time_limit(args: argparse.Namespace) -> float | None:

@@ -44,6 +44,21 @@ def atomic_save(obj: object, path: Path) -> None:
             os.unlink(tmp)
 
 
+def _write(vectors: dict[str, torch.Tensor], path: Path) -> None:
+    """The cache as one matrix and its row names: loading hundreds of small tensors from a
+    dict took 0.1 to 0.25 s of every cold call, one matrix a few milliseconds."""
+    names = list(vectors)
+    atomic_save({"names": names, "vectors": torch.stack([vectors[n].float() for n in names])}, path)
+
+
+def _read(path: Path) -> dict[str, torch.Tensor]:
+    """What _write wrote, or a cache of the earlier format (a dict of phrase -> vector)."""
+    stored = torch.load(path, map_location="cpu", weights_only=True)
+    if isinstance(stored.get("names"), list) and isinstance(stored.get("vectors"), torch.Tensor):
+        return dict(zip(stored["names"], stored["vectors"], strict=True))
+    return stored
+
+
 @dataclass
 class EmbeddingCache:
     """Phrase -> vector for one encoder. The encoder is built only when a phrase is missing,
@@ -61,8 +76,7 @@ class EmbeddingCache:
     def __post_init__(self) -> None:
         path = self.path
         if path is not None and path.exists():
-            stored = torch.load(path, map_location="cpu", weights_only=True)
-            self.vectors.update(stored)
+            self.vectors.update(_read(path))
 
     @property
     def path(self) -> Path | None:
@@ -86,7 +100,7 @@ class EmbeddingCache:
             encoded = self.encoder.encode(missing)
             self.vectors.update({p: v.clone() for p, v in zip(missing, encoded, strict=True)})
             if self.path is not None:
-                atomic_save(self.vectors, self.path)
+                _write(self.vectors, self.path)
         if not phrases:
             return torch.zeros(0, self.dim)
         return torch.stack([self.vectors[p] for p in phrases]).float()

@@ -57,9 +57,9 @@ class ServeOptions:
 class PlanCall:
     """One checked request: plan_and_verify's keyword arguments."""
 
-    recipe: object
-    ingredients: object
-    beams: object = 3
+    recipe: str
+    ingredients: list[str]
+    beams: int = 3
     repair: bool = True
     motion: bool = False
     time_limit: float = 30.0
@@ -93,11 +93,12 @@ def plan_call(body: object, options: ServeOptions) -> PlanCall:
                 raise InvalidInputError(f"{flag} {body[flag]!r}: give true or false")
             fields[flag] = body[flag]
     for limit in ("time_limit", "planner_seconds"):
-        value = body.get(limit)
+        if limit not in body:
+            continue
+        value = body[limit]
         if _number(value) and value > options.max_time_limit:
             raise InvalidInputError(f"{limit} {value!r}: at most {options.max_time_limit:g} s on this server")
-        if limit in body:
-            fields[limit] = value
+        fields[limit] = value
     fields.setdefault("time_limit", min(PlanCall.time_limit, options.max_time_limit))
     call = PlanCall(**fields)
     # checked here as plan_and_verify will check them, so a bad request waits for no plan

@@ -93,8 +93,7 @@ def test_a_beam_search_imports_no_sympy():
 
 
 def test_a_cache_of_the_earlier_format_still_reads(tmp_path):
-    earlier = EmbeddingCache("count", root=tmp_path, shipped=None)
-    atomic_save({"milk": torch.ones(4), "egg": torch.zeros(4)}, earlier.path)
+    atomic_save({"milk": torch.ones(4), "egg": torch.zeros(4)}, tmp_path / "count.pt")
     again = EmbeddingCache("count", root=tmp_path, shipped=None,
                            factory=lambda _: pytest.fail("must not encode"))
     assert torch.equal(again.embed(["egg", "milk"]), torch.stack([torch.zeros(4), torch.ones(4)]))

@@ -11,9 +11,11 @@ application (run it with uvicorn: `hybridplan serve`) whose
 - `GET /recipes` lists the knowledge base as `hybridplan recipes --json` does;
 - `GET /docs` and `GET /openapi.json` are FastAPI's own description of the above.
 
-Bad input never costs a 500: a body that is not a JSON object, too large or too deeply
-nested is a 400 or 413, and a request the library refuses is a 422 whose `detail` is the
-library's own one-line message (the one the command line prints). Requests are bounded
+Bad input never costs a 500: a body over the size limit is a 413, one that is not JSON or
+is nested too deeply a 400, and a request of the wrong shape (not an object, an unknown or
+missing field, a flag that is not true or false) or one the library refuses a 422 whose
+`detail` is one line, for the library's refusals its own message (the one the command
+line prints). Requests are bounded
 in size (body bytes; the library's limit of ingredients) and in time (`time_limit` at
 most the server's cap; a call that overruns it by a grace period is answered 504 while
 its stage finishes). Plans run one at a time on a worker thread (the model, its caches and
@@ -112,7 +114,7 @@ def _number(value: object) -> bool:
 
 
 async def read_json(request: Request, limit: int) -> object:
-    """The request's body parsed as JSON; InvalidInputError (status on `.status`) for a
+    """The request's body parsed as JSON; BodyError, with the status to answer, for a
     body over `limit` bytes, one that is not JSON, or one nested too deeply to parse."""
     declared = request.headers.get("content-length", "")
     if declared.isdigit() and int(declared) > limit:

@@ -18,7 +18,7 @@ import signal
 import tempfile
 import time
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from unified_planning.engines import PlanGenerationResultStatus as Status
@@ -30,6 +30,7 @@ from domains.core import Subgoal
 from domains.errors import InvalidInputError
 from domains.pddl.compile import CompiledProblem
 from domains.pddl.environment import quiet_environment
+from verify.reduce import reduce_problem
 
 PLANNERS = ("fast-downward", "pyperplan")
 # Fast Downward's search: greedy best-first on h^FF with preferred operators, eager. On these
@@ -54,6 +55,7 @@ class SymbolicOptions:
     time_limit: float = 60.0  # seconds, wall clock, for the whole call
     compounds: bool = False   # offer the planner the compound skills too (a larger grounding)
     search: str = "ff-greedy"  # Fast Downward's search configuration, a key of SEARCHES
+    reduce: bool = True       # plan on the reduced problem first (verify/reduce.py)
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -84,7 +86,7 @@ def plan_symbolic(compiled: CompiledProblem, options: SymbolicOptions = Symbolic
     fluents, replacing the recipe's goal), within `options.time_limit` seconds."""
     start = time.monotonic()
     problem = planning_problem(compiled, initial_state, goals, options.compounds)
-    status, raw, reason = _run_in_child(problem, options)
+    status, raw, reason = _reduced_first(compiled, problem, options, start)
     subgoals = tuple(_subgoal(compiled, name, args) for name, args in raw)
     return SymbolicResult(status, subgoals, time.monotonic() - start, reason)
 
@@ -117,6 +119,24 @@ def planning_problem(compiled: CompiledProblem, initial_state: Mapping[FNode, ob
     for goal in goals:
         problem.add_goal(goal)
     return problem
+
+
+def _reduced_first(compiled: CompiledProblem, problem: Problem, options: SymbolicOptions,
+                   start: float) -> tuple[str, RawPlan, str | None]:
+    """Plan on the reduced problem (`verify.reduce`), whose plans are plans of `problem`;
+    where it has none, on the one that also moves things into sources; then on `problem`
+    itself. Each try has what is left of the time limit."""
+    tries = [reduce_problem(compiled, problem), reduce_problem(compiled, problem, sources=True)] \
+        if options.reduce else []
+    for reduced in tries + [None]:
+        left = options.time_limit - (time.monotonic() - start)
+        if left < 1.0:
+            return TIMEOUT, [], f"no plan within {options.time_limit:g} s"
+        status, raw, reason = _run_in_child(problem if reduced is None else reduced.problem,
+                                            replace(options, time_limit=left))
+        if reduced is None or status != UNSOLVABLE:
+            return status, raw if reduced is None else reduced.full_plan(raw), reason
+    raise AssertionError("unreachable: the last try returns")
 
 
 def _objects_in(expression: FNode) -> set:

@@ -44,7 +44,7 @@ from collections import OrderedDict
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
-from unified_planning.model import Effect, Fluent, FNode, InstantaneousAction, Object, Parameter, Problem
+from unified_planning.model import Effect, Fluent, FNode, InstantaneousAction, Object, Problem
 from unified_planning.model.types import Type
 from unified_planning.shortcuts import BoolType
 
@@ -215,19 +215,22 @@ def _instances(action: InstantaneousAction, kept: Sequence[Object], v: Vocabular
     domains = [[o for o in kept if _is_a(o.type, p.type)] for p in fixed]
     em = action.environment.expression_manager
     for objects in itertools.product(*domains):
+        instance = InstantaneousAction(f"{action.name}__{numbered}",
+                                       OrderedDict((p.name, p.type) for p in free), action.environment)
+        # Bound: the fixed parameters to their objects, the free ones to the instance's own
+        # (unified-planning's substituter is not thread-safe, and planners run in threads).
         binding = {p: em.ObjectExp(o) for p, o in zip(fixed, objects, strict=True)}
+        binding |= {p: em.ParameterExp(instance.parameter(p.name)) for p in free}
         condition = _simplify(em.And(*action.preconditions), binding, constant)
         if condition.is_false():
             continue
         if strengthen:
             condition = _not_there(condition, v)
-        instance = InstantaneousAction(f"{action.name}__{numbered}",
-                                       OrderedDict((p.name, p.type) for p in free), action.environment)
         numbered += 1
         if not condition.is_true():
-            instance.add_precondition(_renamed(condition, instance, free))
+            instance.add_precondition(condition)
         for effect in action.effects:
-            _add_effect(instance, effect, binding, constant, free)
+            _add_effect(instance, effect, binding, constant)
         names = {p: o.name for p, o in zip(fixed, objects, strict=True)}
         yield instance, (action.name, tuple(names.get(p) for p in action.parameters))
 
@@ -248,28 +251,16 @@ def _not_there(condition: FNode, v: Vocabulary) -> FNode:
 
 
 def _add_effect(instance: InstantaneousAction, effect: Effect, binding: dict,
-                constant: Callable[[FNode], bool | None], free: list[Parameter]) -> None:
+                constant: Callable[[FNode], bool | None]) -> None:
     condition = _simplify(effect.condition, binding, constant)
-    if condition.is_false():
-        return
-    fluent = _simplify(effect.fluent, binding, _never)
-    value = _simplify(effect.value, binding, _never)
-    instance.add_effect(_renamed(fluent, instance, free), _renamed(value, instance, free),
-                        _renamed(condition, instance, free), forall=effect.forall)
+    if not condition.is_false():
+        instance.add_effect(_simplify(effect.fluent, binding, _never),
+                            _simplify(effect.value, binding, _never), condition, forall=effect.forall)
 
 
 def _never(atom: FNode) -> bool | None:
     """No atom is a constant: for the atom an effect writes."""
     return None
-
-
-def _renamed(expression: FNode, instance: InstantaneousAction, free: list[Parameter]) -> FNode:
-    """`expression` over the instance's own parameters (same names, new action)."""
-    if not free:
-        return expression
-    em = instance.environment.expression_manager
-    mapping = {em.ParameterExp(p): em.ParameterExp(instance.parameter(p.name)) for p in free}
-    return instance.environment.substituter.substitute(expression, mapping)
 
 
 def _simplify(expression: FNode, binding: dict, constant: Callable[[FNode], bool | None]) -> FNode:
@@ -293,7 +284,7 @@ def _simplify(expression: FNode, binding: dict, constant: Callable[[FNode], bool
         return _folded([_negated(args[0]), args[1]], disjunction=True)
     if expression.is_and() or expression.is_or():
         return _folded(args, disjunction=expression.is_or())
-    return expression.environment.substituter.substitute(expression, dict(binding))
+    return em.create_node(expression.node_type, tuple(args))  # an equality left open: rebuilt
 
 
 def _negated(e: FNode) -> FNode:

@@ -103,9 +103,10 @@ def test_a_well_formed_answer_comes_back_and_the_request_carries_the_prompt(stub
     roles = [m["role"] for m in body["messages"]]
     assert roles == ["system", "user", "assistant", "user"]  # one worked example, then the task
     system, last = body["messages"][0]["content"], body["messages"][-1]["content"]
-    assert "pick-and-place" in system and "toaster" in system and "spread" in system
+    assert "pick-and-place" in system and "spread" in system
     assert "verb | object[, object ...] | relation | target [=> product]" in system
     assert "buttered toast with jam" in last and "bread, butter, jam" in last
+    assert "Kitchen: toaster, knife, plate, cutting board" in last  # steps-v2: the kitchen a turn
     assert body["messages"][2]["content"].startswith("crack | egg | in | mixing bowl")
 
 

@@ -83,6 +83,8 @@ class Learned:
     recipe: Recipe | None = None
     steps: tuple[StepLine, ...] = ()
     file: Path | None = field(default=None, compare=False)
+    # ingredient outside the catalogue -> the entry it was typed as (its affordances)
+    typed_as: dict[str, str] = field(default_factory=dict, compare=False)
 
     def summary(self) -> dict:
         """The result without the outputs themselves: for a plan report."""
@@ -132,7 +134,10 @@ def learn_recipe(text: RecipeText, converter: Converter, options: LearnOptions =
         recipe, steps, reason = judge(task, output, kitchen, typing)
         attempts.append(Attempt(number, output, reason, time.perf_counter() - start))
         if reason is None:
-            return Learned(text.title, ACCEPTED, None, converter.name, tuple(attempts), recipe, steps)
+            typed = {n: e for n, e in task.typing().items() if n != e and n in recipe.ingredients}
+            accepted = Learned(text.title, ACCEPTED, None, converter.name, tuple(attempts), recipe, steps,
+                               typed_as=typed)
+            return replace(accepted, recipe=with_header(accepted))
         objection = reason
     return Learned(text.title, FAILED, f"no output of {len(attempts)} passed the filter; "
                    f"the last: {objection}", converter.name, tuple(attempts))
@@ -200,6 +205,7 @@ def _example(recipe: Recipe) -> WorkedExample:
 
 
 LEARNED_TAG = "learned"
+TYPED_TAG = "typed"  # a header line "# typed: NAME as ENTRY": the catalogue entry NAME is typed as
 
 
 def with_header(learned: Learned, source: str = "") -> Recipe:
@@ -208,7 +214,8 @@ def with_header(learned: Learned, source: str = "") -> Recipe:
         raise ValueError(f"{learned.title!r} was not accepted: it has no recipe")
     note = f"by the {learned.backend} converter, attempt {len(learned.attempts)}"
     header = (f"# recipe: {learned.title}", f"# split: {UNSEEN}", f"# category: {LEARNED_TAG}",
-              f"# {LEARNED_TAG}: {note}" + (f", from {source}" if source else ""))
+              f"# {LEARNED_TAG}: {note}" + (f", from {source}" if source else ""),
+              *(f"# {TYPED_TAG}: {name} as {entry}" for name, entry in learned.typed_as.items()))
     return replace(learned.recipe, subgraph=replace(learned.recipe.subgraph, comments=header))
 
 
@@ -241,6 +248,13 @@ def learned_note(recipe: Recipe) -> str | None:
     return next((c[len(prefix):].strip() for c in recipe.subgraph.comments if c.startswith(prefix)), None)
 
 
+def learned_typing(recipe: Recipe) -> dict[str, str]:
+    """The catalogue entries a learned recipe's header types its ingredients as, so that
+    planning gives them the affordances the filter judged them by."""
+    found = (re.match(rf"#\s*{TYPED_TAG}\s*:\s*(.+?)\s+as\s+(.+?)\s*$", c) for c in recipe.subgraph.comments)
+    return {m.group(1): m.group(2) for m in found if m and m.group(2) in CATALOGUE}
+
+
 def learn_text(text: str, converter: Converter | None = None, kitchen: Kitchen = DEFAULT_KITCHEN,
                options: LearnOptions | None = None) -> Learned:
     """Learn one recipe given as a string (plain text or JSON, as `hybridplan.intake`
@@ -249,8 +263,7 @@ def learn_text(text: str, converter: Converter | None = None, kitchen: Kitchen =
         from learned.convert.backends import DEFAULT_BACKEND, make_converter
 
         converter = make_converter(DEFAULT_BACKEND)
-    learned = learn_recipe(parse_recipe_text(text), converter, options or LearnOptions(kitchen=kitchen))
-    return replace(learned, recipe=with_header(learned)) if learned.recipe else learned
+    return learn_recipe(parse_recipe_text(text), converter, options or LearnOptions(kitchen=kitchen))
 
 
 def _slug(title: str) -> str:

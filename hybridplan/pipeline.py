@@ -187,6 +187,18 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
     return _finish(status, compiled, plan, verdict, judged, edits, checks, report, lap, reason=reason)
 
 
+def _recorded_typing(recipe: Recipe | None, unknown: list[str], resolver: NameResolver) -> dict[str, Match]:
+    """How a learned recipe's header types its ingredients outside the catalogue: the
+    typing its structure was validated under when it was learned."""
+    if recipe is None:
+        return {}
+    from hybridplan.learning import learned_typing
+
+    recorded = {name: entry for name, entry in learned_typing(recipe).items() if name in unknown}
+    return {name: Match(entry, float(resolver.similarities([name], [entry])[0, 0]))
+            for name, entry in recorded.items()}
+
+
 def _origin(recipe: Recipe | None) -> dict:
     """The report's word on how a recipe outside the knowledge base was learned."""
     if recipe is None:
@@ -242,7 +254,8 @@ def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver,
             renamed[role] = extra
             extras.remove(extra)
     unknown = [i for i in ingredients if i not in CATALOGUE]
-    typed_by = {i: resolver.nearest(i, list(CATALOGUE)) for i in unknown}
+    typed_by = {i: resolver.nearest(i, list(CATALOGUE)) for i in unknown} | _recorded_typing(known, unknown,
+                                                                                          resolver)
     open_slots = [m for m in missing if m not in renamed]
     for extra, match in _same_kind_pairs(extras, open_slots, resolver, typed_by).items():
         # A recipe matched by title has no ingredient list of the request's to keep to:

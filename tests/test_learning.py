@@ -138,3 +138,18 @@ def test_a_saved_recipe_reads_back_with_how_it_was_learned(tmp_path):
     assert recipe.name == learned.title == "Herb Omelette"
     assert recipe.subgoals == learned.recipe.subgoals
     assert learned_note(recipe) == "by the canned converter, attempt 1, from herb.txt"
+
+
+def test_an_ingredient_outside_the_catalogue_is_planned_as_it_was_typed_when_learned():
+    """The filter judged the structure by the nearest entry's affordances; the header
+    records that typing, and planning gives the ingredient the same ones."""
+    from hybridplan.learning import learned_typing
+    from hybridplan.pipeline import plan_and_verify
+
+    text = HERB_OMELETTE.replace("1 tbsp chives, chopped", "1 tbsp za'atar blend")
+    learned = _learn(GOOD.replace("chives", "za'atar blend"), text=text, attempts=1)
+    assert learned.status == ACCEPTED and "za'atar blend" in learned.typed_as
+    assert learned_typing(learned.recipe) == learned.typed_as
+    report = plan_and_verify(learned.recipe)
+    typed = report.resolved["typed_by"]["za'atar blend"]["name"]
+    assert report.ok and typed == learned.typed_as["za'atar blend"]

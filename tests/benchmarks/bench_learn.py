@@ -25,6 +25,7 @@ import statistics
 import sys
 import time
 from collections import Counter
+from difflib import SequenceMatcher
 from pathlib import Path
 
 import torch
@@ -66,6 +67,7 @@ def run_set(name: str, texts: list, backend: str, attempts: int, plan: bool) -> 
             row["plan"] = report.status
         if name == "authored":
             row["progress_line_success"] = authored_agreement(text.source, learned)
+            row["gold_subgoals_in_order"] = subgoals_in_order(text.source, learned)
         rows.append(row)
         print(f"[{index}/{len(texts)}] {text.title[:50]:50s} {learned.status:8s} "
               f"{len(learned.attempts)} try {seconds:6.1f}s {row.get('plan', '')}", file=sys.stderr)
@@ -80,6 +82,17 @@ def authored_agreement(source: str, learned: Learned) -> float | None:
         return 0.0
     gold = progress_lines(recipe.subgraph)
     return compare_progress_lines(progress_lines(learned.recipe.subgraph), gold).rate
+
+
+def subgoals_in_order(source: str, learned: Learned) -> float:
+    """The share of the project recipe's own subgoals that the learned recipe's derived
+    subgoals take in the same order (their longest common subsequence): a softer measure
+    than progress lines, which also ask every state and place of every ingredient to match."""
+    gold = get_recipe(Path(source).stem.replace("_", " ")).subgoals
+    if learned.recipe is None:
+        return 0.0
+    blocks = SequenceMatcher(a=gold, b=learned.recipe.subgoals, autojunk=False).get_matching_blocks()
+    return sum(b.size for b in blocks) / len(gold)
 
 
 def summarise(name: str, backend: str, rows: list[dict]) -> dict:
@@ -99,6 +112,8 @@ def summarise(name: str, backend: str, rows: list[dict]) -> dict:
     if name == "authored":
         rates = [r["progress_line_success"] for r in rows if r["progress_line_success"] is not None]
         summary["progress_line_success_mean"] = round(statistics.mean(rates), 3) if rates else None
+        summary["gold_subgoals_in_order_mean"] = round(statistics.mean(
+            r["gold_subgoals_in_order"] for r in rows), 3) if rows else None
     return summary
 
 

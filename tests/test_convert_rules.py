@@ -86,6 +86,14 @@ def test_heating_sets_the_pan_on_the_switched_on_stove():
                      StepLine("heat", ("olive oil",), "in", "frying pan"))
 
 
+def test_heating_again_with_nothing_added_is_not_written_and_after_an_addition_it_is():
+    again = lines(task(["onion"], "Cook the onion in a skillet.", "Stir, then cook the onion for 5 minutes."))
+    assert [s.verb for s in again if s.objects == ("onion",) and s.verb in ("cook", "heat")] == ["cook"]
+    added = lines(task(["onion", "garlic"], "Cook the onion in a skillet.", "Add the garlic.",
+                       "Cook the onion for 1 minute more."))
+    assert sum(s.verb == "cook" for s in added) == 2
+
+
 @pytest.mark.parametrize("words, vessel", [
     ("a large skillet", "frying pan"), ("a sheet pan", "baking pan"),
     ("a baking sheet", "baking pan"), ("a casserole dish", "baking dish"),

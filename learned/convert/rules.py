@@ -216,7 +216,8 @@ class _Writer:
         objects = list(dict.fromkeys(o for o in objects if o != target or objects == [target]))
         if written is None or not objects or len(self.lines) >= MAX_LINES:
             return
-        if not product and self.repeats(written, objects, relation, target):
+        if not product and (self.repeats(written, objects, relation, target)
+                            or self.worked_since(written, objects, target)):
             return
         if len(objects) > MAX_OBJECTS:
             objects = self.within_limit(written, objects, relation, target)
@@ -262,6 +263,29 @@ class _Writer:
         same = set(objects) == set(before.objects) and (now.skills != ("cut",) or verb == before.verb)
         remixed = now.skills == ("mix",) and objects == [before.product]
         return (same and not before.product) or remixed
+
+    def worked_since(self, verb: str, objects: list[str], target: str) -> bool:
+        """Whether heating or stirring `objects` in `target` again would change nothing:
+        each was last given that work in `target`, and since then nothing went into the
+        vessel or onto them and the vessel did not move (the kitchen fact the sense check
+        holds a plan to)."""
+        reading = read_motion(verb)
+        work = set(reading.skills) & {"heat", "mix"} if reading is not None else set()
+        if not work:
+            return False
+        for line in reversed(self.lines):
+            if not isinstance(line, StepLine):
+                continue
+            done = read_motion(line.verb)
+            skills = set(done.skills) if done is not None else set()
+            if work <= skills and line.target == target and set(objects) <= set(line.objects):
+                return True
+            if skills & MOVING_SKILLS and (line.target == target or line.target in objects
+                                           or target in line.objects):
+                return False
+            if line.product and set(objects) & {line.product, *line.objects}:
+                return False
+        return False
 
     def comment(self, text: str) -> None:
         self.lines.append("# " + " ".join(text.split())[:200])

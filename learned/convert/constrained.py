@@ -37,6 +37,7 @@ from typing import Any
 import torch
 
 from domains.errors import InvalidInputError
+from domains.skills import MOVING_SKILLS
 from domains.steps import MAX_NAME_CHARS, MAX_OBJECTS, ConversionTask, normal_name, parse_step
 from learned.convert.kitchen_words import (
     APPLIANCES,
@@ -48,7 +49,7 @@ from learned.convert.kitchen_words import (
 from learned.convert.mentions import Mentions, read_instruction, skills_of
 from learned.convert.names import add_verb
 from learned.convert.rules import clean_name
-from learned.convert.words import name_words
+from learned.convert.words import followed, name_words
 
 _MAX_COMMENT_CHARS = 200
 _MIXED_IN = frozenset({"bowl", "pot", "pan", "tray", "cup", "blender", "container"})
@@ -266,18 +267,14 @@ class _Names:
 
     def now(self, name: str) -> str:
         """What `name` is now: the product it went into, followed to the end."""
-        seen = {name}
-        while name in self.became and self.became[name] not in seen:
-            name = self.became[name]
-            seen.add(name)
-        return name
+        return followed(name, self.became)
 
     def record(self, verb: str, objects: list[str], target: str, product: str | None) -> None:
         self.unnamed = [n for n in self.unnamed if n not in {*objects, target}]
         skills = skills_of(verb)
         if skills == ("switch",):
             self.on.update(objects)
-        elif set(skills) & {"pick-and-place", "pour", "scoop", "sprinkle", "spread"}:
+        elif set(skills) & MOVING_SKILLS:
             self.where.update((o, target) for o in objects)
         if product is None:
             return

@@ -60,7 +60,7 @@ from learned.convert.names import (
     is_seasoning,
     kitchen_object,
 )
-from learned.convert.words import name_words, tokens
+from learned.convert.words import followed, name_words, tokens
 
 MAX_TEXT_CHARS = 20_000  # longer instructions are cut here: the time a recipe takes is bounded
 MAX_LINES = 400
@@ -125,11 +125,7 @@ class _Scene:
 
     def live(self, name: str) -> str:
         """What `name` is now: the product it went into, followed to the end."""
-        seen = {name}
-        while name in self.merged and self.merged[name] not in seen:
-            name = self.merged[name]
-            seen.add(name)
-        return name
+        return followed(name, self.merged)
 
     def put(self, thing: str, place: str) -> None:
         old = self.where.get(thing)

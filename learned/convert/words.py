@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import re
 import unicodedata
+from collections.abc import Mapping
 
 # A sentence ends at . ! or ? before a blank (so "1.5" stays whole) or at a line break.
 _SENTENCE_END = re.compile(r"(?<=[.!?])\s+|\n+|(?<=[a-z])\.(?=[A-Z])")
@@ -77,3 +78,13 @@ def tokens(text: str) -> list[str]:
 def name_words(text: str) -> tuple[str, ...]:
     """The words of a name or noun phrase that can name a thing: singular, no stop words."""
     return tuple(singular(w) for w in tokens(text) if w not in STOP_WORDS and w.isalpha())
+
+
+def followed(name: str, went_into: Mapping[str, str]) -> str:
+    """What `name` is now: the product it went into, that product's product, to the end
+    (a cycle, which no kitchen makes, ends the walk)."""
+    seen = {name}
+    while name in went_into and went_into[name] not in seen:
+        name = went_into[name]
+        seen.add(name)
+    return name

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import re
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -270,14 +270,13 @@ def _slug(title: str) -> str:
     return re.sub(r"[^a-z0-9]+", "_", title.lower()).strip("_")[:80] or "recipe"
 
 
-def learn_all(texts: Sequence[RecipeText], converter: Converter, options: LearnOptions,
-              folder: Path | None = None, resolver: NameResolver | None = None) -> list[Learned]:
-    """`learn_recipe` for each text, saving the accepted ones in `folder` when given."""
+def learn_each(texts: Sequence[RecipeText], converter: Converter, options: LearnOptions,
+               folder: Path | None = None, resolver: NameResolver | None = None) -> Iterator[Learned]:
+    """`learn_recipe` for each text in turn, with one resolver for all (the titles and
+    names it encodes are encoded once), saving the accepted ones in `folder` when given."""
     resolver = resolver or NameResolver()
-    results = []
     for text in texts:
         learned = learn_recipe(text, converter, options, resolver)
         if folder is not None and learned.recipe is not None:
             learned = replace(learned, file=save_learned(learned, folder, text.source))
-        results.append(learned)
-    return results
+        yield learned

@@ -90,14 +90,13 @@ def run(args: argparse.Namespace) -> int:
     import torch
     from tqdm import tqdm
 
-    from hybridplan.learning import LearnOptions, learn_all
+    from hybridplan.learning import LearnOptions, learn_each
 
     torch.set_num_threads(1)
     converter = converter_from(args)
     options = LearnOptions(attempts=args.attempts)
-    results = []
-    for text in tqdm(texts, desc="learning", unit="recipe", file=sys.stderr, disable=len(texts) < 2):
-        results += learn_all([text], converter, options, folder)
+    results = list(tqdm(learn_each(texts, converter, options, folder), total=len(texts), desc="learning",
+                        unit="recipe", file=sys.stderr, disable=len(texts) < 2))
     summary = {"recipes": len(results), "accepted": sum(r.recipe is not None for r in results),
                "attempts": sum(len(r.attempts) for r in results), "backend": converter.name,
                "results": [r.to_dict() for r in results]}

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from domains.cooking.adapt import omit_ingredients
 from domains.cooking.catalogue import CATALOGUE, affordances_of
@@ -34,6 +35,9 @@ from verify.prune import prune_senseless
 from verify.repair import RepairOptions, repair_plan
 from verify.sense import SenseReport, check_sense
 from verify.symbolic import validate
+
+if TYPE_CHECKING:  # learning imports the intake and the lifter: loaded only when a text is given
+    from hybridplan.learning import Learned
 
 # An ingredient nothing in the recipe stands for, below this similarity to every missing
 # one, is an extra: it must end up in the finished dish.
@@ -94,9 +98,7 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
 
         learned = learn_text(recipe_text, converter, kitchen or DEFAULT_KITCHEN)
         if learned.recipe is None:
-            return PlanReport(recipe=learned.title, ingredients=tuple(ingredients), status=FAILED,
-                              steps=(), reason=f"the recipe could not be learned: {learned.reason}",
-                              resolved={"learned": learned.summary()})
+            return unlearned_report(learned, ingredients)
         recipe = learned.recipe
     if isinstance(recipe, Recipe):
         template, recipe = recipe, recipe.name
@@ -185,6 +187,14 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
     reason = None if status == REPAIRED else (
         result.exhausted or verdict.reason or f"the sense check objects: {judged.findings[0].message}")
     return _finish(status, compiled, plan, verdict, judged, edits, checks, report, lap, reason=reason)
+
+
+def unlearned_report(learned: Learned, ingredients: Sequence[str]) -> PlanReport:
+    """The failed report of a recipe given as text that the learning filter accepted no
+    conversion of: why, and how learning went."""
+    return PlanReport(recipe=learned.title, ingredients=tuple(ingredients), status=FAILED, steps=(),
+                      reason=f"the recipe could not be learned: {learned.reason}",
+                      resolved={"learned": learned.summary()})
 
 
 def _recorded_typing(recipe: Recipe | None, unknown: list[str], resolver: NameResolver) -> dict[str, Match]:

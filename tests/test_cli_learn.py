@@ -70,3 +70,13 @@ def test_the_cli_default_backend_is_the_library_default():
     from learned.convert import backends
 
     assert DEFAULT_BACKEND == backends.DEFAULT_BACKEND
+
+
+def test_a_text_that_is_not_learned_is_a_failed_report_in_the_format_asked(capsys, tmp_path):
+    path = tmp_path / "grilled.txt"
+    path.write_text(OMELETTE.read_text().replace("Pour into a hot pan", "Pour onto the hot grill"))
+    code, out, _ = run(capsys, "plan", "--recipe-file", path, "--backend", "rules", "--format", "json")
+    report = json.loads(out)
+    assert code == 1 and report["status"] == "failed" and report["steps"] == []
+    assert report["reason"].startswith("the recipe could not be learned: ") and "grill" in report["reason"]
+    assert report["resolved"]["learned"]["backend"] == "rules"

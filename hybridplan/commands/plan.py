@@ -41,16 +41,17 @@ def run(args: argparse.Namespace) -> int:
     ingredients = checked_ingredients(args, args.planner_seconds)
     import torch
 
-    from hybridplan.pipeline import plan_and_verify
+    from hybridplan.learning import Learned
+    from hybridplan.pipeline import plan_and_verify, unlearned_report
 
     torch.set_num_threads(1)
     recipe = args.recipe if args.recipe_file is None else _recipe_from_file(args)
-    if isinstance(recipe, str) and args.recipe_file is not None:  # a text the filter refused
-        print(f"{args.recipe_file}: failed ({recipe})")
-        return 1
-    report = plan_and_verify(recipe, ingredients, beams=args.beams, repair=not args.no_repair,
-                             motion=args.motion, time_limit=args.time_limit,
-                             planner_seconds=args.planner_seconds, verbose=args.verbose)
+    if isinstance(recipe, Learned):  # a text the learning filter accepted no conversion of
+        report = unlearned_report(recipe, ingredients)
+    else:
+        report = plan_and_verify(recipe, ingredients, beams=args.beams, repair=not args.no_repair,
+                                 motion=args.motion, time_limit=args.time_limit,
+                                 planner_seconds=args.planner_seconds, verbose=args.verbose)
     if args.format == "json":
         print(report.to_json())
     elif args.format == "md":
@@ -62,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _recipe_from_file(args: argparse.Namespace):
     """The Recipe in `--recipe-file`: read when `learn` wrote it, else learned from its text
-    now (the reason, a string, when the filter accepted no conversion)."""
+    now (the Learned result itself when the filter accepted no conversion)."""
     from hybridplan.intake import read_recipe_texts
     from hybridplan.learning import LearnOptions, is_recipe_file, learn_recipe, read_learned, with_header
 
@@ -76,9 +77,7 @@ def _recipe_from_file(args: argparse.Namespace):
     from hybridplan.commands.learn import converter_from
 
     learned = learn_recipe(texts[0], converter_from(args), LearnOptions(attempts=args.attempts))
-    if learned.recipe is None:
-        return f"the recipe could not be learned: {learned.reason}"
-    return with_header(learned, str(path))
+    return learned if learned.recipe is None else with_header(learned, str(path))
 
 
 def _text(report) -> str:

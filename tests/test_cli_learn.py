@@ -65,11 +65,13 @@ def test_bad_requests_exit_2_with_one_line(capsys, argv, message):
     assert message in err and len(err.strip().splitlines()) == 1
 
 
-def test_the_cli_default_backend_is_the_library_default():
-    from hybridplan.commands.learn import DEFAULT_BACKEND
+def test_the_cli_backends_are_the_librarys():
+    """The CLI names them without importing the library (its --help stays fast)."""
+    from hybridplan.commands.learn import BACKENDS, DEFAULT_BACKEND
     from learned.convert import backends
 
     assert DEFAULT_BACKEND == backends.DEFAULT_BACKEND
+    assert set(BACKENDS) == set(backends.BACKENDS)
 
 
 def test_a_text_that_is_not_learned_is_a_failed_report_in_the_format_asked(capsys, tmp_path):

@@ -111,7 +111,7 @@ def learn_recipe(text: RecipeText, converter: Converter, options: LearnOptions =
     if not matches:
         return Learned(text.title, REFUSED, "no ingredient line names an ingredient", converter.name)
     task = conversion_task(text, matches, kitchen, matcher.resolver, options.examples)
-    typing = _typing({m.step_name: m for m in matches})
+    typing = _typing(task.typing())
     deadline = time.perf_counter() + options.time_limit
     attempts: list[Attempt] = []
     judged: dict[str, int] = {}  # output -> the attempt that gave it first
@@ -174,13 +174,13 @@ def declared_unused(output: str) -> tuple[str, ...]:
     return tuple(normal_name(n) for line in _UNUSED.findall(output) for n in line.split(",") if n.strip())
 
 
-def _typing(matches: dict[str, IngredientMatch]) -> Typing:
-    """What each ingredient is: the catalogue's entry, else its nearest entry's, renamed."""
+def _typing(entries: dict[str, str]) -> Typing:
+    """What each ingredient is: the catalogue's entry, else the entry the task types it as
+    (`ConversionTask.typing`), renamed: the converter and the filter read one typing."""
     def typing(name: str) -> Ingredient:
-        match = matches.get(name)
-        if name in CATALOGUE or match is None:
+        if name in CATALOGUE or name not in entries:
             return catalogue_typing(name)
-        return replace(CATALOGUE[match.catalogue.name], name=name)
+        return replace(CATALOGUE[entries[name]], name=name)
     return typing
 
 
@@ -196,7 +196,7 @@ def conversion_task(text: RecipeText, matches: Sequence[IngredientMatch], kitche
 
 
 def _typed_as(match: IngredientMatch) -> str:
-    """The catalogue entry `_typing` types an ingredient as: its own, else its nearest."""
+    """The catalogue entry an ingredient is typed as: its own, else its nearest."""
     return match.step_name if match.step_name in CATALOGUE else match.catalogue.name
 
 

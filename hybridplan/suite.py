@@ -13,7 +13,7 @@ import json
 import os
 import tempfile
 from collections import Counter
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -23,9 +23,11 @@ from domains.cooking.substitutions import HELD_OUT, ROLES, training_alternatives
 from domains.errors import HybridPlanError, InvalidInputError
 from domains.recipe import UNSEEN
 from hybridplan.report import PlanReport, suite_to_junit_xml
+from hybridplan.workers import WorkerOptions, Workers
 
 DEFAULT_SUITE = "default"
 MAX_CASES = 5000
+IN_THIS_PROCESS = WorkerOptions()  # one worker: the cases run here, one after another
 
 
 @dataclass(frozen=True)
@@ -211,15 +213,22 @@ def _case(source: str, index: int, item: object) -> Case:
 
 
 def run_suite(cases: Sequence[Case], plan: Callable[..., PlanReport],
-              progress: Callable[[Sequence[Case]], Sequence[Case]] = lambda c: c) -> SuiteSummary:
-    summary = SuiteSummary()
-    for case in progress(cases):
-        try:
-            report = plan(case.recipe, list(case.ingredients), kitchen=case.kitchen())
-            summary.results.append(CaseResult(case, report))
-        except HybridPlanError as error:
-            summary.results.append(CaseResult(case, None, str(error)))
-    return summary
+              progress: Callable[[Iterable, int], Iterable] = lambda results, total: results,
+              workers: WorkerOptions = IN_THIS_PROCESS) -> SuiteSummary:
+    """Plan every case with `plan` (a module's function, where `workers` run it in other
+    processes), in the cases' order; `progress(results, total)` may wrap the results as
+    they arrive (a progress bar)."""
+    with Workers(workers) as run:
+        arrived = run(_run_case, [(plan, index, case) for index, case in enumerate(cases)])
+        results = sorted(progress(arrived, len(cases)), key=lambda pair: pair[0])
+    return SuiteSummary([result for _, result in results])
+
+
+def _run_case(plan: Callable[..., PlanReport], index: int, case: Case) -> tuple[int, CaseResult]:
+    try:
+        return index, CaseResult(case, plan(case.recipe, list(case.ingredients), kitchen=case.kitchen()))
+    except HybridPlanError as error:
+        return index, CaseResult(case, None, str(error))
 
 
 # Reports are for people and CI to read: the usual rw-r--r--, not mkstemp's private 0600.

@@ -13,6 +13,17 @@ from hybridplan.request import MAX_BEAMS, check_limits, normal_request, split_co
 OPTION_NAMES = ("--beams", "--time-limit", "--planner-seconds")
 
 
+def add_worker_options(p: argparse.ArgumentParser, workers: int) -> None:
+    """Where many independent calls run (`hybridplan.workers`): --workers, --backend, --address."""
+    from hybridplan.workers import BACKENDS
+
+    p.add_argument("--workers", type=int, default=workers, metavar="N",
+                   help=f"parallel workers (default {workers})")
+    p.add_argument("--backend", choices=BACKENDS, default=BACKENDS[0],
+                   help="a local process pool (default) or Ray")
+    p.add_argument("--address", help="a Ray cluster's address (default: start a local Ray)")
+
+
 def add_request_options(p: argparse.ArgumentParser, recipe_optional: bool = False) -> None:
     """The recipe, its ingredients and the limits of one plan_and_verify call
     (`recipe_optional`: the recipe may come from a file instead of a name)."""

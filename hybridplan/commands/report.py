@@ -12,9 +12,10 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from hybridplan.commands.common import writable_file
+from hybridplan.commands.common import add_worker_options, writable_file
 from hybridplan.realistic import REALISTIC_SUITE
 from hybridplan.suite import DEFAULT_SUITE, load_suite, run_suite, write_atomic
+from hybridplan.workers import WorkerOptions
 
 
 def register(p: argparse.ArgumentParser) -> None:
@@ -29,20 +30,23 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--min-verified", type=float, default=0.98,
                    help="lowest acceptable verified-or-repaired rate (default 0.98)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_worker_options(p, workers=1)
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     for flag, path in (("--md", args.md), ("--junit", args.junit), ("--json", args.json)):
         writable_file(path, flag)  # before the suite runs: minutes of work must not be lost
+    workers = WorkerOptions(args.backend, args.workers, args.address)
     import torch
 
     from hybridplan.pipeline import plan_and_verify
 
     torch.set_num_threads(1)
     cases = load_suite(args.suite)
-    summary = run_suite(cases, plan_and_verify,
-                        progress=lambda c: tqdm(c, desc="cases", unit="case", disable=args.quiet))
+    summary = run_suite(cases, plan_and_verify, workers=workers,
+                        progress=lambda results, total: tqdm(results, total=total, desc="cases",
+                                                             unit="case", disable=args.quiet))
     data = summary.to_dict()
     for path, text in ((args.md, summary.to_markdown()), (args.junit, summary.to_junit_xml()),
                        (args.json, json.dumps(data, indent=2))):

@@ -10,6 +10,8 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from hybridplan.commands.common import add_worker_options
+
 WORKLOAD_NAMES = ("recipes", "variants", "foon", "horizon")
 APPROACH_NAMES = "hybrid, proposer, fd-lama, fd-ff, pyperplan, lpg"
 
@@ -28,10 +30,7 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--sizes", metavar="LIST", help="horizon meal sizes in steps (default 20,40,80,160,320)")
     p.add_argument("--time-limit", type=float, default=60.0, metavar="S",
                    help="seconds per approach and case (default 60)")
-    p.add_argument("--workers", type=int, default=2, metavar="N", help="parallel workers (default 2)")
-    p.add_argument("--backend", choices=("process", "ray"), default="process",
-                   help="a local process pool (default) or Ray")
-    p.add_argument("--address", help="a Ray cluster's address (default: start a local Ray)")
+    add_worker_options(p, workers=2)
     p.add_argument("--foon-dir", type=Path, help="the FOON-111 folder (default ../shared/foon)")
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="where the study is written")
     p.set_defaults(run=run)

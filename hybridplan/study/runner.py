@@ -1,11 +1,7 @@
 """Running a study's grid: tasks (approach x case) on a backend, rows saved as they come.
 
-A study is a grid of independent tasks. The backends run them:
-
-- `process`: a local pool of `workers` processes (spawned, each with one torch thread);
-  one worker runs the tasks in this process, with no pool;
-- `ray`: Ray tasks, on the cluster at `address`, or on a local Ray started with
-  `workers` CPUs and shut down after.
+A study is a grid of independent tasks, run by `hybridplan.workers` on a local process
+pool or on Ray.
 
 Every row is written to DIR/study.json as it arrives (atomically: the file is always a
 whole study), so an interrupted study resumes from it: a task whose row is there is not
@@ -17,7 +13,7 @@ rows say "time limit", with status "not run" and no seconds.
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,8 +22,8 @@ from hybridplan.study.approaches import TIME_LIMIT, Judgement, row, run_task
 from hybridplan.study.cases import CaseSpec, Outcome
 from hybridplan.study.schema import SCHEMA, row_key
 from hybridplan.suite import write_atomic
+from hybridplan.workers import WorkerOptions, Workers
 
-BACKENDS = ("process", "ray")
 NOT_RUN = "not run"
 
 
@@ -49,12 +45,12 @@ class StudyOptions:
     address: str | None = None  # a Ray cluster's; None starts a local one
 
     def __post_init__(self) -> None:
-        if self.backend not in BACKENDS:
-            raise InvalidInputError(f"backend {self.backend!r} is not one of {', '.join(BACKENDS)}")
         if not self.time_limit > 0:
             raise InvalidInputError(f"time limit {self.time_limit!r} must be a positive number of seconds")
-        if self.workers < 1:
-            raise InvalidInputError(f"workers must be at least 1, not {self.workers}")
+        self.worker_options()  # checks the backend and the workers
+
+    def worker_options(self) -> WorkerOptions:
+        return WorkerOptions(self.backend, self.workers, self.address)
 
 
 def load_rows(path: Path, time_limit: float) -> list[dict]:
@@ -92,7 +88,7 @@ def run_grid(waves: Sequence[Sequence[Task]], path: Path, options: StudyOptions,
     wanted = {task.key for wave in waves for task in wave}
     done = {row_key(r) for r in rows}
     tick = progress(len(wanted), len(wanted & done)) if progress else (lambda: None)
-    with _backend(options) as run:
+    with Workers(options.worker_options()) as run:
         for wave in waves:
             todo = []
             for task in wave:
@@ -105,7 +101,7 @@ def run_grid(waves: Sequence[Sequence[Task]], path: Path, options: StudyOptions,
                     tick()
                 else:
                     todo.append(task)
-            for new in run(todo):
+            for new in run(run_task, [(t.approach, t.spec, options.time_limit) for t in todo]):
                 rows.append(new)
                 done.add(row_key(new))
                 save(path, rows, options, unavailable)
@@ -132,73 +128,6 @@ def _not_run(task: Task) -> dict:
     gold = len(open_case(task.spec).gold)
     return row(task.approach, task.spec, Outcome((), NOT_RUN, TIME_LIMIT),
                Judgement(False, TIME_LIMIT, (), 0.0), gold, None, {})
-
-
-class _backend:
-    """A context whose value runs a list of tasks and yields their rows as they finish."""
-
-    def __init__(self, options: StudyOptions) -> None:
-        self.options = options
-        self.close: Callable[[], None] = lambda: None
-
-    def __enter__(self) -> Callable[[Sequence[Task]], Iterator[dict]]:
-        o = self.options
-        if o.backend == "ray":
-            return self._ray(o)
-        if o.workers == 1:
-            return lambda tasks: (_work(t.approach, t.spec, o.time_limit) for t in tasks)
-        return self._pool(o)
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-    def _pool(self, o: StudyOptions) -> Callable[[Sequence[Task]], Iterator[dict]]:
-        import concurrent.futures
-        import multiprocessing
-
-        pool = concurrent.futures.ProcessPoolExecutor(
-            o.workers, mp_context=multiprocessing.get_context("spawn"), initializer=_init_worker)
-        self.close = lambda: pool.shutdown(wait=True, cancel_futures=True)
-
-        def run(tasks: Sequence[Task]) -> Iterator[dict]:
-            futures = [pool.submit(_work, t.approach, t.spec, o.time_limit) for t in tasks]
-            for future in concurrent.futures.as_completed(futures):
-                yield future.result()
-        return run
-
-    def _ray(self, o: StudyOptions) -> Callable[[Sequence[Task]], Iterator[dict]]:
-        import ray
-
-        started = not ray.is_initialized()
-        if started:
-            if o.address:
-                ray.init(address=o.address)
-            else:
-                ray.init(num_cpus=o.workers, include_dashboard=False, log_to_driver=False)
-        self.close = ray.shutdown if started else (lambda: None)
-        remote = ray.remote(num_cpus=1)(_ray_work)
-
-        def run(tasks: Sequence[Task]) -> Iterator[dict]:
-            pending = [remote.remote(t.approach, t.spec.to_dict(), o.time_limit) for t in tasks]
-            while pending:
-                finished, pending = ray.wait(pending, num_returns=1)
-                yield ray.get(finished[0])
-        return run
-
-
-def _init_worker() -> None:
-    import torch
-
-    torch.set_num_threads(1)
-
-
-def _work(approach: str, spec: CaseSpec, time_limit: float) -> dict:
-    return run_task(approach, spec, time_limit)
-
-
-def _ray_work(approach: str, spec: dict, time_limit: float) -> dict:
-    _init_worker()
-    return run_task(approach, CaseSpec.from_dict(spec), time_limit)
 
 
 def tasks_of(approaches: Iterable[str], waves: Sequence[Sequence[CaseSpec]]) -> list[list[Task]]:

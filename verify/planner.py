@@ -6,6 +6,12 @@ preconditions). Its plan comes back as subgoals, so it validates, compares and r
 like a proposal. The planner runs in a child process, so the time
 limit is hard: on expiry the child and every process under it, planner binaries included,
 are killed.
+
+Fast Downward gets the problem ground here (`verify.ground`) and written as its SAS+ input
+(`verify.downward`), so only its search runs: its translator cost some 3 s of CPU on the
+club sandwich, and unified-planning's PDDL writing half a second, for a search of 0.1 s
+(docs/performance.md). A problem outside the fragment grounded here goes to Fast Downward
+whole, through unified-planning, translator and all.
 """
 
 from __future__ import annotations
@@ -31,6 +37,9 @@ from domains.core import Subgoal
 from domains.errors import InvalidInputError
 from domains.pddl.compile import CompiledProblem
 from domains.pddl.environment import quiet_environment
+from verify.downward import OUT_OF_MEMORY, OUT_OF_TIME, SUCCESS, UNSOLVED_INCOMPLETE, run_search
+from verify.downward import UNSOLVABLE as PROVEN_UNSOLVABLE
+from verify.ground import NotGroundable, ground
 from verify.reduce import reduce_problem
 
 PLANNERS = ("fast-downward", "pyperplan")
@@ -38,8 +47,14 @@ PLANNERS = ("fast-downward", "pyperplan")
 # problems a state has thousands of applicable moves (any thing to any place), and the lazy
 # search of LAMA's first iteration generates all of them for every state it reaches: on the
 # club sandwich it searched 20 s where this searches 0.7 s, for a valid plan either way
-# (docs/performance.md). "lama-first" stays one option away.
-SEARCHES = {"ff-greedy": "eager_greedy([ff()],preferred=[ff()])", "lama-first": None}
+# (docs/performance.md). "lama-first" stays one option away: the search of Fast Downward's
+# alias of that name (driver/aliases.py of the bundled version), written without spaces.
+SEARCHES = {
+    "ff-greedy": "eager_greedy([ff()],preferred=[ff()])",
+    "lama-first": "let(hlm,eval_modify_costs(landmark_sum(lm_factory=lm_reasonable_orders_hps(lm_rhw()),"
+                  "pref=false),cost_type=one),let(hff,eval_modify_costs(ff(),cost_type=one),"
+                  "lazy_greedy([hff,hlm],preferred=[hff,hlm],cost_type=one,reopen_closed=false)))",
+}
 SOLVED, UNSOLVABLE, TIMEOUT, ERROR = "solved", "unsolvable", "timeout", "error"
 _STATUS = {Status.SOLVED_SATISFICING: SOLVED, Status.SOLVED_OPTIMALLY: SOLVED,
            Status.UNSOLVABLE_PROVEN: UNSOLVABLE, Status.UNSOLVABLE_INCOMPLETELY: UNSOLVABLE,
@@ -53,7 +68,8 @@ RawPlan = list[tuple[str, tuple[str, ...]]]
 Outcome = tuple[str, RawPlan, str | None, dict[str, float]]
 
 # Fast Downward's own figures in its log: the translator's wall time (its first "Done!"
-# line, which closes the translation), its ground operators, and the search's.
+# line, which closes the translation), its ground operators, and the search's. Where the
+# problem is ground here, translator_seconds and operators are the grounding's.
 _STATISTICS = {
     "translator_seconds": re.compile(r"^Done! \[[\d.]+s CPU, ([\d.]+)s wall-clock\]", re.MULTILINE),
     "operators": re.compile(r"^Translator operators: (\d+)", re.MULTILINE),
@@ -87,7 +103,9 @@ class SymbolicResult:
     seconds: float
     reason: str | None = None        # why there is no plan
     # The planner's search statistics where its log gives them (Fast Downward's: expanded,
-    # generated, operators, translator_seconds, search_seconds); none on a timeout.
+    # generated, operators, translator_seconds, search_seconds; the last from the search's
+    # own clock, the translator's from grounding here or from Fast Downward's translator);
+    # none on a timeout.
     statistics: Mapping[str, float] = field(default_factory=dict)
 
     @property
@@ -201,23 +219,24 @@ def _child(problem: Problem, options: SymbolicOptions, sender: multiprocessing.c
            folder: str) -> None:
     os.chdir(folder)
     try:
-        sender.send(_solve(problem, options))
+        sender.send(_solve(problem, options, Path(folder)))
     except Exception as error:  # reported to the parent, which has no other way to see it
         # The first line only: unified-planning's messages quote whole action schemas.
         first = (str(error).splitlines() or [""])[0][:MAX_REASON]
         sender.send((ERROR, [], f"{type(error).__name__}: {first}", {}))
 
 
-def _solve(problem: Problem, options: SymbolicOptions) -> Outcome:
+def _solve(problem: Problem, options: SymbolicOptions, folder: Path) -> Outcome:
     quiet_environment()
+    if options.planner == "fast-downward":
+        try:
+            return _solve_ground(problem, options, folder)
+        except NotGroundable:
+            pass  # outside the fragment grounded here: Fast Downward's translator takes it
     params = {}
     if options.planner == "fast-downward":
         params["fast_downward_search_time_limit"] = f"{max(1, int(options.time_limit))}s"
-        search = SEARCHES[options.search]
-        if search is None:
-            params["fast_downward_alias"] = options.search
-        else:
-            params["fast_downward_search_config"] = search
+        params["fast_downward_search_config"] = SEARCHES[options.search]
     with OneshotPlanner(name=options.planner, params=params) as planner:
         result = planner.solve(problem, timeout=options.time_limit)
     status = _STATUS.get(result.status, ERROR)
@@ -227,6 +246,32 @@ def _solve(problem: Problem, options: SymbolicOptions) -> Outcome:
                for a in result.plan.actions]
         return status, raw, None, statistics
     return status, [], f"{options.planner}: {result.status.name.lower()}", statistics
+
+
+def _solve_ground(problem: Problem, options: SymbolicOptions, folder: Path) -> Outcome:
+    """Ground `problem` here and run Fast Downward's search binary on it, within what is
+    left of the time limit; NotGroundable where the problem is outside the fragment."""
+    start = time.monotonic()
+    task = ground(problem)
+    statistics = {"translator_seconds": time.monotonic() - start, "operators": float(len(task.operators))}
+    if task.unsolvable:
+        return UNSOLVABLE, [], "fast-downward: the goal is unreachable even with deletes ignored", statistics
+    if not task.goal:  # every goal holds from the start, by facts that never change
+        return SOLVED, [], None, statistics
+    left = options.time_limit - (time.monotonic() - start)
+    if left <= 0:
+        return TIMEOUT, [], f"no plan within {options.time_limit:g} s", {}
+    code, plan, log = run_search(task, SEARCHES[options.search], folder, left)
+    statistics |= {k: v for k, v in search_statistics(log).items() if k not in statistics}
+    if code == SUCCESS and plan:
+        return SOLVED, [(op.action, op.args) for op in plan], None, statistics
+    if code in (PROVEN_UNSOLVABLE, UNSOLVED_INCOMPLETE):
+        return UNSOLVABLE, [], "fast-downward: unsolvable", statistics
+    if code in (None, OUT_OF_TIME):
+        return TIMEOUT, [], f"no plan within {options.time_limit:g} s", {}
+    last = (log.strip().splitlines() or [""])[-1][:MAX_REASON]
+    what = "out of memory" if code == OUT_OF_MEMORY else f"search exit code {code}"
+    return ERROR, [], f"fast-downward: {what}: {last}", statistics
 
 
 def search_statistics(log: str) -> dict[str, float]:

@@ -63,6 +63,31 @@ def test_fast_downward_plan_validates(compiled):
     assert any(s.actions == ("cut",) and s.object == "tomato" for s in result.subgoals)
 
 
+@pytest.mark.parametrize("search", ["ff-greedy", "lama-first"])
+def test_each_search_plans_on_the_task_ground_here_and_reports_its_figures(compiled, search):
+    result = plan_symbolic(compiled, SymbolicOptions(time_limit=30, search=search))
+    assert result.status == "solved", result.reason
+    assert validate(compiled, result.subgoals).valid
+    figures = result.statistics
+    assert {"translator_seconds", "operators", "expanded", "generated", "search_seconds"} <= set(figures)
+    assert figures["operators"] > 0 and figures["generated"] >= figures["expanded"] > 0
+
+
+def test_a_problem_outside_the_grounding_goes_to_fast_downwards_translator(compiled, monkeypatch):
+    """Where `verify.ground` declines, unified-planning and the translator plan it, as before."""
+    import verify.planner
+    from verify.ground import NotGroundable
+
+    def decline(problem):
+        raise NotGroundable("declined for the test")
+
+    monkeypatch.setattr(verify.planner, "ground", decline)
+    result = plan_symbolic(compiled, SymbolicOptions(time_limit=60))
+    assert result.status == "solved", result.reason
+    assert validate(compiled, result.subgoals).valid
+    assert result.statistics["operators"] > 0  # read from the translator's log
+
+
 def test_planners_started_together_from_one_folder_do_not_collide(compiled, tmp_path, monkeypatch):
     """Fast Downward writes output.sas where it runs; each planner gets a folder of its own,
     so concurrent calls never read each other's translation, and none is left behind."""

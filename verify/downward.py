@@ -24,14 +24,19 @@ SUCCESS, UNSOLVABLE, UNSOLVED_INCOMPLETE, OUT_OF_MEMORY, OUT_OF_TIME = 0, 11, 12
 
 def search_binary() -> Path:
     """The `downward` binary the up-fast-downward package bundles."""
-    return Path(str(importlib.resources.files("up_fast_downward").joinpath("downward/builds/release/bin/downward")))
+    package = importlib.resources.files("up_fast_downward")
+    return Path(str(package.joinpath("downward/builds/release/bin/downward")))
 
 
 def sas_text(task: GroundTask) -> str:
     """`task` in Fast Downward's SAS+ format (version 3), unit costs; operator i is "a<i>"."""
-    variables = sorted({abs(literal) - 1 for literal in task.goal}
-                       | {fact for op in task.operators for _, fact, _ in op.effects}
-                       | {abs(literal) - 1 for op in task.operators for literal in _read(op)})
+    used = set(task.goal)
+    for op in task.operators:
+        used.update(op.precondition, op.sets)
+        for condition, literal in op.conditional:
+            used.update(condition)
+            used.add(literal)
+    variables = sorted({abs(literal) - 1 for literal in used})
     number = {fact: i for i, fact in enumerate(variables)}
     lines = ["begin_version", "3", "end_version", "begin_metric", "0", "end_metric", str(len(variables))]
     for fact in variables:
@@ -39,10 +44,14 @@ def sas_text(task: GroundTask) -> str:
         lines += ["begin_variable", f"var{number[fact]}", "-1", "2",
                   f"NegatedAtom {name}", f"Atom {name}", "end_variable"]
     lines += ["0", "begin_state", *("1" if fact in task.initial else "0" for fact in variables), "end_state"]
-    lines += ["begin_goal", str(len(task.goal)), *(_pair(number, literal) for literal in sorted(task.goal, key=abs)),
-              "end_goal", str(len(task.operators))]
+    goal = sorted(task.goal, key=abs)
+    lines += ["begin_goal", str(len(goal)), *(_pair(number, literal) for literal in goal), "end_goal"]
+    lines.append(str(len(task.operators)))
+    # The text of a fact's value, and of an unconditional effect on a fact without a precondition.
+    pairs = {literal: _pair(number, literal) for literal in used | {-literal for literal in used}}
+    plain = {literal: f"0 {pair[:-2]} -1 {pair[-1]}" for literal, pair in pairs.items()}
     for index, op in enumerate(task.operators):
-        lines += _operator_lines(f"a{index}", op, number)
+        lines += _operator_lines(f"a{index}", op, pairs, plain)
     lines.append("0")  # no axioms
     return "\n".join(lines) + "\n"
 
@@ -61,7 +70,8 @@ def run_search(task: GroundTask, config: str, folder: Path, time_limit: float
         except subprocess.TimeoutExpired as expired:
             return None, [], _text(expired.stdout)
     plan_file = folder / PLAN_FILE
-    plan = read_plan(task, plan_file.read_text()) if done.returncode == SUCCESS and plan_file.is_file() else []
+    found = done.returncode == SUCCESS and plan_file.is_file()
+    plan = read_plan(task, plan_file.read_text()) if found else []
     return done.returncode, plan, done.stdout + done.stderr
 
 
@@ -71,27 +81,28 @@ def read_plan(task: GroundTask, text: str) -> list[Operator]:
     return [task.operators[int(step.strip("()").split()[0][1:])] for step in steps]
 
 
-def _read(op: Operator) -> list[int]:
-    return [*op.precondition, *(literal for condition, _, _ in op.effects for literal in condition)]
-
-
 def _pair(number: dict[int, int], literal: int) -> str:
     return f"{number[abs(literal) - 1]} {1 if literal > 0 else 0}"
 
 
-def _operator_lines(name: str, op: Operator, number: dict[int, int]) -> list[str]:
-    changed = {fact for _, fact, _ in op.effects}
-    pre = {abs(literal) - 1: 1 if literal > 0 else 0 for literal in op.precondition}
-    prevail = [_pair(number, literal) for literal in sorted(op.precondition, key=lambda c: number[abs(c) - 1])
-               if abs(literal) - 1 not in changed]
-    effects = sorted({(number[fact], pre.get(fact, -1), int(value),
-                       tuple(sorted((number[abs(c) - 1], 1 if c > 0 else 0) for c in condition)))
-                      for condition, fact, value in op.effects})
-    lines = ["begin_operator", name, str(len(prevail)), *prevail, str(len(effects))]
-    for var, before, after, condition in effects:
-        lines.append(" ".join([str(len(condition)), *(f"{v} {x}" for v, x in condition), str(var),
-                               str(before), str(after)]))
-    return lines + ["1", "end_operator"]
+def _operator_lines(name: str, op: Operator, pairs: dict[int, str], plain: dict[int, str]) -> list[str]:
+    """An operator's lines: its prevail conditions, then each effect as "conditions var pre
+    post", the variable's precondition (or -1) repeated in every effect on it."""
+    changed = {abs(literal) for literal in op.sets} | {abs(literal) for _, literal in op.conditional}
+    prevail = [pairs[c] for c in op.precondition if abs(c) not in changed]
+    pre = {abs(c): c for c in op.precondition if abs(c) in changed}
+    effects = []
+    for literal in op.sets:
+        before = pre.get(abs(literal))
+        effects.append(plain[literal] if before is None else f"0 {pairs[literal][:-2]} {pairs[before][-1]} "
+                       f"{pairs[literal][-1]}")
+    for condition, literal in op.conditional:
+        before = pre.get(abs(literal))
+        var, value = pairs[literal].split()
+        effects.append(" ".join([str(len(condition)), *(pairs[c] for c in condition), var,
+                                 "-1" if before is None else pairs[before][-1], value]))
+    return ["begin_operator", name, str(len(prevail)), *prevail, str(len(effects)), *effects,
+            "1", "end_operator"]
 
 
 def _text(output: str | bytes | None) -> str:

@@ -28,6 +28,7 @@ from __future__ import annotations
 import itertools
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from unified_planning.model import FNode, InstantaneousAction, Problem
 from unified_planning.model.types import Type
@@ -38,8 +39,9 @@ MAX_TERMS = 256  # disjuncts one condition may expand to before the task counts 
 # grounding is True, False, a literal, or ("&" | "|", parts).
 Literal = int
 Term = frozenset[Literal]  # a conjunction of literals
-_ALWAYS: list[Term] = [frozenset()]  # the disjuncts of an unconditional effect's condition, shared
-Formula = object
+_EMPTY: Term = frozenset()
+_ALWAYS: list[Term] = [_EMPTY]  # the disjuncts of an unconditional effect's condition, shared
+Formula = Any  # bool | Literal | tuple[str, tuple[Formula, ...]]
 # A lifted expression compiled once per action: (kind, ...), its arguments an object's name
 # or the index of a parameter (or of a universal effect's variable) in the binding.
 _CONST, _ATOM, _NOT, _AND, _OR, _EQ = range(6)
@@ -52,12 +54,21 @@ class NotGroundable(Exception):
 @dataclass(frozen=True)
 class Operator:
     """A ground action: the problem's action and its arguments (object names), its
-    precondition (a conjunction of literals) and its effects (condition, fact, value)."""
+    precondition (a conjunction of literals), its unconditional effects as the literals it
+    makes true (`sets`: +(i + 1) adds fact i, -(i + 1) deletes it) and its conditional
+    effects (condition, literal)."""
 
     action: str
     args: tuple[str, ...]
     precondition: Term
-    effects: tuple[tuple[Term, int, bool], ...]
+    sets: frozenset[Literal]
+    conditional: tuple[tuple[Term, Literal], ...] = ()
+
+    @property
+    def effects(self) -> list[tuple[Term, int, bool]]:
+        """Every effect as (condition, fact, value)."""
+        return [(c, abs(literal) - 1, literal > 0) for c, literal in
+                [*((_EMPTY, literal) for literal in sorted(self.sets, key=abs)), *self.conditional]]
 
 
 @dataclass(frozen=True)
@@ -107,13 +118,13 @@ class _Grounder:
         instances = [i for action in self.problem.actions for i in self._instances(action)]
         # A delete of a fact that no instance adds and that starts false changes nothing: the
         # universal "a moved thing leaves every place" is one delete per place.
-        addable = {fact for _, _, _, effects in instances for group in effects
-                   for _, fact, value in group if value} | {self.index[k] for k in self.start if k in self.index}
-        kept: dict[int, list[tuple[list[Term], int, bool]]] = {}
+        addable = {fact for _, _, _, effects in instances for group in effects for _, fact, value in group
+                   if value} | {self.index[k] for k in self.start if k in self.index}
+        blocks: dict[int, _Block] = {}
         operators = []
         for name, binding, condition, effects in instances:
-            ground = [e for group in effects
-                      for e in kept.setdefault(id(group), [e for e in group if e[2] or e[1] in addable])]
+            ground = [blocks[id(g)] if id(g) in blocks else blocks.setdefault(id(g), _Block(g, addable))
+                      for g in effects]
             for term in self._terms(condition):
                 op = _operator(name, binding, term, ground, self.max_terms)
                 if op is not None:
@@ -127,13 +138,13 @@ class _Grounder:
         by the instances that bind the parameters an effect reads alike."""
         slots = {p: i for i, p in enumerate(action.parameters)}
         precondition = self._static_first(_compile(_conjunction(action.preconditions), slots))
-        effects = []
+        effects: list[tuple] = []
         for effect in action.effects:
             variables = {v: len(slots) + i for i, v in enumerate(effect.forall)}
             every = {**slots, **variables}
-            fluent, condition = _compile(effect.fluent, every), _compile(effect.condition, every)
-            reads = sorted(i for i in _slots(fluent) | _slots(condition) if i < len(slots))
-            effects.append((fluent, effect.value.bool_constant_value(), condition,
+            fluent, when = _compile(effect.fluent, every), _compile(effect.condition, every)
+            reads = sorted(i for i in _slots(fluent) | _slots(when) if i < len(slots))
+            effects.append((fluent, effect.value.bool_constant_value(), when,
                             [self._domain(v.type) for v in effect.forall], reads, {}))
         for binding in itertools.product(*(self._domain(p.type) for p in action.parameters)):
             condition = self._evaluate(precondition, binding)
@@ -292,7 +303,7 @@ def _key(atom: FNode) -> tuple[str, tuple[str, ...]]:
 def _negation(formula: Formula) -> Formula:
     if isinstance(formula, int):
         return -formula
-    kind, parts = formula  # type: ignore[misc]
+    kind, parts = formula
     return ("|" if kind == "&" else "&", tuple(_negation(p) for p in parts))
 
 
@@ -320,7 +331,7 @@ def _dnf(formula: Formula, limit: int) -> list[Term]:
         return []
     if isinstance(formula, int):
         return [frozenset((formula,))]
-    kind, parts = formula  # type: ignore[misc]
+    kind, parts = formula
     if kind == "|":
         terms = list(dict.fromkeys(t for p in parts for t in _dnf(p, limit)))
     else:
@@ -338,39 +349,58 @@ def _consistent(term: Term, other: Term) -> bool:
     return not any(-literal in term for literal in other)
 
 
-def _operator(action: str, binding: tuple[str, ...], precondition: Term,
-              effects: list[tuple[list[Term], int, bool]], limit: int) -> Operator | None:
+class _Block:
+    """One effect group of `_Grounder._instances`, less the deletes of facts never true:
+    its unconditional adds and deletes as literals, and its conditional effects."""
+
+    def __init__(self, effects: list[tuple[list[Term], int, bool]], addable: set[int]) -> None:
+        self.adds = frozenset(fact + 1 for terms, fact, value in effects if terms is _ALWAYS and value)
+        self.deletes = frozenset(-(fact + 1) for terms, fact, value in effects
+                                 if terms is _ALWAYS and not value and fact in addable)
+        self.added = frozenset(-literal for literal in self.adds)  # the deletes these adds beat
+        self.conditional = [(terms, fact + 1 if value else -(fact + 1)) for terms, fact, value in effects
+                            if terms is not _ALWAYS and (value or fact in addable)]
+
+
+def _operator(action: str, binding: tuple[str, ...], precondition: Term, blocks: list[_Block],
+              limit: int) -> Operator | None:
     """One operator for one disjunct of an instance's precondition: each effect's condition
     read under the precondition, a delete of a fact guarded by "no add of it fires" (the
-    add wins), and the effects that change nothing dropped; None without effects."""
-    adds: dict[int, list[Term]] = {}
-    deletes: dict[int, list[Term]] = {}
-    for terms, fact, value in effects:
-        if terms is not _ALWAYS:
-            terms = [t - precondition for t in terms if _consistent(precondition, t)]
-            if not terms:
-                continue
-        (adds if value else deletes).setdefault(fact, []).extend(terms)
-    ground: list[tuple[Term, int, bool]] = []
-    for fact, terms in deletes.items():
-        literal = fact + 1
-        if -literal in precondition:
-            continue  # false already
-        if fact in adds:
-            guard = _folded([_folded([-c for c in t], disjunction=True) for t in adds[fact]], disjunction=False)
+    add wins), and the effects that change nothing dropped; None without effects. The
+    unconditional effects are set operations; only conditional ones, and deletes of what
+    a conditional effect adds, are taken one by one."""
+    adds = frozenset().union(*(b.adds for b in blocks))
+    beaten = frozenset().union(*(b.added for b in blocks))
+    sets = adds | (frozenset().union(*(b.deletes for b in blocks)) - beaten)
+    conditional: dict[Literal, list[Term]] = {}
+    for block in blocks:
+        for terms, literal in block.conditional:
+            under = [t - precondition for t in terms if _consistent(precondition, t)]
+            # An unconditional effect of the same covers it, as an unconditional add does a delete.
+            if under and literal not in sets and not (literal < 0 and -literal in sets):
+                conditional.setdefault(literal, []).extend(under)
+    # An unconditional add wins over a delete (above); an effect that its precondition makes
+    # a no-op goes; an unconditional delete of what a conditional effect adds becomes conditional.
+    sets -= precondition
+    guarded = [literal for literal in sets if literal < 0 and -literal in conditional]
+    if guarded:
+        sets -= set(guarded)
+        for literal in guarded:
+            conditional.setdefault(literal, []).append(_EMPTY)
+    effects: list[tuple[Term, Literal]] = []
+    for literal, terms in conditional.items():
+        if literal in precondition:
+            continue
+        if literal < 0 and -literal in conditional:
+            guard = _folded([_folded([-c for c in t], disjunction=True) for t in conditional[-literal]],
+                            disjunction=False)
             terms = [t | g for t in terms for g in _dnf(guard, limit) if _consistent(t, g)]
         for t in dict.fromkeys(terms) if len(terms) > 1 else terms:
-            if -literal not in t:
-                ground.append((t - {literal} if literal in t else t, fact, False))
-    for fact, terms in adds.items():
-        literal = fact + 1
-        if literal not in precondition:
-            for t in dict.fromkeys(terms) if len(terms) > 1 else terms:
-                if literal not in t:
-                    ground.append((t - {-literal} if -literal in t else t, fact, True))
-    if not ground:
+            if literal not in t:  # an effect that sets what its condition says is none
+                effects.append((t - {-literal} if -literal in t else t, literal))
+    if not sets and not effects:
         return None
-    return Operator(action, binding, precondition, tuple(ground))
+    return Operator(action, binding, precondition, sets, tuple(effects))
 
 
 def _pruned(keys: list[tuple[str, tuple[str, ...]]], initial: set[int], goal: Term,
@@ -383,26 +413,27 @@ def _pruned(keys: list[tuple[str, tuple[str, ...]]], initial: set[int], goal: Te
     if not goal <= reached:
         return GroundTask(names, frozenset(initial), goal, (), unsolvable=True)
 
+    # The literals of facts with one reachable value: always true.
     constant = frozenset(literal for literal in reached if -literal not in reached)
-
-    def varying(term: Term) -> Term:  # the literals of facts that take both values
-        return term - constant if term else term
-
     kept = []
     for op in operators:
-        if not op.precondition <= reached:
-            continue
-        effects = tuple((varying(c), fact, value) for c, fact, value in op.effects
-                        if c <= reached and (fact + 1 in reached) and -(fact + 1) in reached)
-        kept.append(Operator(op.action, op.args, varying(op.precondition), effects))
-    goal = varying(goal)
-    read = {abs(literal) - 1 for term in [goal, *(op.precondition for op in kept),
-                                          *(c for op in kept for c, _, _ in op.effects)] for literal in term}
+        if op.precondition <= reached:
+            conditional = tuple((c - constant, literal) for c, literal in op.conditional
+                                if c <= reached and literal not in constant)
+            kept.append(Operator(op.action, op.args, op.precondition - constant, op.sets - constant,
+                                 conditional))
+    goal = goal - constant
+    read: set[Literal] = set(goal)
+    for op in kept:
+        read.update(op.precondition)
+        for c, _ in op.conditional:
+            read.update(c)
+    read |= {-literal for literal in read}  # either value of a fact read
     operators = []
     for op in kept:
-        effects = tuple(e for e in op.effects if e[1] in read)
-        if effects:
-            operators.append(Operator(op.action, op.args, op.precondition, effects))
+        sets, conditional = op.sets & read, tuple((c, x) for c, x in op.conditional if x in read)
+        if sets or conditional:
+            operators.append(Operator(op.action, op.args, op.precondition, sets, conditional))
     return GroundTask(names, frozenset(initial), goal, tuple(operators))
 
 
@@ -411,15 +442,15 @@ def _reachable(reached: set[Literal], operators: list[Operator]) -> set[Literal]
     false but never make the other value unreachable (the relaxation): each operator's
     effects, grouped by condition, fire once all of the precondition's and the condition's
     literals are reached; a literal wakes the groups that wait for it."""
-    waiting: dict[Literal, list[list]] = {}
-    ready = []
+    waiting: dict[Literal, list[list[Any]]] = {}  # a literal -> the groups [missing, literals] it wakes
+    ready: list[list[Any]] = []
     for op in operators:
-        groups: dict[Term, list[Literal]] = {}
-        for condition, fact, value in op.effects:
-            groups.setdefault(condition, []).append(fact + 1 if value else -(fact + 1))
+        groups: dict[Term, Iterable[Literal]] = {_EMPTY: op.sets}
+        for condition, literal in op.conditional:
+            groups[condition] = {*groups.get(condition, ()), literal}
         for condition, literals in groups.items():
-            missing = [c for c in op.precondition | condition if c not in reached]
-            group = [len(missing), literals]
+            missing = (op.precondition | condition) - reached
+            group: list[Any] = [len(missing), literals]
             if missing:
                 for c in missing:
                     waiting.setdefault(c, []).append(group)

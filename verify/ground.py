@@ -102,6 +102,7 @@ class _Grounder:
             if value.bool_constant_value():
                 self.start.add(_key(atom))
         self.domains: dict[Type, tuple[str, ...]] = {}
+        self.effects: dict[tuple, list[tuple[list[Term], int, bool]]] = {}  # see `_instances`
         self.adds: set[str] = set()
         self.deletes: set[str] = set()
         for action in problem.actions:
@@ -135,7 +136,7 @@ class _Grounder:
     def _instances(self, action: InstantaneousAction) -> Iterable[tuple[str, tuple[str, ...], Formula, list]]:
         """Each instance of `action` whose precondition is not false: its name, binding,
         precondition and ground effects, in groups (condition, fact, value) that are shared
-        by the instances that bind the parameters an effect reads alike."""
+        by the instances, of any action, that bind the parameters an effect reads alike."""
         slots = {p: i for i, p in enumerate(action.parameters)}
         precondition = self._static_first(_compile(_conjunction(action.preconditions), slots))
         effects: list[tuple] = []
@@ -145,20 +146,25 @@ class _Grounder:
             fluent, when = _compile(effect.fluent, every), _compile(effect.condition, every)
             reads = sorted(i for i in _slots(fluent) | _slots(when) if i < len(slots))
             effects.append((fluent, effect.value.bool_constant_value(), when,
-                            [self._domain(v.type) for v in effect.forall], reads, {}))
+                            tuple(self._domain(v.type) for v in effect.forall), reads))
         for binding in itertools.product(*(self._domain(p.type) for p in action.parameters)):
             condition = self._evaluate(precondition, binding)
             if condition is False:
                 continue
             groups = []
-            for fluent, value, effect_condition, domains, reads, memo in effects:
-                key = tuple([binding[i] for i in reads])
-                if key not in memo:
-                    memo[key] = self._effects(fluent, value, effect_condition, domains, binding)
-                groups.append(memo[key])
+            for fluent, value, effect_condition, domains, reads in effects:
+                # The same effect, bound alike, in any action: the reduced problem has one
+                # action per thing, and most effects do not name it.
+                key = (fluent, value, effect_condition, domains, len(binding),
+                       tuple([binding[i] for i in reads]))
+                group = self.effects.get(key)
+                if group is None:
+                    group = self.effects[key] = self._effects(fluent, value, effect_condition, domains,
+                                                              binding)
+                groups.append(group)
             yield action.name, binding, condition, groups
 
-    def _effects(self, fluent: tuple, value: bool, condition: tuple, domains: list,
+    def _effects(self, fluent: tuple, value: bool, condition: tuple, domains: tuple,
                  binding: tuple[str, ...]) -> list[tuple[list[Term], int, bool]]:
         ground = []
         for values in itertools.product(*domains):

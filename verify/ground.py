@@ -14,8 +14,8 @@ disjunct, as the translator splits them. What the translator does after that is 
 too: an operator's effects on one fact follow PDDL's rule (a fact both added and deleted
 ends true: a delete fires only where no add does), effects that cannot change a fact are
 dropped, and a relaxed reachability analysis keeps the operators and facts a plan can reach,
-the facts with one reachable value become constants, and the effects on facts nothing reads
-go. The result is a `GroundTask` of binary facts, which `verify.downward` writes as
+the facts with one reachable value becoming constants. Beyond the translator, deletes of
+facts nothing adds and effects on facts nothing reads go. The result is a `GroundTask` of binary facts, which `verify.downward` writes as
 Fast Downward's SAS+ input.
 
 Anything outside the fragment raises `NotGroundable`, and the planner then gives the
@@ -63,12 +63,6 @@ class Operator:
     precondition: Term
     sets: frozenset[Literal]
     conditional: tuple[tuple[Term, Literal], ...] = ()
-
-    @property
-    def effects(self) -> list[tuple[Term, int, bool]]:
-        """Every effect as (condition, fact, value)."""
-        return [(c, abs(literal) - 1, literal > 0) for c, literal in
-                [*((_EMPTY, literal) for literal in sorted(self.sets, key=abs)), *self.conditional]]
 
 
 @dataclass(frozen=True)

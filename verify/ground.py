@@ -15,8 +15,8 @@ too: an operator's effects on one fact follow PDDL's rule (a fact both added and
 ends true: a delete fires only where no add does), effects that cannot change a fact are
 dropped, and a relaxed reachability analysis keeps the operators and facts a plan can reach,
 the facts with one reachable value becoming constants. Beyond the translator, deletes of
-facts nothing adds and effects on facts nothing reads go. The result is a `GroundTask` of binary facts, which `verify.downward` writes as
-Fast Downward's SAS+ input.
+facts nothing adds and effects on facts nothing reads go. The result is a `GroundTask`
+of binary facts, which `verify.downward` writes as Fast Downward's SAS+ input.
 
 Anything outside the fragment raises `NotGroundable`, and the planner then gives the
 problem to Fast Downward's own translator. Nothing here is trusted: a plan found on the

@@ -78,7 +78,7 @@ def test_a_problem_outside_the_grounding_goes_to_fast_downwards_translator(compi
     import verify.planner
     from verify.ground import NotGroundable
 
-    def decline(problem):
+    def decline(problem, **options):
         raise NotGroundable("declined for the test")
 
     monkeypatch.setattr(verify.planner, "ground", decline)

@@ -6,6 +6,8 @@ search; a problem outside the fragment goes to Fast Downward's translator."""
 
 from __future__ import annotations
 
+import time
+
 import pytest
 from unified_planning.model import Fluent, InstantaneousAction, Object, Problem, Variable
 from unified_planning.plans import ActionInstance, SequentialPlan
@@ -13,7 +15,7 @@ from unified_planning.shortcuts import BoolType, IntType, Not, Or, PlanValidator
 
 from domains.pddl.environment import quiet_environment
 from verify.downward import SUCCESS, UNSOLVABLE, UNSOLVED_INCOMPLETE, run_search, sas_text
-from verify.ground import NotGroundable, ground
+from verify.ground import NotGroundable, OutOfTime, ground
 from verify.planner import SEARCHES
 
 Place = UserType("Place")
@@ -155,3 +157,11 @@ def test_a_numeric_fluent_is_outside_the_fragment():
     problem.add_fluent(Fluent("count", IntType()), default_initial_value=0)
     with pytest.raises(NotGroundable):
         ground(problem)
+
+
+def test_grounding_stops_at_its_deadline():
+    """The planner's child answers by its time limit even while it grounds."""
+    problem = _problem([lambda at, sealed, coin, lit, ready, apple, pear, box, shelf: lit])
+    with pytest.raises(OutOfTime):
+        ground(problem, deadline=time.monotonic() - 1)
+    assert not ground(problem, deadline=time.monotonic() + 60).unsolvable

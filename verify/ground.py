@@ -26,6 +26,7 @@ ground task is mapped back and validated on the full problem by whoever called t
 from __future__ import annotations
 
 import itertools
+import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -49,6 +50,10 @@ _CONST, _ATOM, _NOT, _AND, _OR, _EQ = range(6)
 
 class NotGroundable(Exception):
     """The problem is outside the fragment grounded here, or grows too large grounded."""
+
+
+class OutOfTime(Exception):
+    """The grounding did not finish by its deadline."""
 
 
 @dataclass(frozen=True)
@@ -78,15 +83,16 @@ class GroundTask:
     unsolvable: bool = False
 
 
-def ground(problem: Problem, max_terms: int = MAX_TERMS) -> GroundTask:
-    """`problem` ground to binary facts and operators (see the module's docstring)."""
-    return _Grounder(problem, max_terms).task()
+def ground(problem: Problem, max_terms: int = MAX_TERMS, deadline: float | None = None) -> GroundTask:
+    """`problem` ground to binary facts and operators (see the module's docstring); raises
+    OutOfTime once `time.monotonic()` passes `deadline`."""
+    return _Grounder(problem, max_terms, deadline).task()
 
 
 class _Grounder:
-    def __init__(self, problem: Problem, max_terms: int) -> None:
+    def __init__(self, problem: Problem, max_terms: int, deadline: float | None) -> None:
         _check_fragment(problem)
-        self.problem, self.max_terms = problem, max_terms
+        self.problem, self.max_terms, self.deadline = problem, max_terms, deadline
         self.keys: list[tuple[str, tuple[str, ...]]] = []
         self.index: dict[tuple[str, tuple[str, ...]], int] = {}
         self.start: set[tuple[str, tuple[str, ...]]] = set()
@@ -117,15 +123,22 @@ class _Grounder:
                    if value} | {self.index[k] for k in self.start if k in self.index}
         blocks: dict[int, _Block] = {}
         operators = []
-        for name, binding, condition, effects in instances:
+        for count, (name, binding, condition, effects) in enumerate(instances):
+            if count % 256 == 0:
+                self._in_time()
             ground = [blocks[id(g)] if id(g) in blocks else blocks.setdefault(id(g), _Block(g, addable))
                       for g in effects]
             for term in self._terms(condition):
                 op = _operator(name, binding, term, ground, self.max_terms)
                 if op is not None:
                     operators.append(op)
+        self._in_time()
         return _pruned(self.keys, {self.index[k] for k in self.start if k in self.index},
                        goal[0], operators)
+
+    def _in_time(self) -> None:
+        if self.deadline is not None and time.monotonic() > self.deadline:
+            raise OutOfTime("grounding ran past its deadline")
 
     def _instances(self, action: InstantaneousAction) -> Iterable[tuple[str, tuple[str, ...], Formula, list]]:
         """Each instance of `action` whose precondition is not false: its name, binding,
@@ -141,7 +154,10 @@ class _Grounder:
             reads = sorted(i for i in _slots(fluent) | _slots(when) if i < len(slots))
             effects.append((fluent, effect.value.bool_constant_value(), when,
                             tuple(self._domain(v.type) for v in effect.forall), reads))
-        for binding in itertools.product(*(self._domain(p.type) for p in action.parameters)):
+        bindings = itertools.product(*(self._domain(p.type) for p in action.parameters))
+        for count, binding in enumerate(bindings):
+            if count % 256 == 0:
+                self._in_time()
             condition = self._evaluate(precondition, binding)
             if condition is False:
                 continue

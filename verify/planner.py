@@ -39,7 +39,7 @@ from domains.pddl.compile import CompiledProblem
 from domains.pddl.environment import quiet_environment
 from verify.downward import OUT_OF_MEMORY, OUT_OF_TIME, SUCCESS, UNSOLVED_INCOMPLETE, run_search
 from verify.downward import UNSOLVABLE as PROVEN_UNSOLVABLE
-from verify.ground import NotGroundable, ground
+from verify.ground import NotGroundable, OutOfTime, ground
 from verify.reduce import reduce_problem
 
 PLANNERS = ("fast-downward", "pyperplan")
@@ -169,6 +169,8 @@ def _reduced_first(compiled: CompiledProblem, problem: Problem, options: Symboli
             return TIMEOUT, [], f"no plan within {options.time_limit:g} s", {}
         status, raw, reason, statistics = _run_in_child(problem if reduced is None else reduced.problem,
                                                         replace(options, time_limit=left))
+        if status == TIMEOUT:  # named by the whole limit, not by what was left of it for this try
+            return TIMEOUT, [], f"no plan within {options.time_limit:g} s", statistics
         if reduced is None or status != UNSOLVABLE:
             return status, raw if reduced is None else reduced.full_plan(raw), reason, statistics
     raise AssertionError("unreachable: the last try returns")
@@ -249,10 +251,14 @@ def _solve(problem: Problem, options: SymbolicOptions, folder: Path) -> Outcome:
 
 
 def _solve_ground(problem: Problem, options: SymbolicOptions, folder: Path) -> Outcome:
-    """Ground `problem` here and run Fast Downward's search binary on it, within what is
-    left of the time limit; NotGroundable where the problem is outside the fragment."""
+    """Ground `problem` here and run Fast Downward's search binary on it, both within the
+    time limit (so the child answers by then, with no need of the grace); NotGroundable
+    where the problem is outside the fragment."""
     start = time.monotonic()
-    task = ground(problem)
+    try:
+        task = ground(problem, deadline=start + options.time_limit)
+    except OutOfTime:
+        return TIMEOUT, [], f"no plan within {options.time_limit:g} s", {}
     statistics = {"translator_seconds": time.monotonic() - start, "operators": float(len(task.operators))}
     if task.unsolvable:
         return UNSOLVABLE, [], "fast-downward: the goal is unreachable even with deletes ignored", statistics

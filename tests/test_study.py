@@ -14,7 +14,7 @@ from domains.pddl.compose import join
 from hybridplan.cli import main
 from hybridplan.meals import Meal, draw_meal
 from hybridplan.study import StudyPlan, run_study
-from hybridplan.study.approaches import TIME_LIMIT, judge, run_task
+from hybridplan.study.approaches import COMPILED_FEATURES, LPG, TIME_LIMIT, judge, run_task, unavailable
 from hybridplan.study.cases import CaseSpec, open_case
 from hybridplan.study.runner import StudyOptions, Task, _timed_out_before
 from hybridplan.study.schema import ROW_FIELDS, SCHEMA
@@ -52,6 +52,14 @@ def test_join_resets_a_shared_appliance_the_next_dish_starts_otherwise():
     leave = Subgoal(("switch",), "stove", "off" if starts_on else "on", "stove")
     plan = join(worlds, [(leave,), ()], DEFAULT_KITCHEN)
     assert plan == (leave, Subgoal(("switch",), "stove", "on" if starts_on else "off", "stove"))
+
+
+@pytest.mark.parametrize("recipe", SMALL)
+def test_lpgs_stated_reason_names_features_the_compiled_problems_have(recipe):
+    """The reason LPG is not run must stay true: its problems use what LPG cannot take."""
+    kind = open_case(_spec(recipe)).problem().problem.kind
+    assert set(COMPILED_FEATURES) <= set(kind.features)
+    assert unavailable(LPG)  # not installed, not loadable, or unable to take them
 
 
 def test_search_statistics_read_fast_downwards_log():

@@ -7,7 +7,9 @@
 - `fd-ff`: Fast Downward, eager greedy best-first search on the FF heuristic with
   preferred operators (`verify.planner.SEARCHES["ff-greedy"]`);
 - `pyperplan`: pyperplan's default (greedy best-first on h^FF), in Python;
-- `lpg`: LPG through up-lpg, where that package is installed.
+- `lpg`: LPG through up-lpg, named so that its absence is a stated result: it takes none of
+  the features the compiled recipes use (`LPG_LACKS`), and unified-planning's compilers
+  that remove them did not finish on the club sandwich in 5 minutes (docs/study.md).
 
 The planners get the case's compiled problem, and their time includes compiling it.
 Every plan, of every approach, is judged the same way (`judge`): the validator's verdict
@@ -38,15 +40,33 @@ PLANNERS = {FD_LAMA: SymbolicOptions(search="lama-first"), FD_FF: SymbolicOption
 TIME_LIMIT = "time limit"
 
 
+# What every compiled recipe's problem uses (tests/test_study.py holds this to a compiled
+# recipe's problem kind), in unified-planning's names for problem features.
+COMPILED_FEATURES = ("NEGATIVE_CONDITIONS", "DISJUNCTIVE_CONDITIONS", "CONDITIONAL_EFFECTS",
+                     "FORALL_EFFECTS")
+
+
 def unavailable(approach: str) -> str | None:
     """Why `approach` cannot run on this machine, or None when it can."""
     if approach == LPG:
-        # unified-planning's LPG engine comes with up-lpg, which is not a dependency; the
-        # study names it so that its absence is a stated result, not a silent omission.
-        found = importlib.util.find_spec("up_lpg") is not None
-        return "up-lpg is installed, but the study has no LPG engine wired in yet" if found \
-            else "up-lpg is not installed"
+        return _lpg_unavailable()
     return None
+
+
+def _lpg_unavailable() -> str:
+    """LPG (up-lpg, not a dependency) is unavailable: not installed, not loadable, or unable
+    to take the features of the compiled problems."""
+    if importlib.util.find_spec("up_lpg") is None:
+        return "up-lpg is not installed"
+    try:
+        from unified_planning.shortcuts import get_environment
+
+        supported = get_environment().factory.engine("lpg").supported_kind().features
+    except Exception as error:  # an installed engine that fails to load says why
+        return f"up-lpg does not load ({type(error).__name__}: {error})"[:200]
+    lacks = [f.lower().replace("_", " ") for f in COMPILED_FEATURES if f not in supported]
+    return f"LPG takes no {', '.join(lacks)}, which every compiled recipe has" if lacks \
+        else "the study has no LPG engine wired in"
 
 
 def check_approaches(names: Sequence[str]) -> None:

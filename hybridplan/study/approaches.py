@@ -19,6 +19,7 @@ against the gold plan. A planner that is out of time gives the reason "time limi
 
 from __future__ import annotations
 
+import importlib
 import importlib.util
 import time
 from collections.abc import Sequence
@@ -59,6 +60,7 @@ def _lpg_unavailable() -> str:
     if importlib.util.find_spec("up_lpg") is None:
         return "up-lpg is not installed"
     try:
+        importlib.import_module("up_lpg")  # unified-planning's factory hides why it failed
         from unified_planning.shortcuts import get_environment
 
         supported = get_environment().factory.engine("lpg").supported_kind().features

@@ -1,0 +1,134 @@
+"""The hand-checked unseen-recipe sets: every gold passes the learn filter's checks, a
+broken one does not, the files hold no row text, and the titles come back from ../shared."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+from domains.core import Subgoal
+from hybridplan.checked import (
+    CHECKED_DIR,
+    authored_samples,
+    check_gold,
+    check_plan,
+    checked_rows,
+    checked_selection,
+    gold_recipes,
+    read_gold,
+    web_samples,
+)
+from hybridplan.pseudo import DEVELOPMENT_ROWS, WEB_FILE, read_web_rows
+
+GOLDS = gold_recipes()
+
+
+def test_at_least_twenty_golds_from_the_development_half() -> None:
+    assert len(GOLDS) >= 20
+    assert all(1 <= g.row <= DEVELOPMENT_ROWS for g in GOLDS)
+    assert len(set(checked_rows())) == len(GOLDS)
+
+
+@pytest.mark.parametrize("gold", GOLDS, ids=lambda g: f"row{g.row}")
+def test_every_gold_passes_the_filters_checks(gold) -> None:
+    assert check_gold(gold.recipe) is None
+
+
+@pytest.mark.parametrize("gold", GOLDS, ids=lambda g: f"row{g.row}")
+def test_a_broken_gold_fails(gold) -> None:
+    """Dropping the first step leaves the next ones without what they need; a step on a
+    wrong object moves or works something the recipe has not got there."""
+    steps = list(gold.recipe.subgoals)
+    assert check_plan(gold.recipe, steps[1:]) is not None
+    first = steps[0]
+    other = next(i for i in gold.recipe.ingredients if i not in (first.object, first.target))
+    wrong = [replace(first, object=other), *steps[1:]]
+    assert check_plan(gold.recipe, wrong) is not None
+    assert check_plan(gold.recipe, [*steps, Subgoal(("pick-and-place",), "no such thing", "on", "plate")])
+
+
+def test_a_gold_whose_file_lost_a_unit_is_refused(tmp_path: Path) -> None:
+    """The file itself broken: a unit cut out of the middle no longer chains."""
+    gold = GOLDS[0]
+    text = gold.path.read_text()
+    units = text.split("//\n")
+    broken = tmp_path / gold.path.name
+    broken.write_text("//\n".join(units[:2] + units[3:]))
+    from domains.errors import HybridPlanError
+
+    try:
+        reason = check_gold(read_gold(broken).recipe)
+    except HybridPlanError as error:
+        reason = str(error)
+    assert reason is not None
+
+
+def test_the_files_hold_only_structure() -> None:
+    """No title, ingredient line or instruction of a row: the header names the row by number
+    and hash, and every other line is FOON's own format."""
+    for path in sorted(CHECKED_DIR.glob("*.txt")):
+        lines = path.read_text().splitlines()
+        header = [line for line in lines if line.startswith("#")]
+        assert [h.split(":")[0] for h in header] == ["# recipe", "# split", "# category", "# source",
+                                                    "# title-sha256"], path
+        assert re.fullmatch(r"r\d{4}-[0-9a-f]{12}\.txt", path.name)
+        for line in lines:
+            assert line.startswith(("#", "O\t", "S\t", "M\t", "//")), (path, line)
+
+
+def test_a_gold_without_its_row_is_refused(tmp_path: Path) -> None:
+    from domains.errors import FoonFormatError
+
+    text = GOLDS[0].path.read_text()
+    bad = tmp_path / "bad.txt"
+    bad.write_text(re.sub(r"# title-sha256: .*\n", "", text))
+    with pytest.raises(FoonFormatError, match="title-sha256"):
+        read_gold(bad)
+
+
+def test_authored_requests_carry_the_projects_gold() -> None:
+    unseen = authored_samples()
+    every = authored_samples(unseen_only=False)
+    assert len(unseen) == 6 and len(every) == 12
+    assert all(s.subgoals and sorted(s.ingredients) for s in every)
+
+
+@pytest.fixture(scope="module")
+def web_file() -> Path:
+    if not WEB_FILE.is_file():
+        pytest.skip(f"{WEB_FILE} is absent: the web golds' titles are read from ../shared")
+    return WEB_FILE
+
+
+def test_the_golds_are_the_documented_selection(web_file: Path, foon_dir: Path) -> None:
+    """The first rows by title hash among the development rows the title rule keeps,
+    less those the kitchen lacks the equipment for."""
+    picked = checked_selection(read_web_rows(web_file), len(GOLDS), foon_dir)
+    assert sorted(row for row, lacking in picked if lacking is None) == [g.row for g in GOLDS]
+    assert all(row <= DEVELOPMENT_ROWS for row, _ in picked)
+
+
+def test_web_titles_come_back_by_hash(web_file: Path) -> None:
+    samples = web_samples(web_file)
+    assert len(samples) == len(GOLDS)
+    for sample, gold in zip(samples, GOLDS, strict=True):
+        assert hashlib.sha256(sample.recipe.encode()).hexdigest() == gold.title_sha256
+        assert sorted(sample.ingredients) == sorted(gold.recipe.ingredients)
+
+
+def test_a_changed_row_is_refused(web_file: Path, tmp_path: Path) -> None:
+    from domains.errors import FoonFormatError
+
+    rows = web_file.read_text().splitlines()
+    first = GOLDS[0].row - 1
+    row = json.loads(rows[first])
+    rows[first] = json.dumps({**row, "title": row["title"] + " (edited)"})
+    changed = tmp_path / "recipes.jsonl"
+    changed.write_text("\n".join(rows) + "\n")
+    with pytest.raises(FoonFormatError, match="hash differs"):
+        web_samples(changed)

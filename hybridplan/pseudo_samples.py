@@ -1,0 +1,131 @@
+"""Pseudo recipes as the proposer's training data: learned FOON files, with object replacement.
+
+A folder that `python -m hybridplan.pseudo` (or `hybridplan learn`) wrote holds verified
+recipes. Each becomes a training recipe for `learned.dataset.build_dataset`, which samples
+it as it samples the project's own: object replacement (a random subset of its ingredient
+roles swapped for alternatives) and order replacement (independent neighbours swapped).
+The project's recipes have hand-written roles (`domains.cooking.substitutions.ROLES`); a
+pseudo recipe's roles come from the catalogue: for each ingredient, the catalogue entries
+of the same kind that afford everything the recipe's motions do to it
+(`required_affordances`), never a held-out substitute (those stay for the test split) and
+never a name already in the recipe. An ingredient that is itself held out is renamed to
+its first alternative first (or the recipe is left out when it has none), so that no
+training sample holds one.
+
+Pseudo recipes are many (hundreds) and each is one converter's reading, so each gets
+`SAMPLES_PER_RECIPE` draws, a tenth of a project recipe's. The training side's hook, once
+the project's dataset is built and before the model is fitted:
+
+    dataset = add_pseudo(dataset, folder)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import replace
+from pathlib import Path
+
+from domains.cooking.catalogue import CATALOGUE
+from domains.cooking.pantry import catalogue_typing
+from domains.cooking.substitutions import HELD_OUT, rename_ingredients, required_affordances
+from domains.errors import HybridPlanError, InvalidInputError
+from domains.recipe import TRAIN, Recipe
+from hybridplan.learning import is_recipe_file, learned_typing, read_learned
+from hybridplan.resolve import NameResolver
+from learned.dataset import Dataset, DatasetOptions, Sample, build_dataset, build_vocab
+
+ALTERNATIVES = 4  # per role, as the project's hand-written roles have three to five
+# A pseudo recipe is one of many: fewer draws each than a project recipe's 1,000.
+SAMPLES_PER_RECIPE = 100
+
+
+def read_pseudo(folder: Path, taken: Sequence[str] = ()) -> list[Recipe]:
+    """The recipe files of `folder`, as training recipes, in file-name order; a name met
+    before (or in `taken`, the project's recipes) is left out, and so is a file that does
+    not read. InvalidInputError when `folder` is not a folder."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise InvalidInputError(f"{folder}: no such folder of learned recipes")
+    seen = set(taken)
+    recipes = []
+    for path in sorted(folder.glob("*.txt")):
+        if not is_recipe_file(path):
+            continue
+        try:
+            recipe = read_learned(path)
+            recipe.subgoals  # noqa: B018 - a recipe whose subgoals cannot be derived is no sample
+        except HybridPlanError:
+            continue
+        if recipe.name not in seen and recipe.subgoals:
+            seen.add(recipe.name)
+            recipes.append(replace(recipe, split=TRAIN))
+    return recipes
+
+
+def catalogue_roles(recipe: Recipe, resolver: NameResolver | None = None,
+                    limit: int = ALTERNATIVES) -> dict[str, tuple[str, ...]]:
+    """Each ingredient of `recipe` -> the `limit` catalogue alternatives of its kind that
+    afford what the recipe does to it (none held out, none already in the recipe) whose
+    names are nearest its own in the text encoder (broth stands in for broth, not coffee)."""
+    typed = learned_typing(recipe)
+    names = set(recipe.ingredients)
+    resolver = resolver or NameResolver()
+    roles = {}
+    for ingredient in recipe.ingredients:
+        entry = CATALOGUE.get(typed.get(ingredient, ingredient)) or catalogue_typing(ingredient)
+        needs = required_affordances(recipe, ingredient)
+        fits = sorted(name for name, other in CATALOGUE.items()
+                      if other.kind == entry.kind and needs <= other.affordances
+                      and name not in names and name not in HELD_OUT)
+        if fits:
+            nearest = resolver.similarities([ingredient], fits)[0].argsort(descending=True)[:limit]
+            roles[ingredient] = tuple(fits[int(k)] for k in nearest)
+    return roles
+
+
+def without_held_out(recipe: Recipe, resolver: NameResolver | None = None) -> Recipe | None:
+    """`recipe` with each held-out ingredient renamed to its nearest catalogue alternative;
+    None when one has none."""
+    held = [i for i in recipe.ingredients if i in HELD_OUT]
+    if not held:
+        return recipe
+    roles = catalogue_roles(recipe, resolver)
+    if any(i not in roles for i in held):
+        return None
+    return rename_ingredients(recipe, {i: roles[i][0] for i in held})
+
+
+def pseudo_knowledge(folder: Path, taken: Sequence[str] = ()
+                     ) -> tuple[list[Recipe], dict[str, dict[str, tuple[str, ...]]]]:
+    """The folder's recipes, free of held-out ingredients, and their catalogue roles."""
+    resolver = NameResolver()
+    freed = (without_held_out(r, resolver) for r in read_pseudo(folder, taken))
+    recipes = [r for r in freed if r is not None]
+    return recipes, {r.name: catalogue_roles(r, resolver) for r in recipes}
+
+
+SAMPLE_OPTIONS = DatasetOptions(samples_per_recipe=SAMPLES_PER_RECIPE, test_fraction=0.0)
+
+
+def pseudo_samples(folder: Path, options: DatasetOptions = SAMPLE_OPTIONS, taken: Sequence[str] = ()
+                   ) -> list[Sample]:
+    """The folder's recipes (less those named in `taken`) sampled with object and order
+    replacement; every sample's split is "train"."""
+    recipes, roles = pseudo_knowledge(folder, taken)
+    if not recipes:
+        raise InvalidInputError(f"{folder}: no learned recipe file to sample")
+    knowledge: Sequence = recipes  # a Recipe's derived fields are cached properties
+    return build_dataset(knowledge, roles, HELD_OUT, options).splits["train"]
+
+
+def add_pseudo(dataset: Dataset, folder: Path | None, per_recipe: int = SAMPLES_PER_RECIPE) -> Dataset:
+    """`dataset` with the folder's pseudo samples added to its train split (drawn with the
+    dataset's seed) and its vocabulary rebuilt from that split, so that their action sets,
+    relations and products can be named; unchanged when `folder` is None. The test and
+    unseen splits stay the project's."""
+    if folder is None:
+        return dataset
+    options = replace(dataset.options, samples_per_recipe=per_recipe, test_fraction=0.0)
+    taken = sorted({s.recipe for samples in dataset.splits.values() for s in samples})
+    train = [*dataset.splits["train"], *pseudo_samples(folder, options, taken)]
+    return Dataset(dataset.options, build_vocab(train), {**dataset.splits, "train": train})

@@ -119,6 +119,7 @@ def test_web_titles_come_back_by_hash(web_file: Path) -> None:
     for sample, gold in zip(samples, GOLDS, strict=True):
         assert hashlib.sha256(sample.recipe.encode()).hexdigest() == gold.title_sha256
         assert sorted(sample.ingredients) == sorted(gold.recipe.ingredients)
+        assert sample.recipe.lower() not in gold.path.read_text().lower()  # the title stays out
 
 
 def test_a_changed_row_is_refused(web_file: Path, tmp_path: Path) -> None:

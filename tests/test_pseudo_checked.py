@@ -133,3 +133,22 @@ def test_a_changed_row_is_refused(web_file: Path, tmp_path: Path) -> None:
     changed.write_text("\n".join(rows) + "\n")
     with pytest.raises(FoonFormatError, match="hash differs"):
         web_samples(changed)
+
+
+def test_the_shipped_model_is_scored_on_both_sets(tmp_path: Path) -> None:
+    """The seen reference (training recipes told in the authored texts) is what the shipped
+    model knows, so it scores near-perfectly; the unseen sets are what the Pseudo column
+    measures. Without the web file the web set is skipped with its reason."""
+    from hybridplan.checked import score_checked
+    from learned.checkpoint import DEFAULT_CHECKPOINT, load_checkpoint
+    from learned.decode import Proposer
+
+    proposer = Proposer(load_checkpoint(DEFAULT_CHECKPOINT))
+    alone = score_checked(proposer, tmp_path / "absent.jsonl")
+    assert alone["recipes"] == 6 and "web" in alone["skipped"] and "web" not in alone["sets"]
+    assert alone["sets"]["authored_seen"]["success"] >= 0.9
+    assert 0.0 < alone["success"] < alone["sets"]["authored_seen"]["success"]
+    if WEB_FILE.is_file():
+        both = score_checked(proposer)
+        assert both["recipes"] == 6 + len(GOLDS) and not both["skipped"]
+        assert both["sets"]["web"]["recipes"] == len(GOLDS)

@@ -207,8 +207,17 @@ def generate(options: PseudoOptions, out: Path, progress: bool = True) -> dict:
     if progress and chosen:
         print(file=sys.stderr)
     manifest = _manifest(options, choices, results)
+    _drop_stale(out, {r["file"] for r in manifest["rows"] if "file" in r})
     write_atomic(out / MANIFEST, json.dumps(manifest, indent=1) + "\n")
     return manifest
+
+
+def _drop_stale(out: Path, kept: set[str]) -> None:
+    """Remove pseudo recipes an earlier run left in `out` that this run did not accept
+    (another threshold, a --limit draw), so the folder is what its manifest says."""
+    for path in out.glob("r[0-9][0-9][0-9][0-9]-*.txt"):
+        if path.name not in kept:
+            path.unlink()
 
 
 def _manifest(options: PseudoOptions, choices: Sequence[RowChoice], results: dict[int, Learned]) -> dict:

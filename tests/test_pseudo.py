@@ -97,6 +97,15 @@ def test_generate_writes_accepted_recipes_and_a_manifest_without_text(generated)
             assert words not in text
 
 
+def test_a_rerun_leaves_only_what_it_accepted(web_file: Path, tmp_path: Path) -> None:
+    first = generate(options(web_file), tmp_path, progress=False)
+    assert len(list(tmp_path.glob("*.txt"))) == 1
+    (tmp_path / "notes.txt").write_text("a user's own file stays\n")
+    again = generate(options(web_file, threshold=0.05), tmp_path, progress=False)
+    assert first["statuses"]["accepted"] == 1 and "accepted" not in again["statuses"]
+    assert [p.name for p in tmp_path.glob("*.txt")] == ["notes.txt"]
+
+
 def test_the_limit_draws_a_seeded_subset(web_file: Path) -> None:
     rows = read_web_rows(web_file)
     drawn = [c.status for c in select_rows(rows, options(web_file, limit=1))]

@@ -26,7 +26,7 @@ from domains.cooking.equipment import missing_equipment
 from domains.cooking.kitchen import DEFAULT_KITCHEN, Kitchen
 from domains.cooking.lift import lift_recipe
 from domains.cooking.pantry import Typing, catalogue_typing
-from domains.cooking.recipes import load_recipes, read_recipe
+from domains.cooking.recipes import load_recipes, motion_vocabulary, read_recipe
 from domains.cooking.render import steps_of
 from domains.errors import HybridPlanError
 from domains.foon.format import write_subgraph
@@ -42,8 +42,10 @@ from verify.sense import check_sense
 from verify.symbolic import validate
 
 ACCEPTED, REFUSED, FAILED = "accepted", "refused", "failed"
-# The verbs a step line may use: the cooking lexicon and the waits.
-VERBS = tuple(sorted({*LEXICON, *WAITS}))
+# The verbs a step line may use: the cooking lexicon, the waits, and the motion names the
+# project's own recipes use ("halve", "scramble", "turn on": a converter that may not write
+# them writes another verb of the same skill, "break" for a halving).
+VERBS = tuple(sorted({*LEXICON, *WAITS, *motion_vocabulary()}))
 
 
 @dataclass(frozen=True)

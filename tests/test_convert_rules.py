@@ -151,7 +151,9 @@ def test_a_product_is_named_by_the_word_the_text_gives_it():
                        "Fry the batter in a pan.", title="Crepes"))
     mixed = next(s for s in steps if s.product)
     assert mixed.product == "crepes batter" and set(mixed.objects) == {"flour", "egg", "milk"}
-    assert steps[-1] == StepLine("fry", ("crepes batter",), "in", "frying pan", "crepes")
+    # a heating makes no new thing: the batter is fried under its name, as the project's
+    # recipes bake the banana bread batter
+    assert steps[-1] == StepLine("fry", ("crepes batter",), "in", "frying pan")
 
 
 def test_head_nouns_plurals_and_whole_names_pick_the_right_ingredient():
@@ -162,13 +164,24 @@ def test_head_nouns_plurals_and_whole_names_pick_the_right_ingredient():
     assert moved[:4] == ["brown sugar", "olive oil", "chicken thigh", "tomato"]
 
 
-def test_the_dish_named_by_the_text_is_made_by_the_last_heating():
+def test_the_dish_named_by_the_text_is_what_the_last_heating_cooked():
     steps = lines(task(["egg", "cheese"], "Beat the eggs in a bowl and pour them into a pan.",
                        "Cook until set.", "Sprinkle the cheese over the omelette.",
                        title="Omelette"))
     cooked = next(s for s in steps if s.verb == "cook")
-    assert cooked.product == "omelette"
-    assert StepLine("sprinkle", ("cheese",), "on", "omelette") in steps
+    assert cooked == StepLine("cook", ("egg",), "in", "frying pan")
+    assert StepLine("sprinkle", ("cheese",), "on", "egg") in steps
+    assert not any(s.product for s in steps)
+
+
+def test_the_last_mixing_is_the_dish_unless_it_is_heated_after():
+    salad = lines(task(["tomato", "cucumber"], "Toss the tomatoes and cucumber in a bowl.",
+                       title="Summer Salad"))
+    assert salad[-1].product == "summer salad"
+    cake = lines(task(["flour", "egg"], "Mix the flour and eggs into a batter in a bowl.",
+                      "Pour it into a baking pan and bake.", title="Cake"))
+    assert [s.product for s in cake if s.product] == ["cake batter"]
+    assert cake[-1] == StepLine("bake", ("cake batter",), "in", "baking pan")
 
 
 def test_every_ingredient_is_used_and_the_unnamed_ones_are_said():

@@ -32,6 +32,7 @@ from dataclasses import dataclass, field, replace
 from domains.cooking.catalogue import Ingredient
 from domains.cooking.kitchen import DEFAULT_KITCHEN, Kitchen
 from domains.cooking.pantry import Typing, catalogue_typing, start_state
+from domains.cooking.recipes import motion_vocabulary, starting_forms
 from domains.errors import InvalidInputError
 from domains.foon.model import FunctionalUnit, ObjectNode, State, Subgraph
 from domains.foon.reading import Place
@@ -123,6 +124,18 @@ def participle(verb: str) -> str:
             and word[-2] in vowels and word[-3] not in vowels:
         return word + word[-1] + "ed"
     return word + "ed"
+
+
+def move_name(verb: str, reading: MotionReading) -> str:
+    """The knowledge base's name for a move: the verb itself where the project's recipes
+    use it as a motion (pour, sprinkle, crack, drizzle, serve, ladle) or where it changes
+    the form of what it moves (squeeze), else the name of its one moving skill ("place",
+    "put", "transfer" are pick-and-place, "spoon" is scoop), as those recipes write it."""
+    skills = set(reading.skills)
+    if verb in motion_vocabulary() or lemma(verb.split()[0]) in FORMING_MOVES \
+            or len(skills) != 1 or not skills <= MOVING_SKILLS:
+        return verb
+    return skills.pop()
 
 
 def work_state(verb: str, skills: set[str]) -> str:
@@ -243,7 +256,7 @@ class _Lifter:
         state = self.state
         key = f"pkg:{name}"
         state.labels[key] = ingredient.package
-        state.form[name] = [start_state(ingredient)]
+        state.form[name] = list(starting_forms().get(name) or (start_state(ingredient),))
         state.put(name, ("in", key))
 
     # --------------------------------------------------------------- checks and names
@@ -407,9 +420,9 @@ class _Lifter:
         if "open" in skills:
             return self.open_step(step)
         if skills & MOVING_SKILLS and self.moves_anything(step):
-            return self.move_step(step, skills)
+            return self.move_step(step, skills, move_name(verb, reading))
         if skills & MOVING_SKILLS and step.product:
-            return self.assemble(step, skills)
+            return self.assemble(step, skills, move_name(verb, reading))
         if skills & WORK_SKILLS:
             return self.work_step(step, skills)
         raise self.fail(f"{Why.NO_CHANGE}: {step.objects[0]!r} already lies {step.relation} "
@@ -502,7 +515,8 @@ class _Lifter:
         state.gone[old] = new
         self.renamed = {k: (new if v == old else v) for k, v in self.renamed.items()}
 
-    def move_step(self, step: StepLine, skills: set[str]) -> None:
+    def move_step(self, step: StepLine, skills: set[str], motion: str) -> None:
+        """Each object moved to the target, as one unit named `motion`."""
         target = self.place(step.target)
         things = [self.movable(name) for name in step.objects]
         for thing in things:
@@ -514,11 +528,11 @@ class _Lifter:
             if self.state.kind(thing) == "item" and self.state.kind(target) == CONTAINER \
                     and target in self.state.labels:
                 raise self.fail(f"{Why.WRONG_KIND} put {thing!r} into a package")
-            self.move(thing, step.relation, target, step.verb, self.tool(step.verb, skills, thing))
+            self.move(thing, step.relation, target, motion, self.tool(step.verb, skills, thing))
         if step.product:
-            self.make(step, things, target, skills)
+            self.make(step, things, target, skills, motion=motion)
 
-    def assemble(self, step: StepLine, skills: set[str]) -> None:
+    def assemble(self, step: StepLine, skills: set[str], motion: str) -> None:
         """A product put together where its parts already lie (the bread with its
         filling, on the plate, is a sandwich)."""
         target = self.place(step.target)
@@ -526,7 +540,7 @@ class _Lifter:
         inputs = [self.state.node(t, moves=True) for t in things]
         if self.state.kind(target) not in ("item", SURFACE):
             inputs.append(self.state.node(target))
-        self.make(step, things, target, skills, inputs)
+        self.make(step, things, target, skills, inputs, motion)
 
     def work_step(self, step: StepLine, skills: set[str]) -> None:
         state = self.state
@@ -565,7 +579,7 @@ class _Lifter:
         return "pour" if pours else "pick-and-place"
 
     def make(self, step: StepLine, things: list[str], target: str, skills: set[str],
-             inputs: list[ObjectNode] | None = None) -> None:
+             inputs: list[ObjectNode] | None = None, motion: str | None = None) -> None:
         """The step's product, where its parts lie; they are gone into it from here on.
         Its parts are its objects, with, for a mixture, all the vessel holds (a bowl is
         mixed whole) and, for things laid on food, that food (the topping spooned onto
@@ -605,7 +619,7 @@ class _Lifter:
         outputs = [node, *outputs]
         if state.is_holder(place[1]):
             outputs.append(state.node(place[1]))
-        self.add(inputs, step.verb, outputs)
+        self.add(inputs, motion or step.verb, outputs)
 
     # --------------------------------------------------------------- the end
 

@@ -14,12 +14,14 @@ from __future__ import annotations
 
 import difflib
 import re
+from collections import Counter
 from dataclasses import replace
 from functools import lru_cache
 from pathlib import Path
 
 from domains.errors import FoonFormatError, UnknownNameError
 from domains.foon.format import read_subgraph
+from domains.motions import normalise_motion
 from domains.recipe import TRAIN, UNSEEN, Recipe
 
 RECIPE_DIR = Path(__file__).resolve().parent / "recipes"
@@ -64,6 +66,34 @@ def _load() -> tuple[Recipe, ...]:
 def load_recipes() -> list[Recipe]:
     """Every shipped recipe, sorted by name (a fresh list; the Recipes are immutable)."""
     return list(_load())
+
+
+@lru_cache(maxsize=1)
+def motion_vocabulary() -> frozenset[str]:
+    """Every motion name the shipped recipes' units use ("pick-and-place", "pour", "halve",
+    "turn on"): the knowledge base's own words for what the robot does."""
+    return frozenset(normalise_motion(unit.motion_name) for recipe in _load()
+                     for unit in recipe.subgraph.units)
+
+
+@lru_cache(maxsize=1)
+def starting_forms() -> dict[str, tuple[str, ...]]:
+    """Each ingredient's form as the shipped recipes take it out of its package (bacon
+    sliced and raw, garlic in cloves, lettuce in leaves, feta crumbled): the physical
+    states of its first node in a recipe, the form most recipes give it (the first
+    recipe by name on a tie)."""
+    seen: dict[str, Counter[tuple[str, ...]]] = {}
+    for recipe in _load():
+        first: dict[str, tuple[str, ...]] = {}
+        for unit in recipe.subgraph.units:
+            for node in unit.inputs:
+                if node.label in recipe.ingredients and node.label not in first:
+                    first[node.label] = tuple(s.name for s in node.states
+                                              if s.relative is None and not s.contents)
+        for label, form in first.items():
+            if form:
+                seen.setdefault(label, Counter())[form] += 1
+    return {label: forms.most_common(1)[0][0] for label, forms in seen.items()}
 
 
 def recipe_names() -> tuple[str, ...]:

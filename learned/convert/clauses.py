@@ -57,6 +57,9 @@ on onto over until together""".split())
 # Fillers that would read as a verb phrase ("season to taste").
 _FILLERS = re.compile(r"\b(?:to taste|as needed|if needed|if desired|if using|as desired)\b")
 _LET = frozenset({"let", "allow", "leave"})
+# Where the objects two verbs share end: the rest of the phrase is the second verb's own.
+_SHARED_ENDS = frozenset({"in", "into", "on", "onto", "over", "to", "with", "from", "using",
+                          "by", ","})
 # Words that open a sentence with the place its first step works in.
 OPENERS = frozenset({"in", "into", "on", "using", "with"})
 _LET_REACH = 5  # "let the dough rest": the wait verb within this many words of "let"
@@ -137,6 +140,8 @@ def split_sentence(sentence: str) -> list[Clause]:
         words = part.split()
         opener: list[str] = []
         current: tuple[str, list[str], tuple[str, ...]] | None = None
+        sharing: list[int] = []  # clauses whose object is the next one's ("peel and chop")
+        start = len(clauses)
         i = 0
         while i < len(words):
             tail = current is not None and _in_tail(current[1])
@@ -150,6 +155,8 @@ def split_sentence(sentence: str) -> list[Clause]:
                 i += 1
                 continue
             if current is not None:
+                if current[1] in (["and"], ["or"]):
+                    sharing.append(len(clauses))
                 clauses.append(_clause(current, sentence, opener))
                 opener = []
             verb, span, carried = found
@@ -157,7 +164,18 @@ def split_sentence(sentence: str) -> list[Clause]:
             i += span
         if current is not None:
             clauses.append(_clause(current, sentence, opener))
+        for index in reversed(sharing):  # right to left: "peel, core and slice" chains
+            if index + 1 < len(clauses) and index >= start and not clauses[index].words:
+                clauses[index] = _shared(clauses[index], clauses[index + 1])
     return clauses
+
+
+def _shared(clause: Clause, following: Clause) -> Clause:
+    """A verb joined by "and" to the next one, with nothing of its own, acts on the next
+    one's objects ("peel and chop the onion" peels the onion): its words up to the first
+    preposition that names a place or a partner."""
+    cut = next((k for k, w in enumerate(following.words) if w in _SHARED_ENDS), len(following.words))
+    return Clause(clause.verb, following.words[:cut], clause.tail, clause.sentence)
 
 
 def _clause(current: tuple[str, list[str], tuple[str, ...]], sentence: str,

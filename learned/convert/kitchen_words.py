@@ -70,7 +70,11 @@ _CATEGORY_WORDS = (("board", "board"), ("plate", "plate"), ("platter", "plate"),
                    ("microwave", "microwave"), ("toaster", "toaster"), ("blender", "blender"))
 HEATED_ON_STOVE = frozenset({"pan", "pot"})
 HEATED_IN_OVEN = frozenset({"tray"})
+# Appliances that heat what lies in them, with no vessel of their own: a toaster.
+HEATED_INSIDE = frozenset({"toaster"})
 APPLIANCES = frozenset({"oven", "stove", "microwave", "toaster", "blender"})
+# Appliances food is put into and worked in as in a bowl: what is added next goes in too.
+WORKED_IN = frozenset({"blender"})
 # Things lie on these; everything else holds them in.
 ON_CATEGORIES = frozenset({"board", "plate", "stove"})
 

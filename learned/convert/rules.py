@@ -35,6 +35,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from domains.cooking.catalogue import Ingredient
+from domains.kinds import VESSEL_WORDS
 from domains.errors import InvalidInputError
 from domains.motions import LEXICON, WAITS, read_motion
 from domains.skills import MOVING_SKILLS, SKILLS
@@ -43,7 +44,9 @@ from learned.convert.clauses import Clause, split_clauses
 from learned.convert.kitchen_words import (
     APPLIANCES,
     HEATED_IN_OVEN,
+    HEATED_INSIDE,
     HEATED_ON_STOVE,
+    WORKED_IN,
     category,
     relation_to,
 )
@@ -171,7 +174,8 @@ class _Writer:
         self.used: set[str] = set()
         self.products: list[str] = []
         self.last: list[str] = []
-        self.vessel: str | None = None
+        self.vessel: str | None = None  # the kitchen object last worked in or on
+        self.bowl: str | None = None  # the vessel last filled that is no board or plate
         self.dish = clean_name(task.title) or "dish"
         self.first_work: dict[str, int] = {}  # vessel -> clause that first mixed or heated in it
         self.clause_index = 0
@@ -212,8 +216,12 @@ class _Writer:
         objects = list(dict.fromkeys(o for o in objects if o != target or objects == [target]))
         if written is None or not objects or len(self.lines) >= MAX_LINES:
             return
-        if not product and (self.repeats(written, objects, relation, target)
-                            or self.worked_since(written, objects, target)):
+        if not product and self.heats(written):
+            # heat only what the heating changes: a thing cooked since anything went in
+            # stays as it is ("bake 15 minutes, then bake 25 more" bakes the pie once)
+            objects = [o for o in objects if not self.worked_since(written, [o], target)]
+        if not objects or not product and (self.repeats(written, objects, relation, target)
+                                           or self.worked_since(written, objects, target)):
             return
         if len(objects) > MAX_OBJECTS:
             objects = self.within_limit(written, objects, relation, target)
@@ -224,6 +232,11 @@ class _Writer:
         self.used.update(o for o in objects if o in self.ingredients)
         if product:
             self.products.append(product)
+
+    @staticmethod
+    def heats(verb: str) -> bool:
+        reading = read_motion(verb)
+        return reading is not None and "heat" in reading.skills
 
     def within_limit(self, verb: str, objects: list[str], relation: str, target: str) -> list[str]:
         """The objects of a line over more things than the grammar lists, made few enough:
@@ -274,8 +287,9 @@ class _Writer:
                 continue
             done = read_motion(line.verb)
             skills = set(done.skills) if done is not None else set()
-            if work <= skills and line.target == target and set(objects) <= set(line.objects):
-                return True
+            made = {line.product} if line.product and "mix" in skills else set()
+            if work <= skills and line.target == target and set(objects) <= set(line.objects) | made:
+                return True  # a mixture is stirred as it is made: stirring it again alone is none
             if skills & MOVING_SKILLS and (line.target == target or line.target in objects
                                            or target in line.objects):
                 return False
@@ -319,7 +333,7 @@ class _Writer:
                 return [self.pan()]
             if set(plain) & _INDEFINITE:
                 return [self.free_like(place[0])]
-            return [place[0]]
+            return [self.in_use(place[0], plain)]
         if found is not None:
             name, how_well = found
             if direct and how_well >= EXACT and name in self.scene.merged:
@@ -327,7 +341,32 @@ class _Writer:
             return [self.scene.live(name)]
         if set(plain) & _PRONOUNS or (content and set(content) <= PRODUCT_WORDS | self.dish_words()):
             return self.recent(content)
-        return []
+        return self.worked_by(content)
+
+    def worked_by(self, content: list[str]) -> list[str]:
+        """A thing named by the work done to it ("the toast" is the bread toasted): the
+        things of the last line whose verb is the phrase's noun, as they are now."""
+        if len(content) != 1 or content[0] not in LEXICON:
+            return []
+        line = next((s for s in reversed(self.lines) if isinstance(s, StepLine)
+                     and s.verb == content[0]), None)
+        if line is None:
+            return []
+        return list(dict.fromkeys(self.scene.live(o) for o in line.objects if o not in self.kitchen))
+
+    def in_use(self, vessel: str, plain: list[str]) -> str:
+        """The vessel "the bowl" means: the one of its kind that holds food, when the one
+        the word names first holds none (a definite article names a vessel in use: the
+        bowl the penne was drained into); `vessel` when the phrase says more ("the mixing
+        bowl") or none of its kind is in use."""
+        kind = category(vessel)
+        if [w for w in plain if w not in ("the", "this", "that")] != [kind] or self.holds_food(vessel):
+            return vessel
+        used = [k for k in self.kitchen if category(k) == kind and self.holds_food(k)]
+        return self.bowl if self.bowl in used else (used[0] if used else vessel)
+
+    def holds_food(self, vessel: str) -> bool:
+        return any(t not in self.kitchen for t in self.scene.contents.get(vessel, []))
 
     def free_like(self, vessel: str) -> str:
         """The vessel "a bowl" means: `vessel` when it holds no food, else the first one of
@@ -363,8 +402,9 @@ class _Writer:
             if set(content) & set(name_words(product)) - {"mixture"}:
                 return [product]
         if set(content) & self.dish_words():
-            if self.dish_now():
-                return [self.products[-1]]
+            cooked = self.dish_now()
+            if cooked:
+                return cooked
             standing = self.dish_so_far()
             if standing:
                 return standing
@@ -388,34 +428,23 @@ class _Writer:
                 best = (count, held)
         return best[1]
 
-    def dish_now(self) -> bool:
-        """The text names the dish ("the omelette", "the cake"): the last heat line made it
-        (what it heated is all still there). True when a dish now exists."""
-        for index in range(len(self.lines) - 1, -1, -1):
-            line = self.lines[index]
+    def dish_now(self) -> list[str]:
+        """What the text means by the dish ("the omelette", "the cake") once a heat line
+        has cooked it: what the last heat line worked, while all of it is still there under
+        its own name. A heating makes no new thing (the project's recipes bake the banana
+        bread batter, and slice and serve it under that name), so the dish is the mixture
+        or food that was cooked. Empty when nothing stands so."""
+        for line in reversed(self.lines):
             if not isinstance(line, StepLine):
                 continue
-            if line.product == self.dish or (line.product and self.dish in self.products):
-                return line.product == self.dish
             reading = read_motion(line.verb)
             if reading is None or reading.skills != ("heat",):
                 continue
             live = [o for o in line.objects if self.scene.live(o) == o]
-            if line.product or len(live) != len(line.objects) or \
-                    any(self.place_of(o) != line.target for o in live):
-                return False  # what it heated went on since: it is no dish yet
-            dish = self.new_product(self.dish)
-            self.lines[index] = StepLine(line.verb, line.objects, line.relation, line.target, dish)
-            gone = set(line.objects)
-            for later in range(index + 1, len(self.lines)):
-                step = self.lines[later]
-                if isinstance(step, StepLine) and gone & set(step.names()):
-                    self.lines[later] = self.renamed(step, gone, dish)
-            self.products.append(dish)
-            self.dish = dish
-            self.scene.merge(list(line.objects), dish, line.target)
-            return True
-        return False
+            if len(live) != len(line.objects) or any(self.place_of(o) != line.target for o in live):
+                return []  # what it heated went on since: it is no dish yet
+            return live
+        return []
 
     def group(self, plain: list[str]) -> list[str] | None:
         """"the dry ingredients", "the wet ingredients", "the remaining ingredients"."""
@@ -439,15 +468,23 @@ class _Writer:
 
     def segments(self, words: tuple[str, ...], particles: bool) -> list[tuple[str, list[str]]]:
         """(preposition, words) pieces of a clause; "" for the direct objects. With
-        `particles` (a mixing or adding verb) a first "in" is part of the verb ("stir in
-        the garlic"); else it is a place ("dredge in the flour")."""
+        `particles` (a mixing or moving verb) a first "in" that names no kitchen object
+        after it is part of the verb ("stir in the garlic", "sprinkle in the salt", "crack
+        in the egg"); before a vessel ("put in the oven") or after any other verb
+        ("dredge in the flour") it is a place."""
         pieces: list[tuple[str, list[str]]] = [("", [])]
         for i, word in enumerate(words):
-            if word in _PREPS and not (i == 0 and word in _PARTICLES and particles):
+            if word in _PREPS and not (i == 0 and word in _PARTICLES and particles
+                                       and not self.names_vessel(words[1:])):
                 pieces.append((word, []))
             else:
                 pieces[-1][1].append(word)
         return pieces
+
+    def names_vessel(self, words: tuple[str, ...]) -> bool:
+        """Whether the words up to the next preposition or comma name a kitchen object."""
+        cut = next((k for k, w in enumerate(words) if w in _PREPS or w in (",", ";")), len(words))
+        return kitchen_object(list(words[:cut]), self.kitchen) is not None
 
     def phrases(self, words: list[str], direct: bool = False) -> list[str]:
         """Every name the comma- and and-separated phrases of `words` mean, in order."""
@@ -538,8 +575,10 @@ class _Writer:
                 self.scene.cracked.add(thing)
             self.scene.put(thing, target)
         self.last = list(things)
-        if target in self.kitchen and category(target) not in APPLIANCES:
+        if target in self.kitchen and (category(target) not in APPLIANCES or category(target) in WORKED_IN):
             self.vessel = target
+            if category(target) not in ("board", "plate"):
+                self.bowl = target
 
     def to_heat(self, vessel: str) -> None:
         """Set `vessel` where it heats (a pan on the switched-on stove, a baking pan in the
@@ -573,7 +612,8 @@ class _Writer:
         verb = clause.verb
         reading = read_motion(verb)
         skills = reading.skills if reading is not None else ()
-        pieces = self.segments(clause.words, skills == ("mix",) or verb in ("add", "pour"))
+        pieces = self.segments(clause.words, skills == ("mix",) or verb == "add"
+                               or bool(skills) and set(skills) <= MOVING_SKILLS)
         direct = self.phrases(pieces[0][1], direct=True)
         self.clause_direct = direct
         with_names = [n for prep, ws in pieces if prep == "with"
@@ -586,6 +626,8 @@ class _Writer:
             for appliance in [d for d in direct if category(d) in APPLIANCES] or ["oven"]:
                 if appliance in self.kitchen:
                     self.switch_on(appliance)
+        elif verb == "open":
+            self.open_package(verb, direct, clause.words)
         elif skills == ("heat",) or verb == "stir-fry":
             self.heat(verb, direct + [w for w in with_names if w not in direct], target)
         elif skills == ("mix",):
@@ -634,7 +676,9 @@ class _Writer:
         if onto_food is not None and verb in _ON_FOOD_VERBS:
             self.move(verb if verb != "top" else "place", things, onto_food, "on")
             return
-        place = target or self.vessel or self.default_vessel("mix")
+        if onto_food is not None and verb in _MOVE_VERBS and self.loose_in(onto_food):
+            target = self.loose_in(onto_food)
+        place = target or self.work_vessel() or self.default_vessel("mix")
         if category(place) in APPLIANCES and place in ("oven", "microwave"):
             # food goes into the oven in its vessel: "place the bars in the oven"
             for thing in things:
@@ -646,9 +690,39 @@ class _Writer:
             return
         if category(place) in HEATED_ON_STOVE:
             self.to_heat(place)
-        if category(place) not in APPLIANCES:
+        if category(place) not in APPLIANCES or category(place) in WORKED_IN:
             self.vessel = place
         self.move(verb, things, place)
+
+    def work_vessel(self) -> str | None:
+        """Where a step that names no place moves things: the vessel last worked in, but
+        the vessel last filled after a cut (the board is where things are cut, not where
+        "add it too" puts them)."""
+        if self.vessel is not None and category(self.vessel) == "board" and self.bowl is not None:
+            return self.bowl
+        return self.vessel
+
+    def loose_in(self, food: str) -> str | None:
+        """The vessel `food` lies in among other food (the penne in the bowl with the
+        pesto, the onion in the pan): what is put over it goes into that vessel, as the
+        project's recipes write it; None for food on a board or a plate, or alone, or on
+        other food (the bananas laid on the wafers are topped as they lie)."""
+        place = self.place_of(food)
+        if place is None or place not in self.kitchen or category(place) in ("board", "plate"):
+            return None
+        others = [t for t in self.scene.contents.get(place, []) if t != food and t not in self.kitchen]
+        return place if others else None
+
+    def open_package(self, verb: str, named: list[str], words: tuple[str, ...]) -> None:
+        """"Open the jar of pesto": an ingredient not yet used is opened in its package,
+        named as the text names it ("jar", "can", "box"), else as the catalogue packs it."""
+        said = next((w for w in words if w in VESSEL_WORDS), None)
+        for thing in named:
+            entry = self.entry(thing)
+            if thing in self.used or thing not in self.ingredients or entry is None:
+                continue
+            self.emit(verb, [thing], "in", said or entry.package)
+            self.last = [thing]
 
     def cover(self, verb: str, direct: list[str], with_names: list[str], target: str | None,
               onto_food: str | None) -> None:
@@ -659,6 +733,8 @@ class _Writer:
         else:
             moved, covered = self.things(direct), []
         food = next((c for c in covered if c not in self.kitchen), None) or onto_food
+        if food is not None and self.loose_in(food):
+            target, food = self.loose_in(food), None
         if food is None and with_names and not covered and self.last:
             # "dust with sugar": onto the thing last worked where it lies on a board or a
             # plate, into its vessel where it is one of what a bowl or a pan holds; "top
@@ -673,7 +749,7 @@ class _Writer:
             # what is worked next: the dredged chicken, but the omelette under the cheese
             self.last = moved if verb in ("coat", "roll") else [food]
             return
-        place = next((c for c in covered if c in self.kitchen), None) or target or self.vessel
+        place = next((c for c in covered if c in self.kitchen), None) or target or self.work_vessel()
         place = place or self.default_vessel("mix")
         self.move(written, moved, place)
 
@@ -749,6 +825,12 @@ class _Writer:
         heats = HEATED_IN_OVEN if kind == "bake" else HEATED_ON_STOVE | HEATED_IN_OVEN
         if kind == "microwave":
             heats = frozenset({"bowl", "cup", "plate"})
+        if vessel is not None and category(vessel) in HEATED_INSIDE:
+            # bread put in the toaster is toasted there: the appliance is its own vessel
+            self.emit(verb, things or [t for t in self.scene.contents.get(vessel, [])
+                                       if t not in self.kitchen], "in", vessel)
+            self.last = things or self.last
+            return
         if vessel is None or category(vessel) not in heats:
             source = vessel
             vessel = self.default_vessel(kind)
@@ -759,12 +841,24 @@ class _Writer:
         self.move("add", [t for t in things if self.place_of(t) != vessel], vessel)
         if category(vessel) not in HEATED_ON_STOVE:
             self.to_heat(vessel)
-        held = things or [t for t in self.scene.contents.get(vessel, []) if t not in self.kitchen]
+        held = things or self.to_cook(vessel)
         if held:
             self.first_work.setdefault(vessel, self.clause_index)
             self.emit(verb, held, relation_to(vessel), vessel)
             self.last = held
         self.vessel = vessel
+
+    def to_cook(self, vessel: str) -> list[str]:
+        """What a heating that names nothing cooks in `vessel`: what it holds that no line
+        heated yet, less the oil it is cooked in ("add the onion to the melted butter and
+        cook until soft" cooks the onion; the garlic fried in the oil), else all it holds."""
+        held = [t for t in self.scene.contents.get(vessel, []) if t not in self.kitchen]
+        fresh = [t for t in held if t not in self.scene.heated and not self.is_fat(t)]
+        return fresh or held
+
+    def is_fat(self, thing: str) -> bool:
+        entry = self.entry(thing)
+        return entry is not None and entry.kind == "oil"
 
     def serve(self, named: list[str], with_names: list[str], target: str | None) -> None:
         things = self.things([n for n in named if n not in with_names])
@@ -833,10 +927,10 @@ class _Writer:
             self.last = last
 
     def name_dish(self) -> None:
-        """The recipe's last making step makes the dish, named for the title: the last mix
-        that made a product, or the last heat line over a mixture or several things (the
-        lines after it name the dish for what it was made of). Nothing to do when the text
-        named the dish already (`dish_now`)."""
+        """The recipe's last mixing makes the dish, named for the title, when nothing heats
+        what it made afterwards: a mixture that is then baked or cooked is the batter or
+        mixture the text named, as the project's recipes keep it (a heating makes no new
+        thing, see `dish_now`). The lines after it name the dish."""
         if self.dish in self.products:
             return
         for index in range(len(self.lines) - 1, -1, -1):
@@ -846,11 +940,9 @@ class _Writer:
             reading = read_motion(line.verb)
             skills = reading.skills if reading is not None else ()
             if line.product and "mix" in skills:
+                if self.heated_later(line.product, index):
+                    return
                 gone, made = {line.product}, line
-                break
-            if skills == ("heat",) and not line.product and \
-                    (len(line.objects) > 1 or set(line.objects) & set(self.products)):
-                gone, made = set(line.objects), line
                 break
         else:
             return
@@ -861,6 +953,15 @@ class _Writer:
             if isinstance(step, StepLine) and gone & set(step.names()):
                 self.lines[later] = self.renamed(step, gone, dish)
         self.products.append(dish)
+
+    def heated_later(self, product: str, index: int) -> bool:
+        """Whether a line after `index` heats `product`."""
+        for line in self.lines[index + 1:]:
+            if isinstance(line, StepLine) and product in line.objects:
+                reading = read_motion(line.verb)
+                if reading is not None and "heat" in reading.skills:
+                    return True
+        return False
 
     @staticmethod
     def renamed(line: StepLine, gone: set[str], dish: str) -> StepLine:

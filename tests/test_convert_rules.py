@@ -363,3 +363,101 @@ def test_peeling_then_cutting_the_same_thing_are_two_steps():
 def test_a_dish_name_from_its_title_ends_on_a_word_of_its_own():
     assert clean_name("Tomato Pasta with Eggplant and Ricotta") == "tomato pasta with eggplant"
     assert clean_name("Restaurant Ranch Dressing Recipe") == "restaurant ranch dressing"
+
+
+# ----------------------------------------------------------------------------- rules of reading
+
+
+def test_two_verbs_joined_by_and_share_the_object_that_follows():
+    clauses = split_clauses(("Peel and chop the onion on a cutting board, then stir and cook.",))
+    assert [(c.verb, c.words) for c in clauses[:2]] == [
+        ("peel", ("the", "onion")), ("chop", ("the", "onion", "on", "a", "cutting", "board"))]
+    assert [c.words for c in clauses[2:]] == [(), ()]  # nothing follows to share
+    steps = lines(task(["onion"], "Peel and dice the onion."))
+    assert [s.verb for s in steps if s.objects == ("onion",)][-2:] == ["peel", "dice"]
+
+
+def test_in_after_a_moving_verb_is_a_particle_unless_a_vessel_follows():
+    steps = lines(task(["egg", "salt", "pepper"], "Crack the eggs into a bowl.",
+                       "Sprinkle in the salt and pepper.", "Crack in the egg."))
+    assert StepLine("sprinkle", ("salt", "pepper"), "in", "mixing bowl") in steps
+    placed = lines(task(["potato"], "Put the potato in a baking pan.", "Put in the oven and bake."))
+    assert StepLine("place", ("baking pan",), "in", "oven") in placed
+
+
+def test_a_heating_that_names_nothing_cooks_what_is_not_cooked_yet():
+    steps = lines(task(["butter", "onion"], "Melt the butter in a pot.",
+                       "Add the onion and cook until soft."))
+    assert StepLine("cook", ("onion",), "in", "pot") in steps
+    fried = lines(task(["olive oil", "garlic"], "Pour the oil into a skillet.",
+                       "Add the garlic and fry briefly."))
+    assert fried[-1] == StepLine("fry", ("garlic",), "in", "frying pan")  # the oil fries it
+
+
+def test_a_heating_or_stirring_that_changes_nothing_is_not_written():
+    baked = lines(task(["flour", "egg"], "Mix the flour and eggs in a bowl.",
+                       "Pour into a baking pan. Bake for 15 minutes, then bake 25 minutes more."))
+    assert [s.verb for s in baked].count("bake") == 1
+    stirred = lines(task(["flour", "sugar"], "Whisk the flour and sugar in a bowl.",
+                         "Stir the mixture."))
+    assert [s.verb for s in stirred if s.verb in ("whisk", "stir")] == ["whisk"]
+
+
+def test_a_blender_is_filled_and_worked_in_as_a_bowl():
+    steps = lines(task(["mango", "milk"], "Put the mango in the blender.", "Pour in the milk.",
+                       "Blend until smooth."))
+    assert StepLine("pour", ("milk",), "in", "blender") in steps
+    assert steps[-1].verb == "blend" and steps[-1].target == "blender"
+
+
+def test_add_after_a_cut_goes_into_the_vessel_last_filled_not_the_board():
+    steps = lines(task(["egg", "ham", "bell pepper"], "Crack the eggs into a bowl.",
+                       "Dice the ham and add it to the eggs.", "Dice the bell pepper and add it too."))
+    assert StepLine("place", ("bell pepper",), "in", "mixing bowl") in steps
+
+
+def test_the_bowl_is_the_one_in_use():
+    steps = lines(task(["penne", "cherry tomato"], "Boil the penne and drain it into a large bowl.",
+                       "Halve the tomatoes and add them to the bowl."))
+    assert any(s.objects == ("cherry tomato",) and s.target == "large bowl" for s in steps)
+
+
+def test_a_topping_over_food_loose_in_a_bowl_goes_into_the_bowl():
+    steps = lines(task(["penne", "pesto", "parmesan cheese"], "Put the penne in a large bowl.",
+                       "Spoon the pesto over the penne.", "Grate the parmesan and sprinkle it over the penne."))
+    assert StepLine("sprinkle", ("parmesan cheese",), "in", "large bowl") in steps
+    laid = lines(task(["bread", "tomato"], "Lay the bread on a plate.", "Put the tomato on the bread."))
+    assert StepLine("place", ("tomato",), "on", "bread") in laid  # on a plate: onto the food
+
+
+def test_opening_a_package_is_written_before_the_first_use():
+    t = task(["pesto"], "Open the jar of pesto and spoon it into a bowl.")
+    steps = lines(t)
+    assert steps[:2] == (StepLine("open", ("pesto",), "in", "jar"),
+                         StepLine("spoon", ("pesto",), "in", "mixing bowl"))
+    assert lifted(t).subgraph.units[0].motion_name == "open"  # the jar starts closed
+
+
+def test_the_toaster_toasts_what_lies_in_it_and_the_toast_is_the_bread():
+    steps = lines(task(["bread", "butter"], "Put the bread in the toaster and toast it.",
+                       "Spread the butter on the toast."))
+    assert StepLine("toast", ("bread",), "in", "toaster") in steps
+    assert StepLine("spread", ("butter",), "on", "bread") in steps
+
+
+def test_a_verb_governing_two_object_and_place_pairs_is_understood_in_the_second():
+    clauses = split_clauses(("Lay the lettuce on the bread and the tomato on the lettuce.",))
+    assert [(c.verb, c.words) for c in clauses] == [
+        ("place", ("the", "lettuce", "on", "the", "bread")),
+        ("place", ("the", "tomato", "on", "the", "lettuce"))]
+    assert len(split_clauses(("Stir in the flour and the milk in a pot.",))) == 1  # a particle
+
+
+def test_a_thing_laid_on_food_lies_on_it_and_the_top_of_a_stack_is_seasoned():
+    steps = lines(task(["bread", "cheese", "tomato", "pepper", "olive oil"],
+                       "Lay the bread on a cutting board, lay the cheese on it and the tomato on the cheese.",
+                       "Sprinkle with pepper.", "Drizzle the olive oil over the top."))
+    assert StepLine("place", ("cheese",), "on", "bread") in steps
+    assert StepLine("place", ("tomato",), "on", "cheese") in steps
+    assert StepLine("sprinkle", ("pepper",), "on", "tomato") in steps
+    assert StepLine("drizzle", ("olive oil",), "on", "tomato") in steps

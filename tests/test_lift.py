@@ -13,7 +13,7 @@ from domains.cooking.catalogue import affordances_of
 from domains.cooking.kitchen import DEFAULT_KITCHEN, Kitchen, KitchenObject
 from domains.cooking.lift import LiftError, Why, lift_recipe, participle
 from domains.cooking.pantry import catalogue_typing, start_state
-from domains.cooking.recipes import get_recipe, load_recipes, recipe_names
+from domains.cooking.recipes import get_recipe, load_recipes, motion_vocabulary, recipe_names, starting_forms
 from domains.cooking.render import steps_of
 from domains.foon.format import format_subgraph, parse_subgraph, read_subgraph
 from domains.foon.graph import goal_nodes
@@ -98,7 +98,7 @@ def test_round_trip_progress_lines_reach_the_target():
           f"FOON progress lines identical {agreement.rate:.3f} "
           f"({agreement.identical}/{agreement.total})")
     assert measured.success_rate >= 0.9
-    assert agreement.rate >= 0.85
+    assert agreement.rate >= 0.95  # 0.901 before moves and forms were named as the recipes name them
 
 
 def test_the_28_written_as_a_cook_would_still_lift_to_their_gold():
@@ -153,6 +153,34 @@ def test_ingredients_start_in_their_catalogue_package_in_their_form():
     assert recipe.reading.initial_places["honey"] == ("in", "jar")
     assert first["water"].state_names()[0] == "liquid"
     assert first["lemon"].state_names()[0] == "whole"
+
+
+def test_a_move_is_named_as_the_knowledge_base_names_it():
+    """A plain move is its skill's name in the project's recipes (place and put are
+    pick-and-place, spoon is scoop); a verb those recipes use, or one that changes the
+    form of what it moves, keeps its own name."""
+    steps = parse_steps("place | bread | on | cutting board\nput | tomato | on | cutting board\n"
+                        "spoon | yogurt | in | mixing bowl\nsqueeze | lemon | in | mixing bowl\n"
+                        "pour | milk | in | mixing bowl\nserve | bread | on | plate\n")
+    recipe = lift_recipe("test", ["bread", "tomato", "yogurt", "lemon", "milk"], steps)
+    assert [u.motion_name for u in recipe.subgraph.units] == [
+        "pick-and-place", "pick-and-place", "scoop", "squeeze", "pour", "serve"]
+    assert {"pick-and-place", "scoop", "halve", "turn on"} <= motion_vocabulary()
+    assert not {"place", "put", "spoon"} & motion_vocabulary()
+
+
+def test_an_ingredient_starts_in_the_form_the_project_recipes_give_it():
+    """Bacon comes sliced and raw, garlic in cloves, feta crumbled (as the recipes take
+    them out of their packages); what no recipe names is formed by its kind."""
+    recipe = lift_recipe("test", ["bacon", "garlic", "feta cheese", "smoked ham"], parse_steps(
+        "fry | bacon | in | frying pan\nmince | garlic | on | cutting board\n"
+        "place | feta cheese | on | plate\nplace | smoked ham | on | plate\n"))
+    first = recipe.reading.first_nodes
+    assert first["bacon"].state_names()[:2] == ("sliced", "raw")
+    assert first["garlic"].state_names()[0] == "clove"
+    assert first["feta cheese"].state_names()[0] == "crumbled"
+    assert first["smoked ham"].state_names()[0] == start_state(catalogue_typing("smoked ham"))
+    assert starting_forms()["bacon"] == ("sliced", "raw") and "smoked ham" not in starting_forms()
 
 
 def test_a_step_that_opens_a_package_first_finds_it_closed():

@@ -57,6 +57,8 @@ on onto over until together""".split())
 # Fillers that would read as a verb phrase ("season to taste").
 _FILLERS = re.compile(r"\b(?:to taste|as needed|if needed|if desired|if using|as desired)\b")
 _LET = frozenset({"let", "allow", "leave"})
+# Places that end an object in a gapped pair ("the lettuce on the bread and the tomato on ...").
+_GAP_PLACES = frozenset({"on", "onto", "over", "atop", "in", "into"})
 # Where the objects two verbs share end: the rest of the phrase is the second verb's own.
 _SHARED_ENDS = frozenset({"in", "into", "on", "onto", "over", "to", "with", "from", "using",
                           "by", ","})
@@ -189,6 +191,23 @@ def _clause(current: tuple[str, list[str], tuple[str, ...]], sentence: str,
     return Clause(verb, tuple(words[:cut] + place), tuple(words[cut:]), sentence)
 
 
+def gapped(clause: Clause) -> list[Clause]:
+    """A clause whose verb governs two object-and-place pairs joined by "and" ("lay the
+    lettuce on the bread and the tomato on the lettuce"): one clause a pair, the verb
+    understood in the second (gapping); the clause itself when it has no such pair."""
+    words = clause.words
+    for k, word in enumerate(words):
+        if word != "and" or k + 2 >= len(words):
+            continue
+        before = [w for w in words[1:k] if w in _GAP_PLACES]
+        after = [i for i, w in enumerate(words[k + 1:], start=k + 1) if w in _GAP_PLACES]
+        if before and after and after[0] > k + 1 and "," not in words[k + 1:after[0]]:
+            first = Clause(clause.verb, words[:k], (), clause.sentence)
+            return [first, *gapped(Clause(clause.verb, words[k + 1:], clause.tail, clause.sentence))]
+    return [clause]
+
+
 def split_clauses(steps: tuple[str, ...]) -> list[Clause]:
-    """Every clause of a recipe's steps, in order."""
-    return [clause for sentence in sentences(steps) for clause in split_sentence(sentence)]
+    """Every clause of a recipe's steps, in order (a gapped pair split, `gapped`)."""
+    return [part for sentence in sentences(steps) for clause in split_sentence(sentence)
+            for part in gapped(clause)]

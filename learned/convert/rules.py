@@ -86,6 +86,7 @@ _ON_FOOD_VERBS = frozenset({"sprinkle", "season", "garnish", "dust", "spread", "
 _TARGET_PREPS = ("into", "in", "to", "onto", "on", "over", "among", "between", "inside",
                  "atop", "across", "around", "through", "under", "throughout")
 _PREPS = frozenset(_TARGET_PREPS) | {"with", "from", "off", "using", "by", "without", "like"}
+_ON_PREPS = frozenset({"on", "onto", "over", "atop"})  # a thing laid on food, not in its vessel
 _PARTICLES = frozenset({"in", "together", "up", "out", "off", "down"})
 _PRONOUNS = frozenset({"it", "them", "this", "these", "that", "everything", "mixture"})
 _REST_WORDS = frozenset({"remaining", "rest", "other", "everything", "all"})
@@ -181,6 +182,7 @@ class _Writer:
         self.clause_index = 0
         self.main_vessel: str | None = None  # where unnamed ingredients go (second reading)
         self.clause_direct: list[str] = []  # what the clause at hand names as its objects
+        self.laid_on = False  # the clause's food target follows "on", "onto", "over"
         self.injected: set[str] = set()  # ingredients added unnamed (`inject`)
 
     # ------------------------------------------------------------------ names and lines
@@ -618,6 +620,7 @@ class _Writer:
         self.clause_direct = direct
         with_names = [n for prep, ws in pieces if prep == "with"
                       for n in self.phrases(ws, direct=True)]
+        self.laid_on = False
         target, onto_food = self.target(pieces)
         if clause.is_wait:
             self.wait(verb, direct)
@@ -648,10 +651,14 @@ class _Writer:
         for prep, words in pieces[1:]:
             if prep not in _TARGET_PREPS:
                 continue
+            content = name_words(" ".join(w for w in words if w.isalpha()))
+            if content and set(content) <= PLACE_WORDS and self.last:
+                words = ["it"]  # "over the top": the top of what was just worked
             for name in self.phrases(words):
                 if name in self.kitchen:
                     return name, None
                 if name in self.ingredients or name in self.products:
+                    self.laid_on = prep in _ON_PREPS
                     place = self.vessel_of(name)
                     return place, name
         return None, None
@@ -676,8 +683,13 @@ class _Writer:
         if onto_food is not None and verb in _ON_FOOD_VERBS:
             self.move(verb if verb != "top" else "place", things, onto_food, "on")
             return
-        if onto_food is not None and verb in _MOVE_VERBS and self.loose_in(onto_food):
-            target = self.loose_in(onto_food)
+        if onto_food is not None and verb in _MOVE_VERBS:
+            if self.loose_in(onto_food):
+                target = self.loose_in(onto_food)
+            elif self.laid_on and not set(things) & self.inside_all(onto_food):
+                # "lay the cheese on the bread": onto the food, as it lies on its board
+                self.move("place", [t for t in things if t != onto_food], onto_food, "on")
+                return
         place = target or self.work_vessel() or self.default_vessel("mix")
         if category(place) in APPLIANCES and place in ("oven", "microwave"):
             # food goes into the oven in its vessel: "place the bars in the oven"
@@ -693,6 +705,15 @@ class _Writer:
         if category(place) not in APPLIANCES or category(place) in WORKED_IN:
             self.vessel = place
         self.move(verb, things, place)
+
+    def inside_all(self, food: str) -> set[str]:
+        """`food` and what it lies on, down to its vessel (the bread under the cheese)."""
+        found = {food}
+        place = self.place_of(food)
+        while place is not None and place not in self.kitchen and place not in found:
+            found.add(place)
+            place = self.place_of(place)
+        return found
 
     def work_vessel(self) -> str | None:
         """Where a step that names no place moves things: the vessel last worked in, but
@@ -740,9 +761,10 @@ class _Writer:
             # plate, into its vessel where it is one of what a bowl or a pan holds; "top
             # with the tomato", "garnish with parsley": onto the food, wherever it lies
             last = self.scene.live(self.last[-1])
-            if last not in self.kitchen and (verb in ("top", "garnish") or
+            stacked = self.place_of(last) is not None and self.place_of(last) not in self.kitchen
+            if last not in self.kitchen and (verb in ("top", "garnish") or stacked or
                                              category(self.vessel_of(last) or "") in ("board", "plate")):
-                food = last
+                food = last  # the top of a stack is what is seasoned, wherever the stack is
         written = {"top": "place", "season": "sprinkle", "layer": "place"}.get(verb, verb)
         if food is not None:
             self.move(written, [m for m in moved if m != food], food, "on")

@@ -424,7 +424,8 @@ def test_the_bowl_is_the_one_in_use():
 
 def test_a_topping_over_food_loose_in_a_bowl_goes_into_the_bowl():
     steps = lines(task(["penne", "pesto", "parmesan cheese"], "Put the penne in a large bowl.",
-                       "Spoon the pesto over the penne.", "Grate the parmesan and sprinkle it over the penne."))
+                       "Spoon the pesto over the penne.",
+                       "Grate the parmesan and sprinkle it over the penne."))
     assert StepLine("sprinkle", ("parmesan cheese",), "in", "large bowl") in steps
     laid = lines(task(["bread", "tomato"], "Lay the bread on a plate.", "Put the tomato on the bread."))
     assert StepLine("place", ("tomato",), "on", "bread") in laid  # on a plate: onto the food
@@ -461,3 +462,30 @@ def test_a_thing_laid_on_food_lies_on_it_and_the_top_of_a_stack_is_seasoned():
     assert StepLine("place", ("tomato",), "on", "cheese") in steps
     assert StepLine("sprinkle", ("pepper",), "on", "tomato") in steps
     assert StepLine("drizzle", ("olive oil",), "on", "tomato") in steps
+
+
+def test_bread_is_toasted_in_the_toaster_and_taken_out_before_it_is_topped():
+    steps = lines(task(["bread", "tomato"], "Toast the bread.", "Lay the tomato on the toast.",
+                       "Serve."))
+    assert steps[:3] == (StepLine("place", ("bread",), "in", "toaster"),
+                         StepLine("toast", ("bread",), "in", "toaster"),
+                         StepLine("place", ("bread",), "on", "cutting board"))
+    assert StepLine("place", ("tomato",), "on", "bread") in steps
+    assert steps[-1] == StepLine("serve", ("bread",), "on", "plate")  # the stack, by its bottom
+    nuts = lines(task(["pine nut"], "Toast the pine nuts."))
+    assert nuts[-1].verb == "toast" and nuts[-1].target == "frying pan"
+
+
+def test_season_with_no_object_puts_the_unused_seasonings_on_what_was_just_worked():
+    steps = lines(task(["bread", "tomato", "salt", "pepper"], "Lay the bread on a plate.",
+                       "Put the tomato on the bread.", "Season and serve."))
+    assert StepLine("sprinkle", ("salt", "pepper"), "on", "tomato") in steps
+    assert not any(s.verb == "serve" and s.objects in (("salt",), ("pepper",)) for s in steps)
+
+
+def test_serving_what_lies_in_its_package_ends():
+    # the bottom of a stack is found by following places: a thing with none is its own
+    steps = lines(task(["salt", "bread"], "Serve the salt.", "Move the bread to a plate and serve."))
+    assert StepLine("serve", ("salt",), "on", "plate") in steps
+    moved = [s for s in steps if s.objects == ("bread",)]
+    assert moved == [StepLine("move", ("bread",), "on", "serving plate")]  # served already

@@ -35,8 +35,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from domains.cooking.catalogue import Ingredient
-from domains.kinds import VESSEL_WORDS
 from domains.errors import InvalidInputError
+from domains.kinds import VESSEL_WORDS
 from domains.motions import LEXICON, WAITS, read_motion
 from domains.skills import MOVING_SKILLS, SKILLS
 from domains.steps import MAX_OBJECTS, ConversionTask, StepLine, format_steps, parse_step
@@ -688,6 +688,7 @@ class _Writer:
                 target = self.loose_in(onto_food)
             elif self.laid_on and not set(things) & self.inside_all(onto_food):
                 # "lay the cheese on the bread": onto the food, as it lies on its board
+                self.take_out(onto_food)
                 self.move("place", [t for t in things if t != onto_food], onto_food, "on")
                 return
         place = target or self.work_vessel() or self.default_vessel("mix")
@@ -704,7 +705,26 @@ class _Writer:
             self.to_heat(place)
         if category(place) not in APPLIANCES or category(place) in WORKED_IN:
             self.vessel = place
+        if category(place) in ("plate", "board"):
+            things = list(dict.fromkeys(map(self.bottom, things)))  # a stack moves whole
         self.move(verb, things, place)
+
+    def take_out(self, food: str) -> None:
+        """Food in an appliance that heats it (bread in the toaster) comes out onto the
+        board before anything is laid on it."""
+        if category(self.place_of(food) or "") in HEATED_INSIDE:
+            self.move("place", [food], self.default_vessel("cut"))
+
+    def bottom(self, thing: str) -> str:
+        """What carries `thing`: the food at the bottom of the stack it lies in (the
+        toast under the tomato is what is served)."""
+        seen = {thing}
+        place = self.place_of(thing)
+        while place is not None and place not in self.kitchen and place not in seen:
+            thing = place
+            seen.add(thing)
+            place = self.place_of(thing)
+        return thing
 
     def inside_all(self, food: str) -> set[str]:
         """`food` and what it lies on, down to its vessel (the bread under the cheese)."""
@@ -749,8 +769,14 @@ class _Writer:
               onto_food: str | None) -> None:
         """Sprinkle, season, spread, brush, top: what goes on (the "with" things, or the
         direct ones) onto what it covers (the direct thing, the food named, the vessel)."""
+        seasonings = [i for i in self.ingredients if i not in self.used
+                      and is_seasoning(i, self.typed.get(i))]
         if with_names:
             moved, covered = with_names, [d for d in direct if d not in with_names]
+        elif verb == "season" and seasonings and not [d for d in direct if d in seasonings]:
+            # "season the soup", "season and serve": the seasonings not used yet go on it
+            moved, covered = seasonings, [d for d in direct if d not in self.kitchen]
+            with_names = moved
         else:
             moved, covered = self.things(direct), []
         food = next((c for c in covered if c not in self.kitchen), None) or onto_food
@@ -841,6 +867,10 @@ class _Writer:
         kind = HEAT_DEFAULT.get(verb, "fry")
         vessel = target if target is not None and category(target) not in APPLIANCES else None
         vessel = vessel or (vessels[0] if vessels else None)
+        if vessel is None and verb == "toast" and things and "toaster" in self.kitchen and \
+                all(getattr(self.entry(t), "kind", None) == "bread" for t in things):
+            self.move("place", things, "toaster")  # bread is toasted in the toaster
+            vessel = "toaster"
         if vessel is None:
             placed = [self.vessel_of(t) for t in things or self.last if self.vessel_of(t)]
             vessel = placed[0] if placed else self.vessel
@@ -883,11 +913,14 @@ class _Writer:
         return entry is not None and entry.kind == "oil"
 
     def serve(self, named: list[str], with_names: list[str], target: str | None) -> None:
-        things = self.things([n for n in named if n not in with_names])
+        named_things = self.things([n for n in named if n not in with_names])
+        things = list(dict.fromkeys(map(self.bottom, named_things)))
         place = target if target is not None and category(target) in ("plate", "bowl", "cup") \
             else None
         for thing in things:
             source = category(self.vessel_of(thing) or "")
+            if place is None and source == "plate":
+                continue  # "move it to a serving plate and serve": it is served already
             if place is None and source in ("pot",):
                 self.move("ladle", [thing], "small bowl" if "small bowl" in self.kitchen
                           else self.default_vessel("serve"))

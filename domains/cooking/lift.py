@@ -7,8 +7,9 @@ knows where each thing lies, what each vessel holds, which packages are closed, 
 appliances are on and which products exist, so that the units chain as FOON requires:
 
 - a move (place, pour, crack, sprinkle, scoop, spread, serve, ...) takes each object out
-  of where it lies (an ingredient starts in its package, `domains.cooking.pantry`) to the
-  target: one unit per object, since the robot moves one thing at a time;
+  of where it lies (an ingredient starts in its package, `domains.cooking.pantry`, in the
+  form the project's recipes give it) to the target: one unit per object, since the robot
+  moves one thing at a time, named as those recipes name it (`move_name`);
 - a work step (cut, mix, heat, ...) works its objects at the target; an object lying
   elsewhere is first put there, a vessel to be heated is first put on (or in) its heat
   source and the source switched on; the objects take the verb's participle as a state,

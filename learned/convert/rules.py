@@ -10,12 +10,15 @@ the lines a robot needs:
   asks for (an egg cracked, salt sprinkled, milk poured, butter placed);
 - mixing verbs move what they name into the vessel, then mix all it holds; two things or
   more make a product, "<the text's word>" ("batter", "dough", "sauce") when the sentence
-  names one, else "<first ingredient> mixture";
+  names one, else "<first ingredient> mixture"; the last mixing is the dish, named for the
+  title, unless a heating follows it;
 - cutting works on the cutting board (the thing is placed there first);
 - heating works in the vessel the thing is in, else the one named, else the verb's own
   (a frying pan to fry, a pot to boil, a baking pan to bake); a pan or pot is set on the
-  stove and the stove turned on, a baking pan goes into the preheated oven. "Preheat the
-  oven" is a switch; the last heat line over a mixture or several things makes the dish;
+  stove and the stove turned on, a baking pan goes into the preheated oven, bread into the
+  toaster. "Preheat the oven" is a switch. A heating makes no new thing (the batter is
+  baked under its name); a heating that names nothing cooks what is not cooked yet, and one
+  that would change nothing is not written;
 - waits ("let rest", "chill", "set aside") are wait lines where the thing lies; "chill" is
   written "refrigerate", since the motion lexicon reads "chill" as a move;
 - "it", "them", "the mixture", "the batter", the dish's own words name the thing last

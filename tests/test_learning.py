@@ -74,6 +74,13 @@ def test_the_task_names_the_matched_ingredients_and_similar_known_recipes():
     assert all(e.steps for e in converter.task.examples)
 
 
+def test_the_task_allows_the_motion_names_of_the_project_recipes():
+    converter = Canned([GOOD])
+    learn_recipe(parse_recipe_text(HERB_OMELETTE), converter, LearnOptions())
+    # a converter held to these writes "halve", not the first cut verb ("break")
+    assert {"halve", "scramble", "turn on", "pick-and-place", "whisk"} <= set(converter.task.verbs)
+
+
 # Each output is broken on purpose, at one stage of the filter.
 BROKEN = {
     "not step lines": "Crack the eggs, whisk them and cook.",

@@ -151,7 +151,9 @@ def test_a_product_is_named_by_the_word_the_text_gives_it():
                        "Fry the batter in a pan.", title="Crepes"))
     mixed = next(s for s in steps if s.product)
     assert mixed.product == "crepes batter" and set(mixed.objects) == {"flour", "egg", "milk"}
-    assert steps[-1] == StepLine("fry", ("crepes batter",), "in", "frying pan", "crepes")
+    # a heating makes no new thing: the batter is fried under its name, as the project's
+    # recipes bake the banana bread batter
+    assert steps[-1] == StepLine("fry", ("crepes batter",), "in", "frying pan")
 
 
 def test_head_nouns_plurals_and_whole_names_pick_the_right_ingredient():
@@ -162,13 +164,24 @@ def test_head_nouns_plurals_and_whole_names_pick_the_right_ingredient():
     assert moved[:4] == ["brown sugar", "olive oil", "chicken thigh", "tomato"]
 
 
-def test_the_dish_named_by_the_text_is_made_by_the_last_heating():
+def test_the_dish_named_by_the_text_is_what_the_last_heating_cooked():
     steps = lines(task(["egg", "cheese"], "Beat the eggs in a bowl and pour them into a pan.",
                        "Cook until set.", "Sprinkle the cheese over the omelette.",
                        title="Omelette"))
     cooked = next(s for s in steps if s.verb == "cook")
-    assert cooked.product == "omelette"
-    assert StepLine("sprinkle", ("cheese",), "on", "omelette") in steps
+    assert cooked == StepLine("cook", ("egg",), "in", "frying pan")
+    assert StepLine("sprinkle", ("cheese",), "on", "egg") in steps
+    assert not any(s.product for s in steps)
+
+
+def test_the_last_mixing_is_the_dish_unless_it_is_heated_after():
+    salad = lines(task(["tomato", "cucumber"], "Toss the tomatoes and cucumber in a bowl.",
+                       title="Summer Salad"))
+    assert salad[-1].product == "summer salad"
+    cake = lines(task(["flour", "egg"], "Mix the flour and eggs into a batter in a bowl.",
+                      "Pour it into a baking pan and bake.", title="Cake"))
+    assert [s.product for s in cake if s.product] == ["cake batter"]
+    assert cake[-1] == StepLine("bake", ("cake batter",), "in", "baking pan")
 
 
 def test_every_ingredient_is_used_and_the_unnamed_ones_are_said():
@@ -350,3 +363,129 @@ def test_peeling_then_cutting_the_same_thing_are_two_steps():
 def test_a_dish_name_from_its_title_ends_on_a_word_of_its_own():
     assert clean_name("Tomato Pasta with Eggplant and Ricotta") == "tomato pasta with eggplant"
     assert clean_name("Restaurant Ranch Dressing Recipe") == "restaurant ranch dressing"
+
+
+# ----------------------------------------------------------------------------- rules of reading
+
+
+def test_two_verbs_joined_by_and_share_the_object_that_follows():
+    clauses = split_clauses(("Peel and chop the onion on a cutting board, then stir and cook.",))
+    assert [(c.verb, c.words) for c in clauses[:2]] == [
+        ("peel", ("the", "onion")), ("chop", ("the", "onion", "on", "a", "cutting", "board"))]
+    assert [c.words for c in clauses[2:]] == [(), ()]  # nothing follows to share
+    steps = lines(task(["onion"], "Peel and dice the onion."))
+    assert [s.verb for s in steps if s.objects == ("onion",)][-2:] == ["peel", "dice"]
+
+
+def test_in_after_a_moving_verb_is_a_particle_unless_a_vessel_follows():
+    steps = lines(task(["egg", "salt", "pepper"], "Crack the eggs into a bowl.",
+                       "Sprinkle in the salt and pepper.", "Crack in the egg."))
+    assert StepLine("sprinkle", ("salt", "pepper"), "in", "mixing bowl") in steps
+    placed = lines(task(["potato"], "Put the potato in a baking pan.", "Put in the oven and bake."))
+    assert StepLine("place", ("baking pan",), "in", "oven") in placed
+
+
+def test_a_heating_that_names_nothing_cooks_what_is_not_cooked_yet():
+    steps = lines(task(["butter", "onion"], "Melt the butter in a pot.",
+                       "Add the onion and cook until soft."))
+    assert StepLine("cook", ("onion",), "in", "pot") in steps
+    fried = lines(task(["olive oil", "garlic"], "Pour the oil into a skillet.",
+                       "Add the garlic and fry briefly."))
+    assert fried[-1] == StepLine("fry", ("garlic",), "in", "frying pan")  # the oil fries it
+
+
+def test_a_heating_or_stirring_that_changes_nothing_is_not_written():
+    baked = lines(task(["flour", "egg"], "Mix the flour and eggs in a bowl.",
+                       "Pour into a baking pan. Bake for 15 minutes, then bake 25 minutes more."))
+    assert [s.verb for s in baked].count("bake") == 1
+    stirred = lines(task(["flour", "sugar"], "Whisk the flour and sugar in a bowl.",
+                         "Stir the mixture."))
+    assert [s.verb for s in stirred if s.verb in ("whisk", "stir")] == ["whisk"]
+
+
+def test_a_blender_is_filled_and_worked_in_as_a_bowl():
+    steps = lines(task(["mango", "milk"], "Put the mango in the blender.", "Pour in the milk.",
+                       "Blend until smooth."))
+    assert StepLine("pour", ("milk",), "in", "blender") in steps
+    assert steps[-1].verb == "blend" and steps[-1].target == "blender"
+
+
+def test_add_after_a_cut_goes_into_the_vessel_last_filled_not_the_board():
+    steps = lines(task(["egg", "ham", "bell pepper"], "Crack the eggs into a bowl.",
+                       "Dice the ham and add it to the eggs.", "Dice the bell pepper and add it too."))
+    assert StepLine("place", ("bell pepper",), "in", "mixing bowl") in steps
+
+
+def test_the_bowl_is_the_one_in_use():
+    steps = lines(task(["penne", "cherry tomato"], "Boil the penne and drain it into a large bowl.",
+                       "Halve the tomatoes and add them to the bowl."))
+    assert any(s.objects == ("cherry tomato",) and s.target == "large bowl" for s in steps)
+
+
+def test_a_topping_over_food_loose_in_a_bowl_goes_into_the_bowl():
+    steps = lines(task(["penne", "pesto", "parmesan cheese"], "Put the penne in a large bowl.",
+                       "Spoon the pesto over the penne.",
+                       "Grate the parmesan and sprinkle it over the penne."))
+    assert StepLine("sprinkle", ("parmesan cheese",), "in", "large bowl") in steps
+    laid = lines(task(["bread", "tomato"], "Lay the bread on a plate.", "Put the tomato on the bread."))
+    assert StepLine("place", ("tomato",), "on", "bread") in laid  # on a plate: onto the food
+
+
+def test_opening_a_package_is_written_before_the_first_use():
+    t = task(["pesto"], "Open the jar of pesto and spoon it into a bowl.")
+    steps = lines(t)
+    assert steps[:2] == (StepLine("open", ("pesto",), "in", "jar"),
+                         StepLine("spoon", ("pesto",), "in", "mixing bowl"))
+    assert lifted(t).subgraph.units[0].motion_name == "open"  # the jar starts closed
+
+
+def test_the_toaster_toasts_what_lies_in_it_and_the_toast_is_the_bread():
+    steps = lines(task(["bread", "butter"], "Put the bread in the toaster and toast it.",
+                       "Spread the butter on the toast."))
+    assert StepLine("toast", ("bread",), "in", "toaster") in steps
+    assert StepLine("spread", ("butter",), "on", "bread") in steps
+
+
+def test_a_verb_governing_two_object_and_place_pairs_is_understood_in_the_second():
+    clauses = split_clauses(("Lay the lettuce on the bread and the tomato on the lettuce.",))
+    assert [(c.verb, c.words) for c in clauses] == [
+        ("place", ("the", "lettuce", "on", "the", "bread")),
+        ("place", ("the", "tomato", "on", "the", "lettuce"))]
+    assert len(split_clauses(("Stir in the flour and the milk in a pot.",))) == 1  # a particle
+
+
+def test_a_thing_laid_on_food_lies_on_it_and_the_top_of_a_stack_is_seasoned():
+    steps = lines(task(["bread", "cheese", "tomato", "pepper", "olive oil"],
+                       "Lay the bread on a cutting board, lay the cheese on it and the tomato on the cheese.",
+                       "Sprinkle with pepper.", "Drizzle the olive oil over the top."))
+    assert StepLine("place", ("cheese",), "on", "bread") in steps
+    assert StepLine("place", ("tomato",), "on", "cheese") in steps
+    assert StepLine("sprinkle", ("pepper",), "on", "tomato") in steps
+    assert StepLine("drizzle", ("olive oil",), "on", "tomato") in steps
+
+
+def test_bread_is_toasted_in_the_toaster_and_taken_out_before_it_is_topped():
+    steps = lines(task(["bread", "tomato"], "Toast the bread.", "Lay the tomato on the toast.",
+                       "Serve."))
+    assert steps[:3] == (StepLine("place", ("bread",), "in", "toaster"),
+                         StepLine("toast", ("bread",), "in", "toaster"),
+                         StepLine("place", ("bread",), "on", "cutting board"))
+    assert StepLine("place", ("tomato",), "on", "bread") in steps
+    assert steps[-1] == StepLine("serve", ("bread",), "on", "plate")  # the stack, by its bottom
+    nuts = lines(task(["pine nut"], "Toast the pine nuts."))
+    assert nuts[-1].verb == "toast" and nuts[-1].target == "frying pan"
+
+
+def test_season_with_no_object_puts_the_unused_seasonings_on_what_was_just_worked():
+    steps = lines(task(["bread", "tomato", "salt", "pepper"], "Lay the bread on a plate.",
+                       "Put the tomato on the bread.", "Season and serve."))
+    assert StepLine("sprinkle", ("salt", "pepper"), "on", "tomato") in steps
+    assert not any(s.verb == "serve" and s.objects in (("salt",), ("pepper",)) for s in steps)
+
+
+def test_serving_what_lies_in_its_package_ends():
+    # the bottom of a stack is found by following places: a thing with none is its own
+    steps = lines(task(["salt", "bread"], "Serve the salt.", "Move the bread to a plate and serve."))
+    assert StepLine("serve", ("salt",), "on", "plate") in steps
+    moved = [s for s in steps if s.objects == ("bread",)]
+    assert moved == [StepLine("move", ("bread",), "on", "serving plate")]  # served already

@@ -18,6 +18,7 @@ fast path and to the reference model (learned/model.py): the same plans and beam
 """
 # no `from __future__ import annotations`: TorchScript reads the buffers' annotations as types
 
+import math
 import warnings
 
 import torch
@@ -64,10 +65,7 @@ class StepGraph(nn.Module):
 
     # buffers (registered in __init__), declared for the type checker
     begin: Tensor
-    relation_rows: Tensor
-    skill_rows: Tensor
-    skills_bias: Tensor
-    action_sets: Tensor
+    choice_rows: Tensor
     outside_sets: Tensor
     positions: Tensor
     query_bias: Tensor
@@ -95,15 +93,16 @@ class StepGraph(nn.Module):
         attend, heads = model.attend, model.heads
         self.hidden, self.heads, self.width = c.hidden, attend.heads, attend.width
         self.skills, self.relations = c.skills, c.relations
-        self.scale = heads.scale
+        self.scale, self.attend_scale = heads.scale, 1.0 / math.sqrt(attend.width)
         self.has_records, self.has_positions = c.object_records, shared.positions is not None
         self.query_at = _columns(shared.columns, "attend")
         self.gates_at = _columns(shared.columns, "gates")
         self.record_at = _columns(shared.columns, "record")
         hidden = c.hidden
+        # an action set's and a relation's share of a feedback row, summed once per model: (A * R, H + P)
+        choices = (action_sets @ shared.skills + shared.skills_bias).unsqueeze(1) + shared.relations
         tables = {
-            "begin": shared.begin, "relation_rows": shared.relations, "skill_rows": shared.skills,
-            "skills_bias": shared.skills_bias, "action_sets": action_sets, "outside_sets": outside_sets,
+            "begin": shared.begin, "choice_rows": choices.flatten(0, 1), "outside_sets": outside_sets,
             "positions": shared.positions if shared.positions is not None else shared.begin.new_zeros(1, 1),
             "query_bias": attend.q.bias, "out_weight": attend.out.weight, "out_bias": attend.out.bias,
             "memory_weight": torch.cat([attend.k.weight, attend.v.weight]),
@@ -147,10 +146,13 @@ class StepGraph(nn.Module):
         if self.has_positions:
             row = row + self.positions[min(t, self.positions.shape[0] - 1)]
         batch = row.shape[0]
-        query = (row[:, self.query_at[0]:self.query_at[1]] + self.query_bias)
-        query = query.view(batch, 1, self.heads, self.width).transpose(1, 2)
-        attended = F.scaled_dot_product_attention(query, memory[:, 0, :, :t + 1], memory[:, 1, :, :t + 1])
-        attended = F.linear(attended.transpose(1, 2).reshape(batch, hidden), self.out_weight, self.out_bias)
+        query = row[:, self.query_at[0]:self.query_at[1]] + self.query_bias
+        query = query.view(batch, self.heads, 1, self.width)
+        # attention written out: one query over a few entries, where scaled_dot_product_attention's
+        # kernel costs several times the arithmetic
+        weights = torch.softmax(query @ memory[:, 0, :, :t + 1].transpose(-1, -2) * self.attend_scale, -1)
+        attended = (weights @ memory[:, 1, :, :t + 1]).view(batch, hidden)  # the heads side by side
+        attended = F.linear(attended, self.out_weight, self.out_bias)
         h = F.layer_norm(row[:, :hidden] + attended, [hidden], self.attend_norm_weight, self.attend_norm_bias,
                          self.eps[0])
         if gates is None:
@@ -188,6 +190,14 @@ class StepGraph(nn.Module):
                 F.log_softmax(targets, -1), stop, go)
 
     @torch.jit.export
+    def keep(self, memory: Tensor, rows: Tensor, filled: int) -> Tensor:
+        """The memory buffers of the hypotheses at `rows` (beam search), copying only their
+        `filled` first entries: the rest is written before it is read."""
+        kept = memory.new_empty([rows.shape[0]] + memory.shape[1:])
+        kept[:, :, :, :filled] = memory[rows, :, :, :filled]
+        return kept
+
+    @torch.jit.export
     def feed(self, feeds: Tensor, a: Tensor, o: Tensor, r: Tensor, g: Tensor) -> Tensor:
         """The chosen subgoals' feedback rows (FastDecoder.feedback), given the action-set,
         object, relation and target indices."""
@@ -196,13 +206,13 @@ class StepGraph(nn.Module):
         else:
             rows = torch.arange(o.shape[0], device=o.device)
             chosen = feeds[rows, 0, o] + feeds[rows, 1, g]
-        return chosen + self.relation_rows[r] + self.action_sets[a] @ self.skill_rows + self.skills_bias
+        return chosen + self.choice_rows[a * self.relations + r]
 
     @torch.jit.export
     def record(self, records: Tensor, objects: Tensor, done: Tensor) -> Tensor:
         """The records after the subgoals `done` (feedback rows) acted on `objects`
         (learned.model.write_records with FastGatedMemory.update_record)."""
-        ingredient = (objects >= 0) & (objects < records.shape[1])
+        ingredient = objects < records.shape[1]  # a decoded choice is a candidate, never IGNORE
         if not self.has_records or not bool(ingredient.any()):
             return records
         rows = torch.arange(objects.shape[0], device=objects.device)
@@ -221,8 +231,9 @@ class StepGraph(nn.Module):
     def greedy(self, e_tgt: Tensor, gates: Tensor | None, pointers: Tensor, pointer_bias: Tensor,
                blocked: Tensor, feeds: Tensor, ingredients: int, max_steps: int) -> tuple[Tensor, Tensor]:
         """Greedy decoding of a batch until every row stops or `max_steps`: each step's odds
-        (B, T, 3: stopping, going on, the best subgoal) and choices (B, T, 4: action set,
-        object, relation, target). The caller decides from them (Proposer.greedy)."""
+        (B, T, 6: stopping, going on, the best action set, object, relation, target) and
+        choices (B, T, 4: action set, object, relation, target). The caller decides from
+        them (Proposer.greedy)."""
         memory, records = self.start(e_tgt.shape[0], max_steps, ingredients)
         live = torch.ones(e_tgt.shape[0], dtype=torch.bool, device=e_tgt.device)
         prev: Tensor | None = None
@@ -236,9 +247,9 @@ class StepGraph(nn.Module):
             to, o = objects.max(-1)
             tr, r = relations.max(-1)
             tg, g = targets.max(-1)
-            odds.append(torch.stack([stop, go, ta + to + tr + tg], 1))
+            odds.append(torch.stack([stop, go, ta, to, tr, tg], 1))
             choices.append(torch.stack([a, o, r, g], 1))
-            live = live & ~(stop > go)
+            live = live & (stop <= go)
             if not bool(live.any()):
                 break
             prev = self.feed(feeds, a, o, r, g)
@@ -282,7 +293,7 @@ class CompiledDecoder:
             sets, objects, relations, targets, stop, go = graph.scores(m, t, pointers, bias, blocked, records)
             _, rows, a, o, r, g = graph.extend(sets, objects, relations, targets, go, torch.zeros(len(m)),
                                                2, candidates)
-            memory, records = memory[rows], records[rows]
+            memory, records = graph.keep(memory, rows, t + 2), records[rows]
             prev = graph.feed(feeds, a, o, r, g)
             records = graph.record(records, o, prev)
 
@@ -317,8 +328,10 @@ class CompiledSteps:
         self.pointers, self.bias, self.blocked, self.feeds = CompiledDecoder.request(fctx)
         self.memory, self.records = graph.start(1, max_steps, fctx.plain.tokens.shape[1] - 1)
         self.prev: Tensor | None = None
+        self.filled = 1  # memory entries written: m_0
 
     def scores(self, t: int) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
+        self.filled = t + 2  # the step writes m_t's entry
         m = self.graph.step(self.e_tgt, self.prev, t, self.memory, self.gates)
         return self.graph.scores(m, t, self.pointers, self.bias, self.blocked, self.records)
 
@@ -327,7 +340,7 @@ class CompiledSteps:
 
     def advance(self, rows: Tensor, a: Tensor, o: Tensor, r: Tensor, g: Tensor) -> None:
         # the request's rows stay one row: the graph broadcasts them over the hypotheses
-        self.memory, self.records = self.memory[rows], self.records[rows]
+        self.memory, self.records = self.graph.keep(self.memory, rows, self.filled), self.records[rows]
         self.prev = self.graph.feed(self.feeds, a, o, r, g)
         self.records = self.graph.record(self.records, o, self.prev)
 

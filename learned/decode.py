@@ -71,7 +71,9 @@ class _Scores:
 class Proposer:
     """A trained model with its vocabularies and embeddings; `propose` is the public call."""
 
-    def __init__(self, ckpt: Checkpoint, cache: EmbeddingCache | None = None) -> None:
+    def __init__(self, ckpt: Checkpoint, cache: EmbeddingCache | None = None, compiled: bool = True) -> None:
+        """`compiled=False` decodes on the eager fast path: a process that proposes once
+        spends less on it than on scripting and warming the graph (docs/performance.md)."""
         self.model: Proposal = ckpt.model.eval()
         self.vocab = ckpt.vocab
         self.encoder_name = ckpt.encoder
@@ -89,7 +91,7 @@ class Proposer:
         with torch.inference_mode():  # the tables every request shares (learned/fast_decode.py)
             self.fast = FastDecoder.from_model(self.model, self.cache.embed(list(self.vocab.fixed)))
             # ours' step as one compiled graph (learned/compiled_decode.py); None: eager tables
-            self.compiled = compile_decoder(self.fast, sets, self.outside_sets)
+            self.compiled = compile_decoder(self.fast, sets, self.outside_sets) if compiled else None
 
     def inputs(self, recipes: Sequence[str], ingredients: Sequence[Sequence[str]]) -> Inputs:
         return make_inputs(recipes, ingredients, self.vocab, self.cache.embed)
@@ -122,11 +124,11 @@ class Proposer:
         plans: list[list[Subgoal]] = [[] for _ in odds]
         scores = [0.0] * len(odds)
         for b, (row_odds, row_choices) in enumerate(zip(odds, choices, strict=True)):
-            for (stop, go, chosen), choice in zip(row_odds, row_choices, strict=True):
+            for (stop, go, *chosen), choice in zip(row_odds, row_choices, strict=True):
                 if stop > go:
                     scores[b] += stop
                     break
-                scores[b] += go + chosen
+                scores[b] += go + sum(chosen)
                 plans[b].append(self._subgoal(inputs.names[b], *choice))
         return [Candidate(tuple(p), sc) for p, sc in zip(plans, scores, strict=True)]
 
@@ -244,6 +246,7 @@ class EagerSteps:
         self.state = self.fast.record(self.state, o, self.prev)
 
 
-def load_proposer(path: Path | None = None) -> Proposer:
-    """The shipped checkpoint (data/models/ours.pt) or the one at `path`."""
-    return Proposer(load_checkpoint(Path(path) if path is not None else DEFAULT_CHECKPOINT))
+def load_proposer(path: Path | None = None, compiled: bool = True) -> Proposer:
+    """The shipped checkpoint (data/models/ours.pt) or the one at `path`; `compiled`, as Proposer's."""
+    checkpoint = load_checkpoint(Path(path) if path is not None else DEFAULT_CHECKPOINT)
+    return Proposer(checkpoint, compiled=compiled)

@@ -117,12 +117,46 @@ class FastContext:
                            expand_batch(self.blocked, rows), gates)
 
 
+class NameRows:
+    """What the fast path makes of an input ingredient's name alone, kept per name (at most
+    `limit` names, the oldest dropped first): its feedback rows as object and as target,
+    read (2, H + P), and its object and target keys' share from the name (2, H). A request
+    then computes only what its encoder makes of its ingredients together. Each name's rows
+    are computed alone, so a name has the same rows in whatever request it comes."""
+
+    def __init__(self, model: Proposal, readers: torch.Tensor, limit: int = 512) -> None:
+        self.model, self.readers, self.limit = model, readers, limit
+        self.rows: dict[bytes, tuple[torch.Tensor, torch.Tensor]] = {}
+
+    def __call__(self, embeddings: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """The rows of ingredients (B, N, D): feedback rows (B, 2, N, H + P), keys (B, 2, N, H)."""
+        batch, n, _ = embeddings.shape
+        found = [self.row(vector) for vector in embeddings.reshape(batch * n, -1)]
+        def batched(rows: list[torch.Tensor]) -> torch.Tensor:  # (B N, 2, ·) as (B, 2, N, ·)
+            return torch.stack(rows).view(batch, n, 2, -1).transpose(1, 2)
+        return batched([f for f, _ in found]), batched([k for _, k in found])
+
+    def row(self, vector: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """One name's rows, given its frozen embedding (D,), which identifies it."""
+        key = vector.numpy().tobytes()
+        found = self.rows.get(key)
+        if found is None:
+            if len(self.rows) >= self.limit:
+                del self.rows[next(iter(self.rows))]
+            model, one = self.model, vector.unsqueeze(0)
+            found = (read_row(_feeds(model, one), self.readers).squeeze(1),
+                     torch.cat([model.object_key(one), model.target_key(one)]))
+            self.rows[key] = found
+        return found
+
+
 class FastDecoder:
     """A model's decoding steps on the tables: the feedback and the pointer heads from rows,
     the rest from the model itself (`FastMemoryDecoder` reads more from the tables)."""
 
     def __init__(self, model: Proposal, shared: SharedTables) -> None:
         self.model, self.shared, self.hidden = model, shared, model.config.hidden
+        self.names = NameRows(model, shared.readers)
 
     @classmethod
     def from_model(cls, model: Proposal, fixed: torch.Tensor) -> FastDecoder:
@@ -153,10 +187,11 @@ class FastDecoder:
 
     def context(self, inputs: Inputs) -> FastContext:
         n, shared = inputs.ingredients.shape[1], self.shared
-        ctx = self.model.context(inputs, shared.fixed_keys)
-        feeds, e_tgt = _read_together(_feeds(self.model, inputs.ingredients), ctx.e_tgt, shared.readers)
+        feeds, named = self.names(inputs.ingredients)
+        ctx = self.model.context(inputs, shared.fixed_keys, (named[:, 0], named[:, 1]))
         own = CandidateRows(*_pointer_rows(self.model, ctx.object_keys[:, :n], ctx.target_keys[:, :n]), feeds)
-        return FastContext(ctx, own.then(shared.fixed), e_tgt, ~inputs.candidate_mask.unsqueeze(1))
+        return FastContext(ctx, own.then(shared.fixed), read_row(ctx.e_tgt, shared.readers),
+                           ~inputs.candidate_mask.unsqueeze(1))
 
     def vector(self, row: torch.Tensor) -> torch.Tensor:
         return row[:, :self.hidden]
@@ -314,12 +349,3 @@ def _pointer_rows(model: Proposal, object_keys: torch.Tensor,
     weights = torch.stack([heads.object_query.weight, heads.target_query.weight])
     biases = torch.stack([heads.object_query.bias, heads.target_query.bias]).unsqueeze(-1)
     return keys @ weights * heads.scale, keys @ biases * heads.scale
-
-
-def _read_together(feeds: torch.Tensor, e_tgt: torch.Tensor,
-                   readers: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-    """read_row of the ingredients' feeds (B, 2, N, H) and of e_tgt (B, H) in one product:
-    the readers' weights are the largest table, and reading them once saves a pass over it."""
-    batch, roles, n, hidden = feeds.shape
-    rows = read_row(torch.cat([feeds.reshape(batch, roles * n, hidden), e_tgt.unsqueeze(1)], 1), readers)
-    return rows[:, :-1].reshape(batch, roles, n, -1), rows[:, -1]

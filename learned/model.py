@@ -208,17 +208,23 @@ class Proposal(nn.Module):
         self.begin = nn.Parameter(torch.randn(c.hidden) * 0.02)
         self.heads = Heads(c)
 
-    def context(self, inputs: Inputs, fixed_keys: tuple[torch.Tensor, torch.Tensor] | None = None) -> Context:
+    def context(self, inputs: Inputs, fixed_keys: tuple[torch.Tensor, torch.Tensor] | None = None,
+                name_keys: tuple[torch.Tensor, torch.Tensor] | None = None) -> Context:
         """The encoder's output and the pointer keys; `fixed_keys`, the fixed candidates'
-        (object, target) keys where already projected: they are the same in every request."""
+        (object, target) keys where already projected: they are the same in every request;
+        `name_keys`, the input ingredients' object_key and target_key of their names (B, N, H)
+        where already projected: they depend on the name alone."""
         if self.training:
             inputs = disguise_names(inputs, self.config.name_swap, self.config.name_noise)
         e_tgt, tokens, pad = self.encoder(inputs)
         ingredients = tokens[:, 1:]
         fixed_object, fixed_target = (None, None) if fixed_keys is None else fixed_keys
+        named_object, named_target = (None, None) if name_keys is None else name_keys
         return Context(e_tgt, tokens, pad, inputs.candidates, inputs.candidate_mask,
-                       _keys(self.object_key, self.object_context, inputs, ingredients, fixed_object),
-                       _keys(self.target_key, self.target_context, inputs, ingredients, fixed_target))
+                       _keys(self.object_key, self.object_context, inputs, ingredients, fixed_object,
+                             named_object),
+                       _keys(self.target_key, self.target_context, inputs, ingredients, fixed_target,
+                             named_target))
 
     def feedback(self, ctx: Context, actions: torch.Tensor, objects: torch.Tensor,
                  relations: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
@@ -386,11 +392,12 @@ def read_records(read: torch.Tensor, scale: float, records: torch.Tensor, candid
 
 
 def _keys(project: nn.Module, context: nn.Module, inputs: Inputs, encoded: torch.Tensor,
-          fixed: torch.Tensor | None = None) -> torch.Tensor:
+          fixed: torch.Tensor | None = None, named: torch.Tensor | None = None) -> torch.Tensor:
     """Pointer keys: the projected frozen embedding of every candidate, plus for the input
     ingredients their object-encoder output; the fixed candidates are the same in every row
-    of a batch, so they are projected once, not once per sample (or given, once per model)."""
+    of a batch, so they are projected once, not once per sample (or given, once per model),
+    and the ingredients' projected names may be given (`named`, (B, N, H))."""
     n, batch = inputs.ingredients.shape[1], inputs.candidates.shape[0]
     fixed = project(inputs.candidates[0, n:]) if fixed is None else fixed
-    own = project(inputs.ingredients) + context(encoded)
+    own = (project(inputs.ingredients) if named is None else named) + context(encoded)
     return torch.cat([own, fixed.unsqueeze(0).expand(batch, -1, -1)], dim=1)

@@ -166,3 +166,15 @@ def test_shipped_models_graph_plans_as_the_reference_model(shipped_samples):
     chunk = samples[::len(samples) // 40][:40]
     inputs = proposer.inputs([s.recipe for s in chunk], [s.ingredients for s in chunk])
     _assert_same(proposer.greedy(inputs, 80), _reference(proposer).greedy_eager(inputs, 80), tolerance=1e-3)
+
+
+@pytest.mark.slow
+def test_shipped_models_graph_plans_as_the_reference_model_on_every_test_sample(shipped_samples):
+    """The fast path's context reads each ingredient name's rows from a per-name table and the
+    graph sums its feedback rows in its own order: the plans stay the reference model's."""
+    proposer, samples = shipped_samples
+    reference = _reference(proposer)
+    for start in range(0, len(samples), 64):
+        chunk = samples[start:start + 64]
+        inputs = proposer.inputs([s.recipe for s in chunk], [s.ingredients for s in chunk])
+        _assert_same(proposer.greedy(inputs, 80), reference.greedy_eager(inputs, 80), tolerance=1e-3)

@@ -41,17 +41,19 @@ def run(args: argparse.Namespace) -> int:
     ingredients = checked_ingredients(args, args.planner_seconds)
     import torch
 
-    from hybridplan.learning import Learned
     from hybridplan.pipeline import plan_and_verify, unlearned_report
+    from learned.decode import load_proposer
 
     torch.set_num_threads(1)
     recipe = args.recipe if args.recipe_file is None else _recipe_from_file(args)
-    if isinstance(recipe, Learned):  # a text the learning filter accepted no conversion of
+    if args.recipe_file is not None and _is_learned(recipe):  # a text the filter accepted no conversion of
         report = unlearned_report(recipe, ingredients)
     else:
+        # one proposal: the eager fast path costs less than scripting the graph (same plans)
         report = plan_and_verify(recipe, ingredients, beams=args.beams, repair=not args.no_repair,
                                  motion=args.motion, time_limit=args.time_limit,
-                                 planner_seconds=args.planner_seconds, verbose=args.verbose)
+                                 planner_seconds=args.planner_seconds, verbose=args.verbose,
+                                 proposer=load_proposer(compiled=False))
     if args.format == "json":
         print(report.to_json())
     elif args.format == "md":
@@ -59,6 +61,14 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(_text(report))
     return 0 if report.ok else 1
+
+
+def _is_learned(recipe: object) -> bool:
+    """Whether `recipe` is a Learned result; hybridplan.learning (and the lifter it loads) is
+    imported only when a recipe file was read, which has imported it already."""
+    from hybridplan.learning import Learned
+
+    return isinstance(recipe, Learned)
 
 
 def _recipe_from_file(args: argparse.Namespace):

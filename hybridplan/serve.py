@@ -18,10 +18,14 @@ missing field, a flag that is not true or false) or one the library refuses a 42
 line prints). Requests are bounded
 in size (body bytes; the library's limit of ingredients) and in time (`time_limit` at
 most the server's cap; a call that overruns it by a grace period is answered 504 while
-its stage finishes). Plans run one at a time on a worker thread (the model, its caches and
-unified-planning's environment are shared and not made for threads; torch runs on one
-thread), so /health answers while a slow plan runs, and past `max_pending` waiting plans a
-request is answered 503 at once rather than queued without bound.
+its stage finishes). Plans run on `workers` planning processes (default: one per CPU
+core), each with its own model, caches and unified-planning environment (none of them is
+made for threads) and one torch thread, so that concurrent requests do not queue behind
+one plan; with `workers=1` plans run one at a time on a thread of the server's own
+process. /health answers while slow plans run, and past `max_pending` plans running or
+waiting a request is answered 503 at once rather than queued without bound. A worker
+process that dies (killed for memory, say) fails the plans it held with a 503, and the
+next request starts a new pool.
 """
 
 from __future__ import annotations
@@ -29,8 +33,11 @@ from __future__ import annotations
 import asyncio
 import json
 import math
+import multiprocessing
+import os
 from collections.abc import AsyncIterator
-from concurrent.futures import Future, ThreadPoolExecutor
+from concurrent.futures import Executor, Future, ProcessPoolExecutor, ThreadPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from contextlib import asynccontextmanager
 from dataclasses import dataclass
 from typing import Any
@@ -53,6 +60,11 @@ class ServeOptions:
     max_body_bytes: int = 64 * 1024    # 500 ingredients of 100 characters fit in about 55 KB
     max_pending: int = 8               # plans running or waiting; one more is answered 503
     warm: bool = True                  # load the model and plan once before accepting requests
+    workers: int | None = None         # planning processes; None: os.cpu_count(); 1: a thread in-process
+    start_s: float = 300.0             # the most seconds the workers may take to start and warm up
+
+    def worker_count(self) -> int:
+        return self.workers if self.workers is not None else max(1, os.cpu_count() or 1)
 
 
 @dataclass(frozen=True)
@@ -169,16 +181,17 @@ def create_app(options: ServeOptions | None = None) -> FastAPI:
     options = options or ServeOptions()
     pending = 0  # plans running or waiting; changed on the event loop only
 
+    workers = options.worker_count()
+    if workers < 1:
+        raise InvalidInputError(f"workers {workers}: give 1 or more")
+
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
-        import torch
-
-        torch.set_num_threads(1)  # two threads ran 10-60 times slower on a busy two-core host
-        with ThreadPoolExecutor(max_workers=1, thread_name_prefix="plan") as worker:
-            app.state.worker = worker
-            if options.warm:
-                await asyncio.get_running_loop().run_in_executor(worker, warm_up)
+        app.state.worker = await start_pool(workers, options)
+        try:
             yield
+        finally:
+            app.state.worker.shutdown(wait=False, cancel_futures=True)
 
     app = FastAPI(title="hybridplan", lifespan=lifespan,
                   description="Plan a dish from the ingredients at hand, and check the plan.")
@@ -200,7 +213,7 @@ def create_app(options: ServeOptions | None = None) -> FastAPI:
 
     @app.get("/health")
     async def health() -> dict:
-        return {"status": "ok", "pending": pending, "max_pending": options.max_pending}
+        return {"status": "ok", "pending": pending, "max_pending": options.max_pending, "workers": workers}
 
     @app.get("/recipes")
     async def recipes() -> dict:
@@ -219,18 +232,71 @@ def create_app(options: ServeOptions | None = None) -> FastAPI:
         if pending >= options.max_pending:
             return JSONResponse({"detail": f"busy: {pending} plans pending; try again"},
                                 status_code=503, headers={"Retry-After": "1"})
-        job = request.app.state.worker.submit(call.run)
-        track(job)
+        pool = request.app.state.worker
         try:
+            job = pool.submit(call.run)
+            track(job)
             # A plan still waiting when this runs out is cancelled; a running one finishes
             # its stage (and still counts as pending until it does).
             report = await asyncio.wait_for(asyncio.wrap_future(job), call.time_limit + options.grace_s)
         except TimeoutError:
             return JSONResponse({"detail": f"the plan ran over its time limit of {call.time_limit:g} s "
                                            f"by {options.grace_s:g} s"}, status_code=504)
+        except BrokenProcessPool:
+            if pool is request.app.state.worker:  # the first request to find it broken replaces it
+                request.app.state.worker = process_pool(workers, options.warm)  # each warms up as it starts
+                pool.shutdown(wait=False, cancel_futures=True)
+            return JSONResponse({"detail": "a planning worker died; try again"}, status_code=503,
+                                headers={"Retry-After": "5"})
         return JSONResponse(report)
 
     return app
+
+
+async def start_pool(workers: int, options: ServeOptions) -> Executor:
+    """The planning workers, started and warmed up (when `options.warm`) before this returns:
+    a thread of this process for one worker, else `workers` spawned processes."""
+    loop = asyncio.get_running_loop()
+    if workers == 1:
+        import torch
+
+        torch.set_num_threads(1)  # two threads ran 10-60 times slower on a busy two-core host
+        thread = ThreadPoolExecutor(max_workers=1, thread_name_prefix="plan")
+        if options.warm:
+            await loop.run_in_executor(thread, warm_up)
+        return thread
+    pool = process_pool(workers, options.warm)
+    # one job per worker, held at a barrier until all have started: every process then
+    # exists and has run its initializer (the warm-up) before the first request
+    started = multiprocessing.get_context("spawn").Manager()
+    try:
+        barrier = started.Barrier(workers)
+        jobs = [asyncio.wrap_future(pool.submit(meet, barrier, options.start_s)) for _ in range(workers)]
+        await asyncio.wait_for(asyncio.gather(*jobs), options.start_s)
+    finally:
+        started.shutdown()
+    return pool
+
+
+def process_pool(workers: int, warm: bool = True) -> ProcessPoolExecutor:
+    """`workers` spawned planning processes (spawned, not forked: the server runs threads),
+    each setting torch to one thread and, when `warm`, warming up as it starts."""
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=start_worker, initargs=(warm,))
+
+
+def start_worker(warm: bool) -> None:
+    import torch
+
+    torch.set_num_threads(1)
+    if warm:
+        warm_up()
+
+
+def meet(barrier: Any, timeout: float) -> int:
+    """Wait at `barrier` (a worker's first job at start), and name the process."""
+    barrier.wait(timeout)
+    return os.getpid()
 
 
 def warm_up() -> None:

@@ -4,6 +4,8 @@ input is a 4xx with the library's one-line message, never a 500."""
 from __future__ import annotations
 
 import json
+import os
+import signal
 import threading
 import time
 
@@ -26,7 +28,8 @@ SOUP = ["butter", "shallot", "carrot", "celery", "chicken", "chicken broth", "eg
 
 @pytest.fixture(scope="module")
 def client():
-    with TestClient(create_app(ServeOptions(max_time_limit=60.0, max_body_bytes=16 * 1024))) as client:
+    options = ServeOptions(max_time_limit=60.0, max_body_bytes=16 * 1024, workers=1)
+    with TestClient(create_app(options)) as client:
         yield client
 
 
@@ -170,7 +173,7 @@ def served(monkeypatch):
     pending, with a one-second grace."""
     gate = Gate()
     monkeypatch.setattr(PlanCall, "run", lambda call: gate(call))
-    app = create_app(ServeOptions(max_pending=1, warm=False, grace_s=1.0, max_time_limit=2.0))
+    app = create_app(ServeOptions(max_pending=1, warm=False, grace_s=1.0, max_time_limit=2.0, workers=1))
     server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=0, log_level="warning"))
     thread = threading.Thread(target=server.run, daemon=True)
     thread.start()
@@ -209,3 +212,42 @@ def test_a_plan_past_its_time_limit_is_a_504(served):
     answer = httpx.post(f"{url}/plan", json={"recipe": "club sandwich", "ingredients": CLUB,
                                              "time_limit": 1}, timeout=20)
     assert answer.status_code == 504 and "time limit of 1 s" in answer.json()["detail"]
+
+
+def test_planning_processes_answer_as_the_library_and_outlive_a_dead_worker():
+    """Two spawned planning workers: concurrent plans are the library's reports; a worker
+    killed under the pool fails its request with a 503, and the next request is planned by
+    a new pool."""
+    app = create_app(ServeOptions(warm=False, workers=2, max_time_limit=60.0))
+    server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=0, log_level="warning"))
+    thread = threading.Thread(target=server.run, daemon=True)
+    thread.start()
+    deadline = time.monotonic() + 120
+    while not server.started and time.monotonic() < deadline:
+        time.sleep(0.05)
+    url = f"http://127.0.0.1:{server.servers[0].sockets[0].getsockname()[1]}"
+    body = {"recipe": "club sandwich", "ingredients": CLUB, "beams": 1, "repair": False}
+    try:
+        assert httpx.get(f"{url}/health", timeout=5).json()["workers"] == 2
+        answers: list[httpx.Response] = []
+        def post() -> None:
+            answers.append(httpx.post(f"{url}/plan", json=body, timeout=120))
+        posts = [threading.Thread(target=post) for _ in range(2)]
+        for post in posts:
+            post.start()
+        for post in posts:
+            post.join(150)
+        expected = without_timings(plan_and_verify("club sandwich", CLUB, beams=1, repair=False).to_dict())
+        assert [a.status_code for a in answers] == [200, 200]
+        assert all(without_timings(a.json()) == expected for a in answers)
+        pool = app.state.worker
+        os.kill(next(iter(pool._processes)), signal.SIGKILL)  # the pool's own processes, by id
+        time.sleep(1.0)  # the pool notices a dead process within milliseconds
+        dead = httpx.post(f"{url}/plan", json=body, timeout=120)
+        assert dead.status_code == 503 and "worker died" in dead.json()["detail"]
+        assert app.state.worker is not pool
+        again = httpx.post(f"{url}/plan", json=body, timeout=120)
+        assert again.status_code == 200 and without_timings(again.json()) == expected
+    finally:
+        server.should_exit = True
+        thread.join(30)

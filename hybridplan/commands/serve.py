@@ -25,6 +25,9 @@ def register(p: argparse.ArgumentParser) -> None:
                    help="the most seconds a request's time_limit may ask for (default 30)")
     p.add_argument("--max-pending", type=int, default=8, metavar="N",
                    help="plans running or waiting at once; one more is answered 503 (default 8)")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="planning processes, each with its own model (default: one per CPU core; "
+                        "1: plan on a thread of the server's process)")
     p.add_argument("--max-body-kb", type=int, default=64, metavar="KB",
                    help="the largest request body, in KB (default 64)")
     p.add_argument("--log-level", choices=("critical", "error", "warning", "info", "debug"),
@@ -60,7 +63,9 @@ def serve_options(args: argparse.Namespace):
                                 "seconds")
     if args.max_pending < 1:
         raise InvalidInputError(f"--max-pending {args.max_pending}: give 1 or more")
+    if args.workers is not None and args.workers < 1:
+        raise InvalidInputError(f"--workers {args.workers}: give 1 or more")
     if args.max_body_kb < 1:
         raise InvalidInputError(f"--max-body-kb {args.max_body_kb}: give 1 or more")
     return ServeOptions(max_time_limit=args.max_time_limit, max_pending=args.max_pending,
-                        max_body_bytes=args.max_body_kb * 1024)
+                        max_body_bytes=args.max_body_kb * 1024, workers=args.workers)

@@ -1,18 +1,20 @@
 """Load test of `hybridplan serve` on loopback: latency, errors and memory under 4 clients.
 
-Run: python tests/benchmarks/bench_serve.py [--requests 500] [--clients 4] [--deadline 900]
+Run: python tests/benchmarks/bench_serve.py [--requests 500] [--clients 4] [--deadline 900] [--workers N]
 (prints the figures; targets: 0 server errors, p50 under 100 ms for known recipes, the
 server's memory growing at most 10% over the run).
 
-The server runs in its own process (`hybridplan serve --port P`), so its memory is its
-own. The requests cycle through a fixed mix: 60% known recipes with their own
-ingredients, 20% with a stand-in (one ingredient swapped for a substitute the substitution
-table names, or for a name outside the catalogue), 20% bad (no ingredients, an unknown
-recipe, a wrong type, a body over the size limit), each client keeping one request in
-flight. A good request must answer 200, a bad one 4xx; a 5xx is a server error. Memory
-is the server's resident set after the warm-up round (one request of every kind) and after
-the run. The host probe (bench_proposer.py's: 100 products of a 1536 by 512 matrix and a
-vector) is timed before and after; latencies over it compare across machines.
+The server runs in its own process (`hybridplan serve --port P [--workers N]`, one planning
+process per CPU core unless --workers says otherwise), so its memory is its own: the
+resident sets of the server and of every process under it (the planning workers) summed.
+The requests cycle through a fixed mix: 60% known recipes with their own ingredients, 20%
+with a stand-in (one ingredient swapped for a substitute the substitution table names, or
+for a name outside the catalogue), 20% bad (no ingredients, an unknown recipe, a wrong
+type, a body over the size limit), each client keeping one request in flight. A good
+request must answer 200, a bad one 4xx; a 5xx is a server error. Memory is the server's
+resident set after the warm-up round (one request of every kind) and after the run. The
+host probe (bench_proposer.py's: 100 products of a 1536 by 512 matrix and a vector) is
+timed before and after; latencies over it compare across machines.
 """
 
 from __future__ import annotations
@@ -93,10 +95,31 @@ def free_port() -> int:
 
 
 def rss_mb(pid: int) -> float:
-    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
-        if line.startswith("VmRSS:"):
-            return int(line.split()[1]) / 1024
+    """The resident set of process `pid` and of every process under it, in MB."""
+    return sum(_own_rss_mb(p) for p in [pid, *descendants(pid)])
+
+
+def _own_rss_mb(pid: int) -> float:
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024
+    except FileNotFoundError:  # it ended between listing and reading
+        return 0.0
     raise RuntimeError(f"no VmRSS for process {pid}")
+
+
+def descendants(pid: int) -> list[int]:
+    """The processes under `pid` (children, theirs, ...), from /proc."""
+    found = []
+    for task in Path(f"/proc/{pid}/task").glob("*"):
+        try:
+            children = [int(c) for c in (task / "children").read_text().split()]
+        except FileNotFoundError:
+            continue
+        for child in children:
+            found += [child, *descendants(child)]
+    return found
 
 
 def send(client: httpx.Client, shot: Shot) -> Hit:
@@ -162,12 +185,14 @@ def summary(hits: list[Hit]) -> dict:
     return figures
 
 
-def main(requests: int = 500, clients: int = 4, deadline_s: float = 900.0) -> dict:
+def main(requests: int = 500, clients: int = 4, deadline_s: float = 900.0,
+         workers: int | None = None) -> dict:
     torch.set_num_threads(1)
     port = free_port()
     env = {**os.environ, "PYTHONPATH": f"{ROOT}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
+    extra = [] if workers is None else ["--workers", str(workers)]
     server = subprocess.Popen([sys.executable, "-m", "hybridplan.cli", "serve", "--port", str(port),
-                               "--log-level", "warning"], cwd=ROOT, env=env)
+                               "--log-level", "warning", *extra], cwd=ROOT, env=env)
     url = f"http://127.0.0.1:{port}"
     try:
         began = time.monotonic()
@@ -192,11 +217,13 @@ def main(requests: int = 500, clients: int = 4, deadline_s: float = 900.0) -> di
         wall = time.monotonic() - ran
         probe_after = host_probe()
         rss_after = rss_mb(server.pid)
+        descendants_now = descendants(server.pid)
     finally:
         server.terminate()
         server.wait(30)
     probe = statistics.median([probe_before, probe_after])
-    figures = {"requests": len(hits), "clients": clients, "wall_s": round(wall, 1),
+    figures = {"requests": len(hits), "clients": clients, "workers": workers or os.cpu_count(),
+               "processes": 1 + len(descendants_now), "wall_s": round(wall, 1),
                "per_second": round(len(hits) / wall, 1), "server_start_s": round(start_s, 1),
                **summary(hits),
                "rss_started_mb": round(rss_started), "rss_before_mb": round(rss_before),
@@ -214,5 +241,6 @@ if __name__ == "__main__":
     parser.add_argument("--requests", type=int, default=500)
     parser.add_argument("--clients", type=int, default=4)
     parser.add_argument("--deadline", type=float, default=900.0, help="seconds for the run at most")
+    parser.add_argument("--workers", type=int, default=None, help="the server's --workers (default: its own)")
     args = parser.parse_args()
-    sys.exit(0 if main(args.requests, args.clients, args.deadline)["passed"] else 1)
+    sys.exit(0 if main(args.requests, args.clients, args.deadline, args.workers)["passed"] else 1)

@@ -10,11 +10,15 @@ maps that read the same vector stacked into one product each:
 - every head that reads z_t (actions, relations, stop, the records' query) in one product;
 - each step's scores (`Proposer._scores`) and greedy's choices in the same graph.
 `greedy` runs every step of a batch and returns each step's odds and choices, which the
-caller reads back once; beam search calls `step`, `scores`, `feed` and `record` from Python.
+caller reads back once; beam search calls `step_scores`, `extend` and `advance` from Python,
+once each a step.
 
-Scripting runs once, when a proposer is built (about a second); there is no per-call
-compile and nothing to cache. tests/test_compiled_decode.py holds the graph to the eager
-fast path and to the reference model (learned/model.py): the same plans and beams.
+Scripting and freezing run once, when a proposer is built (about a second); there is no
+per-call compile and nothing to cache. A process that proposes once (`hybridplan plan`)
+builds its proposer without the graph (Proposer(compiled=False)) and decodes on the eager
+fast path, which costs it less than building the graph. tests/test_compiled_decode.py holds
+the graph to the eager fast path and to the reference model (learned/model.py): the same
+plans and beams.
 """
 # no `from __future__ import annotations`: TorchScript reads the buffers' annotations as types
 
@@ -190,6 +194,22 @@ class StepGraph(nn.Module):
                 F.log_softmax(targets, -1), stop, go)
 
     @torch.jit.export
+    def step_scores(self, e_tgt: Tensor, prev: Tensor | None, t: int, memory: Tensor, gates: Tensor | None,
+                    pointers: Tensor, pointer_bias: Tensor, blocked: Tensor,
+                    records: Tensor) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
+        """`step`, then `scores` of its m_t: beam search's one call into the graph a step."""
+        m = self.step(e_tgt, prev, t, memory, gates)
+        return self.scores(m, t, pointers, pointer_bias, blocked, records)
+
+    @torch.jit.export
+    def advance(self, memory: Tensor, records: Tensor, rows: Tensor, filled: int, feeds: Tensor, a: Tensor,
+                o: Tensor, r: Tensor, g: Tensor) -> tuple[Tensor, Tensor, Tensor]:
+        """Beam search's hypotheses at `rows` extended by the chosen subgoals: their memory
+        (`filled` entries written), their records after the subgoals, and the subgoals'
+        feedback rows."""
+        prev = self.feed(feeds, a, o, r, g)
+        return self.keep(memory, rows, filled), self.record(records[rows], o, prev), prev
+
     def keep(self, memory: Tensor, rows: Tensor, filled: int) -> Tensor:
         """The memory buffers of the hypotheses at `rows` (beam search), copying only their
         `filled` first entries: the rest is written before it is read."""
@@ -267,7 +287,7 @@ class StepGraph(nn.Module):
 
 
 # the methods decoding calls: freezing keeps them and folds everything else into them
-METHODS = ["greedy", "start", "step", "scores", "extend", "keep", "feed", "record"]
+METHODS = ["greedy", "start", "step_scores", "extend", "advance"]
 
 
 class CompiledDecoder:
@@ -296,13 +316,11 @@ class CompiledDecoder:
         memory, records = graph.start(1, 2, 1)
         prev: Tensor | None = None
         for t in range(2):  # beam search's calls, with two hypotheses after the first step
-            m = graph.step(e_tgt, prev, t, memory, gates)
-            sets, objects, relations, targets, stop, go = graph.scores(m, t, pointers, bias, blocked, records)
-            _, rows, a, o, r, g = graph.extend(sets, objects, relations, targets, go, torch.zeros(len(m)),
-                                               2, candidates)
-            memory, records = graph.keep(memory, rows, t + 2), records[rows]
-            prev = graph.feed(feeds, a, o, r, g)
-            records = graph.record(records, o, prev)
+            sets, objects, relations, targets, stop, go = graph.step_scores(
+                e_tgt, prev, t, memory, gates, pointers, bias, blocked, records)
+            _, rows, a, o, r, g = graph.extend(sets, objects, relations, targets, go,
+                                               torch.zeros(len(stop)), 2, candidates)
+            memory, records, prev = graph.advance(memory, records, rows, t + 2, feeds, a, o, r, g)
 
     @staticmethod
     def request(fctx: FastContext) -> tuple[Tensor, Tensor, Tensor, Tensor]:
@@ -339,17 +357,16 @@ class CompiledSteps:
 
     def scores(self, t: int) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
         self.filled = t + 2  # the step writes m_t's entry
-        m = self.graph.step(self.e_tgt, self.prev, t, self.memory, self.gates)
-        return self.graph.scores(m, t, self.pointers, self.bias, self.blocked, self.records)
+        return self.graph.step_scores(self.e_tgt, self.prev, t, self.memory, self.gates, self.pointers,
+                                      self.bias, self.blocked, self.records)
 
     def extend(self, *args: Tensor | int) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
         return self.graph.extend(*args)
 
     def advance(self, rows: Tensor, a: Tensor, o: Tensor, r: Tensor, g: Tensor) -> None:
         # the request's rows stay one row: the graph broadcasts them over the hypotheses
-        self.memory, self.records = self.graph.keep(self.memory, rows, self.filled), self.records[rows]
-        self.prev = self.graph.feed(self.feeds, a, o, r, g)
-        self.records = self.graph.record(self.records, o, self.prev)
+        self.memory, self.records, self.prev = self.graph.advance(
+            self.memory, self.records, rows, self.filled, self.feeds, a, o, r, g)
 
 
 def compile_decoder(fast: object, action_sets: Tensor, outside_sets: Tensor) -> CompiledDecoder | None:

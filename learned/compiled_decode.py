@@ -140,7 +140,6 @@ class StepGraph(nn.Module):
         memory[:, :, :, 0] = self.first_memory
         return memory, self.first_memory.new_zeros(batch, ingredients if self.has_records else 0, self.hidden)
 
-    @torch.jit.export
     def step(self, e_tgt: Tensor, prev: Tensor | None, t: int, memory: Tensor,
              gates: Tensor | None) -> Tensor:
         """m_t (B, H) given the rows of e_tgt and of the feedback chosen at t - 1 (None at
@@ -166,7 +165,6 @@ class StepGraph(nn.Module):
             batch, 2, self.heads, self.width)
         return m
 
-    @torch.jit.export
     def scores(self, m: Tensor, t: int, pointers: Tensor, pointer_bias: Tensor, blocked: Tensor,
                records: Tensor) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
         """Log-probabilities of every choice at step t, as `Proposer._scores`: action sets,
@@ -217,7 +215,6 @@ class StepGraph(nn.Module):
         kept[:, :, :, :filled] = memory[rows, :, :, :filled]
         return kept
 
-    @torch.jit.export
     def feed(self, feeds: Tensor, a: Tensor, o: Tensor, r: Tensor, g: Tensor) -> Tensor:
         """The chosen subgoals' feedback rows (FastDecoder.feedback), given the action-set,
         object, relation and target indices."""
@@ -228,7 +225,6 @@ class StepGraph(nn.Module):
             chosen = feeds[rows, 0, o] + feeds[rows, 1, g]
         return chosen + self.choice_rows[a * self.relations + r]
 
-    @torch.jit.export
     def record(self, records: Tensor, objects: Tensor, done: Tensor) -> Tensor:
         """The records after the subgoals `done` (feedback rows) acted on `objects`
         (learned.model.write_records with FastGatedMemory.update_record)."""
@@ -293,7 +289,7 @@ METHODS = ["greedy", "start", "step_scores", "extend", "advance"]
 class CompiledDecoder:
     """A scripted and frozen StepGraph, and what it reads from a request's FastContext.
     Freezing makes the weights and tables constants of the graph (its products then read
-    weights transposed once, at load, not at every call): 14% off a greedy proposal."""
+    weights transposed once, at load, not at every call): 6 to 10% off the graph's time."""
 
     def __init__(self, fast: FastGatedMemory, action_sets: Tensor, outside_sets: Tensor) -> None:
         with warnings.catch_warnings():  # torch.jit.script is deprecated in favour of torch.compile

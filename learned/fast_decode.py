@@ -144,8 +144,9 @@ class NameRows:
             if len(self.rows) >= self.limit:
                 del self.rows[next(iter(self.rows))]
             model, one = self.model, vector.unsqueeze(0)
-            found = (read_row(_feeds(model, one), self.readers).squeeze(1),
-                     torch.cat([model.object_key(one), model.target_key(one)]))
+            with torch.no_grad():  # kept across requests: no autograd history with them
+                found = (read_row(_feeds(model, one), self.readers).squeeze(1),
+                         torch.cat([model.object_key(one), model.target_key(one)]))
             self.rows[key] = found
         return found
 

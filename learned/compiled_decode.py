@@ -10,14 +10,19 @@ maps that read the same vector stacked into one product each:
 - every head that reads z_t (actions, relations, stop, the records' query) in one product;
 - each step's scores (`Proposer._scores`) and greedy's choices in the same graph.
 `greedy` runs every step of a batch and returns each step's odds and choices, which the
-caller reads back once; beam search calls `step`, `scores`, `feed` and `record` from Python.
+caller reads back once; beam search calls `step_scores`, `extend` and `advance` from Python,
+once each a step.
 
-Scripting runs once, when a proposer is built (about a second); there is no per-call
-compile and nothing to cache. tests/test_compiled_decode.py holds the graph to the eager
-fast path and to the reference model (learned/model.py): the same plans and beams.
+Scripting and freezing run once, when a proposer is built (about a second); there is no
+per-call compile and nothing to cache. A process that proposes once (`hybridplan plan`)
+builds its proposer without the graph (Proposer(compiled=False)) and decodes on the eager
+fast path, which costs it less than building the graph. tests/test_compiled_decode.py holds
+the graph to the eager fast path and to the reference model (learned/model.py): the same
+plans and beams.
 """
 # no `from __future__ import annotations`: TorchScript reads the buffers' annotations as types
 
+import math
 import warnings
 
 import torch
@@ -64,10 +69,7 @@ class StepGraph(nn.Module):
 
     # buffers (registered in __init__), declared for the type checker
     begin: Tensor
-    relation_rows: Tensor
-    skill_rows: Tensor
-    skills_bias: Tensor
-    action_sets: Tensor
+    choice_rows: Tensor
     outside_sets: Tensor
     positions: Tensor
     query_bias: Tensor
@@ -95,15 +97,16 @@ class StepGraph(nn.Module):
         attend, heads = model.attend, model.heads
         self.hidden, self.heads, self.width = c.hidden, attend.heads, attend.width
         self.skills, self.relations = c.skills, c.relations
-        self.scale = heads.scale
+        self.scale, self.attend_scale = heads.scale, 1.0 / math.sqrt(attend.width)
         self.has_records, self.has_positions = c.object_records, shared.positions is not None
         self.query_at = _columns(shared.columns, "attend")
         self.gates_at = _columns(shared.columns, "gates")
         self.record_at = _columns(shared.columns, "record")
         hidden = c.hidden
+        # an action set's and a relation's share of a feedback row, summed once per model: (A * R, H + P)
+        choices = (action_sets @ shared.skills + shared.skills_bias).unsqueeze(1) + shared.relations
         tables = {
-            "begin": shared.begin, "relation_rows": shared.relations, "skill_rows": shared.skills,
-            "skills_bias": shared.skills_bias, "action_sets": action_sets, "outside_sets": outside_sets,
+            "begin": shared.begin, "choice_rows": choices.flatten(0, 1), "outside_sets": outside_sets,
             "positions": shared.positions if shared.positions is not None else shared.begin.new_zeros(1, 1),
             "query_bias": attend.q.bias, "out_weight": attend.out.weight, "out_bias": attend.out.bias,
             "memory_weight": torch.cat([attend.k.weight, attend.v.weight]),
@@ -137,7 +140,6 @@ class StepGraph(nn.Module):
         memory[:, :, :, 0] = self.first_memory
         return memory, self.first_memory.new_zeros(batch, ingredients if self.has_records else 0, self.hidden)
 
-    @torch.jit.export
     def step(self, e_tgt: Tensor, prev: Tensor | None, t: int, memory: Tensor,
              gates: Tensor | None) -> Tensor:
         """m_t (B, H) given the rows of e_tgt and of the feedback chosen at t - 1 (None at
@@ -147,10 +149,13 @@ class StepGraph(nn.Module):
         if self.has_positions:
             row = row + self.positions[min(t, self.positions.shape[0] - 1)]
         batch = row.shape[0]
-        query = (row[:, self.query_at[0]:self.query_at[1]] + self.query_bias)
-        query = query.view(batch, 1, self.heads, self.width).transpose(1, 2)
-        attended = F.scaled_dot_product_attention(query, memory[:, 0, :, :t + 1], memory[:, 1, :, :t + 1])
-        attended = F.linear(attended.transpose(1, 2).reshape(batch, hidden), self.out_weight, self.out_bias)
+        query = row[:, self.query_at[0]:self.query_at[1]] + self.query_bias
+        query = query.view(batch, self.heads, 1, self.width)
+        # attention written out: one query over a few entries, where scaled_dot_product_attention's
+        # kernel costs several times the arithmetic
+        weights = torch.softmax(query @ memory[:, 0, :, :t + 1].transpose(-1, -2) * self.attend_scale, -1)
+        attended = (weights @ memory[:, 1, :, :t + 1]).view(batch, hidden)  # the heads side by side
+        attended = F.linear(attended, self.out_weight, self.out_bias)
         h = F.layer_norm(row[:, :hidden] + attended, [hidden], self.attend_norm_weight, self.attend_norm_bias,
                          self.eps[0])
         if gates is None:
@@ -160,7 +165,6 @@ class StepGraph(nn.Module):
             batch, 2, self.heads, self.width)
         return m
 
-    @torch.jit.export
     def scores(self, m: Tensor, t: int, pointers: Tensor, pointer_bias: Tensor, blocked: Tensor,
                records: Tensor) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
         """Log-probabilities of every choice at step t, as `Proposer._scores`: action sets,
@@ -188,6 +192,29 @@ class StepGraph(nn.Module):
                 F.log_softmax(targets, -1), stop, go)
 
     @torch.jit.export
+    def step_scores(self, e_tgt: Tensor, prev: Tensor | None, t: int, memory: Tensor, gates: Tensor | None,
+                    pointers: Tensor, pointer_bias: Tensor, blocked: Tensor,
+                    records: Tensor) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
+        """`step`, then `scores` of its m_t: beam search's one call into the graph a step."""
+        m = self.step(e_tgt, prev, t, memory, gates)
+        return self.scores(m, t, pointers, pointer_bias, blocked, records)
+
+    @torch.jit.export
+    def advance(self, memory: Tensor, records: Tensor, rows: Tensor, filled: int, feeds: Tensor, a: Tensor,
+                o: Tensor, r: Tensor, g: Tensor) -> tuple[Tensor, Tensor, Tensor]:
+        """Beam search's hypotheses at `rows` extended by the chosen subgoals: their memory
+        (`filled` entries written), their records after the subgoals, and the subgoals'
+        feedback rows."""
+        prev = self.feed(feeds, a, o, r, g)
+        return self.keep(memory, rows, filled), self.record(records[rows], o, prev), prev
+
+    def keep(self, memory: Tensor, rows: Tensor, filled: int) -> Tensor:
+        """The memory buffers of the hypotheses at `rows` (beam search), copying only their
+        `filled` first entries: the rest is written before it is read."""
+        kept = memory.new_empty([rows.shape[0]] + memory.shape[1:])
+        kept[:, :, :, :filled] = memory[rows, :, :, :filled]
+        return kept
+
     def feed(self, feeds: Tensor, a: Tensor, o: Tensor, r: Tensor, g: Tensor) -> Tensor:
         """The chosen subgoals' feedback rows (FastDecoder.feedback), given the action-set,
         object, relation and target indices."""
@@ -196,13 +223,12 @@ class StepGraph(nn.Module):
         else:
             rows = torch.arange(o.shape[0], device=o.device)
             chosen = feeds[rows, 0, o] + feeds[rows, 1, g]
-        return chosen + self.relation_rows[r] + self.action_sets[a] @ self.skill_rows + self.skills_bias
+        return chosen + self.choice_rows[a * self.relations + r]
 
-    @torch.jit.export
     def record(self, records: Tensor, objects: Tensor, done: Tensor) -> Tensor:
         """The records after the subgoals `done` (feedback rows) acted on `objects`
         (learned.model.write_records with FastGatedMemory.update_record)."""
-        ingredient = (objects >= 0) & (objects < records.shape[1])
+        ingredient = objects < records.shape[1]  # a decoded choice is a candidate, never IGNORE
         if not self.has_records or not bool(ingredient.any()):
             return records
         rows = torch.arange(objects.shape[0], device=objects.device)
@@ -221,8 +247,9 @@ class StepGraph(nn.Module):
     def greedy(self, e_tgt: Tensor, gates: Tensor | None, pointers: Tensor, pointer_bias: Tensor,
                blocked: Tensor, feeds: Tensor, ingredients: int, max_steps: int) -> tuple[Tensor, Tensor]:
         """Greedy decoding of a batch until every row stops or `max_steps`: each step's odds
-        (B, T, 3: stopping, going on, the best subgoal) and choices (B, T, 4: action set,
-        object, relation, target). The caller decides from them (Proposer.greedy)."""
+        (B, T, 6: stopping, going on, the best action set, object, relation, target) and
+        choices (B, T, 4: action set, object, relation, target). The caller decides from
+        them (Proposer.greedy)."""
         memory, records = self.start(e_tgt.shape[0], max_steps, ingredients)
         live = torch.ones(e_tgt.shape[0], dtype=torch.bool, device=e_tgt.device)
         prev: Tensor | None = None
@@ -236,9 +263,9 @@ class StepGraph(nn.Module):
             to, o = objects.max(-1)
             tr, r = relations.max(-1)
             tg, g = targets.max(-1)
-            odds.append(torch.stack([stop, go, ta + to + tr + tg], 1))
+            odds.append(torch.stack([stop, go, ta, to, tr, tg], 1))
             choices.append(torch.stack([a, o, r, g], 1))
-            live = live & ~(stop > go)
+            live = live & (stop <= go)
             if not bool(live.any()):
                 break
             prev = self.feed(feeds, a, o, r, g)
@@ -255,36 +282,41 @@ class StepGraph(nn.Module):
         return e_tgt
 
 
+# the methods decoding calls: freezing keeps them and folds everything else into them
+METHODS = ["greedy", "start", "step_scores", "extend", "advance"]
+
+
 class CompiledDecoder:
-    """A scripted StepGraph and what it reads from a request's FastContext."""
+    """A scripted and frozen StepGraph, and what it reads from a request's FastContext.
+    Freezing makes the weights and tables constants of the graph (its products then read
+    weights transposed once, at load, not at every call): 6 to 10% off the graph's time."""
 
     def __init__(self, fast: FastGatedMemory, action_sets: Tensor, outside_sets: Tensor) -> None:
         with warnings.catch_warnings():  # torch.jit.script is deprecated in favour of torch.compile
             warnings.simplefilter("ignore", DeprecationWarning)
-            self.graph = torch.jit.script(StepGraph(fast, action_sets, outside_sets))
-        self.warm_up(fast.hidden, int(fast.shared.begin.shape[0]))
+            scripted = torch.jit.script(StepGraph(fast, action_sets, outside_sets).eval())
+            self.graph = torch.jit.freeze(scripted, preserved_attrs=METHODS)
+        # the request gives the GRU's input gates where the gate reads e_tgt alone (no "gates" columns)
+        self.warm_up(fast.hidden, int(fast.shared.begin.shape[0]), "gates" in fast.shared.columns)
 
     @torch.inference_mode()
-    def warm_up(self, hidden: int, row: int) -> None:
+    def warm_up(self, hidden: int, row: int, gates_in_rows: bool) -> None:
         """Run every method once on a made-up request (two candidates, one an ingredient):
         TorchScript's executor profiles a graph's first run and optimises it after, which
         made the first proposal several times slower than the next."""
         graph, candidates = self.graph, 2
-        # the request gives the GRU's input gates where the gate reads e_tgt alone (no "gates" columns)
-        e_tgt, gates = torch.zeros(1, row), None if graph.gates_at[1] else torch.zeros(1, 3 * hidden)
+        e_tgt, gates = torch.zeros(1, row), None if gates_in_rows else torch.zeros(1, 3 * hidden)
         pointers, bias = torch.zeros(1, 2 * candidates, hidden), torch.zeros(1, 2 * candidates, 1)
         blocked, feeds = torch.zeros(1, 1, candidates, dtype=torch.bool), torch.zeros(1, 2, candidates, row)
         graph.greedy(e_tgt, gates, pointers, bias, blocked, feeds, 1, 2)
         memory, records = graph.start(1, 2, 1)
         prev: Tensor | None = None
         for t in range(2):  # beam search's calls, with two hypotheses after the first step
-            m = graph.step(e_tgt, prev, t, memory, gates)
-            sets, objects, relations, targets, stop, go = graph.scores(m, t, pointers, bias, blocked, records)
-            _, rows, a, o, r, g = graph.extend(sets, objects, relations, targets, go, torch.zeros(len(m)),
-                                               2, candidates)
-            memory, records = memory[rows], records[rows]
-            prev = graph.feed(feeds, a, o, r, g)
-            records = graph.record(records, o, prev)
+            sets, objects, relations, targets, stop, go = graph.step_scores(
+                e_tgt, prev, t, memory, gates, pointers, bias, blocked, records)
+            _, rows, a, o, r, g = graph.extend(sets, objects, relations, targets, go,
+                                               torch.zeros(len(stop)), 2, candidates)
+            memory, records, prev = graph.advance(memory, records, rows, t + 2, feeds, a, o, r, g)
 
     @staticmethod
     def request(fctx: FastContext) -> tuple[Tensor, Tensor, Tensor, Tensor]:
@@ -317,19 +349,20 @@ class CompiledSteps:
         self.pointers, self.bias, self.blocked, self.feeds = CompiledDecoder.request(fctx)
         self.memory, self.records = graph.start(1, max_steps, fctx.plain.tokens.shape[1] - 1)
         self.prev: Tensor | None = None
+        self.filled = 1  # memory entries written: m_0
 
     def scores(self, t: int) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
-        m = self.graph.step(self.e_tgt, self.prev, t, self.memory, self.gates)
-        return self.graph.scores(m, t, self.pointers, self.bias, self.blocked, self.records)
+        self.filled = t + 2  # the step writes m_t's entry
+        return self.graph.step_scores(self.e_tgt, self.prev, t, self.memory, self.gates, self.pointers,
+                                      self.bias, self.blocked, self.records)
 
     def extend(self, *args: Tensor | int) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
         return self.graph.extend(*args)
 
     def advance(self, rows: Tensor, a: Tensor, o: Tensor, r: Tensor, g: Tensor) -> None:
         # the request's rows stay one row: the graph broadcasts them over the hypotheses
-        self.memory, self.records = self.memory[rows], self.records[rows]
-        self.prev = self.graph.feed(self.feeds, a, o, r, g)
-        self.records = self.graph.record(self.records, o, self.prev)
+        self.memory, self.records, self.prev = self.graph.advance(
+            self.memory, self.records, rows, self.filled, self.feeds, a, o, r, g)
 
 
 def compile_decoder(fast: object, action_sets: Tensor, outside_sets: Tensor) -> CompiledDecoder | None:

@@ -18,7 +18,7 @@ def square_or_refuse(n: int) -> int:
     return n * n
 
 
-def refuse_odd_names(recipe: str, ingredients: list[str], kitchen: object) -> None:
+def refuse_every_case(recipe: str, ingredients: list[str], kitchen: object) -> None:
     """A stand-in planner: every case fails with an error naming it, as a bad request does."""
     raise InvalidInputError(f"no plan for {recipe} with {len(ingredients)} ingredients")
 
@@ -36,9 +36,10 @@ def test_an_error_in_a_worker_reaches_the_caller():
 
 def test_a_pool_keeps_the_suites_order_and_its_errors():
     cases = [Case(f"case {i}", f"recipe {i}", ("a",) * i) for i in range(5)]
-    summary = run_suite(cases, refuse_odd_names, workers=WorkerOptions("process", 2))
+    summary = run_suite(cases, refuse_every_case, workers=WorkerOptions("process", 2))
     assert [r.case.name for r in summary.results] == [c.name for c in cases]
-    assert [r.error for r in summary.results] == [f"no plan for recipe {i} with {i} ingredients" for i in range(5)]
+    assert [r.error for r in summary.results] == \
+        [f"no plan for recipe {i} with {i} ingredients" for i in range(5)]
 
 
 @pytest.mark.parametrize("options", [{"backend": "threads"}, {"workers": 0}])
@@ -58,7 +59,8 @@ def test_real_reports_cross_the_workers_unchanged(backend):
     if backend == "ray":
         pytest.importorskip("ray", reason="Ray is not installed (pip install ray==2.60.0)")
     cases = [Case("sandwich", "club sandwich", ("bread", "turkey", "lettuce", "tomato", "mayonnaise")),
-             Case("cocoa", "hot chocolate", ("milk", "cocoa powder", "sugar")), Case("nothing", "club sandwich", ())]
+             Case("cocoa", "hot chocolate", ("milk", "cocoa powder", "sugar")),
+             Case("nothing", "club sandwich", ())]
     here = run_suite(cases, plan_and_verify)
     there = run_suite(cases, plan_and_verify, workers=WorkerOptions(backend, 2))
     assert there.to_dict() == here.to_dict()

@@ -135,3 +135,9 @@ def test_bad_options_are_named(options):
 def test_empty_goal_list_is_refused(compiled):
     with pytest.raises(InvalidInputError, match="goals"):
         plan_symbolic(compiled, goals=[])
+
+
+def test_pyperplan_refuses_in_words_what_it_cannot_take(compiled):
+    result = plan_symbolic(compiled, SymbolicOptions(planner="pyperplan", time_limit=30))
+    assert result.status == "error" and not result.subgoals
+    assert result.reason.startswith("pyperplan takes no ") and "conditional effects" in result.reason

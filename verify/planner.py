@@ -31,7 +31,7 @@ from pathlib import Path
 from unified_planning.engines import PlanGenerationResultStatus as Status
 from unified_planning.model import FNode, Problem, State
 from unified_planning.plans import ActionInstance
-from unified_planning.shortcuts import OneshotPlanner
+from unified_planning.shortcuts import OneshotPlanner, get_environment
 
 from domains.core import Subgoal
 from domains.errors import InvalidInputError
@@ -235,6 +235,9 @@ def _solve(problem: Problem, options: SymbolicOptions, folder: Path) -> Outcome:
             return _solve_ground(problem, options, folder)
         except NotGroundable:
             pass  # outside the fragment grounded here: Fast Downward's translator takes it
+    lacks = engine_lacks(problem.kind.features, options.planner)
+    if lacks:  # said in words: the engine's own refusal is a bare NotImplementedError
+        return ERROR, [], f"{options.planner} takes no {', '.join(lacks)}", {}
     params = {}
     if options.planner == "fast-downward":
         params["fast_downward_search_time_limit"] = f"{max(1, int(options.time_limit))}s"
@@ -278,6 +281,13 @@ def _solve_ground(problem: Problem, options: SymbolicOptions, folder: Path) -> O
     last = (log.strip().splitlines() or [""])[-1][:MAX_REASON]
     what = "out of memory" if code == OUT_OF_MEMORY else f"search exit code {code}"
     return ERROR, [], f"fast-downward: {what}: {last}", statistics
+
+
+def engine_lacks(features: Iterable[str], engine: str) -> list[str]:
+    """Of the problem features `features` (unified-planning's names, such as
+    CONDITIONAL_EFFECTS), those the planning engine named `engine` cannot take, in words."""
+    supported = get_environment().factory.engine(engine).supported_kind().features
+    return [f.lower().replace("_", " ") for f in sorted(features) if f not in supported]
 
 
 def search_statistics(log: str) -> dict[str, float]:

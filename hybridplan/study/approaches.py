@@ -29,7 +29,7 @@ from domains.core import Subgoal
 from domains.errors import InvalidInputError
 from hybridplan.study.cases import CaseSpec, Outcome, StudyCase, open_case
 from verify.metrics import score
-from verify.planner import TIMEOUT, SymbolicOptions, plan_symbolic
+from verify.planner import TIMEOUT, SymbolicOptions, engine_lacks, plan_symbolic
 from verify.sense import check_sense
 from verify.symbolic import validate
 
@@ -61,12 +61,9 @@ def _lpg_unavailable() -> str:
         return "up-lpg is not installed"
     try:
         importlib.import_module("up_lpg")  # unified-planning's factory hides why it failed
-        from unified_planning.shortcuts import get_environment
-
-        supported = get_environment().factory.engine("lpg").supported_kind().features
+        lacks = engine_lacks(COMPILED_FEATURES, "lpg")
     except Exception as error:  # an installed engine that fails to load says why
         return f"up-lpg does not load ({type(error).__name__}: {error})"[:200]
-    lacks = [f.lower().replace("_", " ") for f in COMPILED_FEATURES if f not in supported]
     return f"LPG takes no {', '.join(lacks)}, which every compiled recipe has" if lacks \
         else "the study has no LPG engine wired in"
 

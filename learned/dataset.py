@@ -5,7 +5,10 @@
 - test ("unseen ingredients"): the same recipes, every sample holding at least one held-out
   substitute (about one sample in ten, the paper's 18k/2k);
 - unseen ("unseen recipes"): recipes never trained on, with their own ingredients plus a
-  few substitutions.
+  few substitutions;
+- foon-test (FOON unseen ingredients): with FOON recipes (learned/foon_data.py), draws of
+  the DEVELOP part's recipes are added to train the same way, and those holding a held-out
+  substitute form this split; the HELD_OUT part's recipes are never drawn.
 Every sample's ingredient list is shuffled so the model cannot lean on positions.
 Everything is a pure function of the inputs and the seed.
 """
@@ -22,6 +25,7 @@ from typing import Protocol
 from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.core import Subgoal
 from domains.errors import InvalidInputError
+from domains.foon.split import DEVELOP
 from domains.skills import SKILLS
 from learned.augment import choose_replacements, rename, swap_orders
 
@@ -29,7 +33,8 @@ ROOT = Path(__file__).resolve().parents[1]
 CACHE_ROOT = ROOT / "data" / "cache" / "datasets"
 CARD_PATH = ROOT / "data" / "datasets" / "DATASET.md"
 BASE_RELATIONS = ("in", "on", "off", "open", "closed")
-SPLITS = ("train", "test", "unseen")
+TRAIN, FOON_TEST = "train", "foon-test"
+SPLITS = (TRAIN, "test", "unseen", FOON_TEST)
 
 
 class RecipeLike(Protocol):
@@ -43,6 +48,18 @@ class RecipeLike(Protocol):
 SubstitutionRoles = Mapping[str, Mapping[str, Sequence[str]]]
 
 
+class FoonLike(Protocol):
+    """A FOON recipe as learned/foon_data.py reads it."""
+
+    name: str
+    file: str
+    part: str
+    ingredients: tuple[str, ...]
+    subgoals: tuple[Subgoal, ...]
+    defined: tuple[str, ...]
+    roles: Mapping[str, Sequence[str]]
+
+
 @dataclass(frozen=True)
 class Sample:
     recipe: str
@@ -50,18 +67,20 @@ class Sample:
     subgoals: tuple[Subgoal, ...]
     split: str
     substitutions: tuple[tuple[str, str], ...] = ()
+    defined: tuple[str, ...] = ()  # names the recipe's reading defines (a FOON recipe's products, places)
 
     def to_json(self) -> str:
         return json.dumps({"recipe": self.recipe, "ingredients": list(self.ingredients),
                            "subgoals": [s.to_dict() for s in self.subgoals], "split": self.split,
-                           "substitutions": [list(p) for p in self.substitutions]})
+                           "substitutions": [list(p) for p in self.substitutions],
+                           "defined": list(self.defined)})
 
     @classmethod
     def from_json(cls, line: str) -> Sample:
         d = json.loads(line)
         return cls(d["recipe"], tuple(d["ingredients"]),
                    tuple(Subgoal.from_dict(s) for s in d["subgoals"]), d["split"],
-                   tuple(tuple(p) for p in d.get("substitutions", ())))
+                   tuple(tuple(p) for p in d.get("substitutions", ())), tuple(d.get("defined", ())))
 
 
 @dataclass(frozen=True)
@@ -71,13 +90,14 @@ class DatasetOptions:
     test_fraction: float = 0.1
     unseen_per_recipe: int = 20
     swap_tries: int = 6
+    foon_per_recipe: int = 80  # draws per DEVELOP FOON recipe, where FOON recipes are given
 
 
 @dataclass(frozen=True)
 class Vocab:
     """What the model can name: skills, action sets, relations, and the fixed candidates
     (kitchen objects, products and packages seen in training) beside each sample's own
-    ingredients."""
+    ingredients and the names its recipe defines."""
 
     skills: tuple[str, ...]
     action_sets: tuple[tuple[str, ...], ...]
@@ -105,6 +125,7 @@ class Dataset:
         for samples in self.splits.values():
             for s in samples:
                 names.update(s.ingredients)
+                names.update(s.defined)
                 names.add(s.recipe)
         return sorted(names)
 
@@ -123,12 +144,12 @@ def _check_recipes(recipes: Sequence[RecipeLike]) -> None:
             raise InvalidInputError(f"recipe {r.name!r} has no subgoals")
 
 
-def _sample(recipe: RecipeLike, mapping: dict[str, str], split: str, rng: random.Random,
-            swap_tries: int) -> Sample:
+def _sample(recipe: RecipeLike | FoonLike, mapping: dict[str, str], split: str, rng: random.Random,
+            swap_tries: int, defined: tuple[str, ...] = ()) -> Sample:
     ingredients = [mapping.get(i, i) for i in recipe.ingredients]
     rng.shuffle(ingredients)
     subgoals = swap_orders(rename(recipe.subgoals, mapping), rng, swap_tries)
-    return Sample(recipe.name, tuple(ingredients), subgoals, split, tuple(sorted(mapping.items())))
+    return Sample(recipe.name, tuple(ingredients), subgoals, split, tuple(sorted(mapping.items())), defined)
 
 
 def _train_samples(recipe: RecipeLike, roles: SubstitutionRoles, held_out: frozenset[str],
@@ -151,20 +172,50 @@ def _unseen_samples(recipe: RecipeLike, roles: SubstitutionRoles, held_out: froz
         yield _sample(recipe, mapping, "unseen", rng, options.swap_tries)
 
 
+def _foon_samples(recipe: FoonLike, held_out: frozenset[str], options: DatasetOptions,
+                  rng: random.Random) -> Iterable[Sample]:
+    """Draws of a DEVELOP FOON recipe, as `_train_samples` draws a project recipe's, its
+    roles from the catalogue. An ingredient the recipe itself holds that is held out is
+    replaced, where its role allows, in the training draws; a draw still holding a held-out
+    name is a FOON_TEST sample, so training never sees one."""
+    for _ in range(options.foon_per_recipe):
+        test = rng.random() < options.test_fraction
+        mapping = choose_replacements(recipe.roles, set(recipe.ingredients), held_out, rng, test)
+        if not test:
+            _replace_held_out(recipe, mapping, held_out, rng)
+        holds = any(mapping.get(i, i) in held_out for i in recipe.ingredients)
+        yield _sample(recipe, mapping, FOON_TEST if holds else TRAIN, rng, options.swap_tries, recipe.defined)
+
+
+def _replace_held_out(recipe: FoonLike, mapping: dict[str, str], held_out: frozenset[str],
+                      rng: random.Random) -> None:
+    """Map each held-out ingredient of the recipe itself that `mapping` keeps to an
+    alternative that is not held out, where its role has one."""
+    used = set(recipe.ingredients) | set(mapping.values())
+    for name in recipe.ingredients:
+        if name in held_out and name not in mapping:
+            alternatives = [a for a in recipe.roles.get(name, ()) if a not in held_out and a not in used]
+            if alternatives:
+                mapping[name] = rng.choice(alternatives)
+                used.add(mapping[name])
+
+
 def build_vocab(train: Sequence[Sample]) -> Vocab:
     action_sets = sorted({s.actions for x in train for s in x.subgoals})
     relations = list(BASE_RELATIONS) + sorted({s.relation for x in train for s in x.subgoals}
                                               - set(BASE_RELATIONS))
     fixed = set(DEFAULT_KITCHEN.names())
     for x in train:
-        own = set(x.ingredients)
+        own = set(x.ingredients) | set(x.defined)  # a recipe's defined names are its own, not fixed
         fixed.update(n for s in x.subgoals for n in (s.object, s.target) if n not in own)
     return Vocab(SKILLS, tuple(action_sets), tuple(relations), tuple(sorted(fixed)))
 
 
 def build_dataset(recipes: Sequence[RecipeLike], roles: SubstitutionRoles, held_out: Iterable[str],
-                  options: DatasetOptions = DatasetOptions()) -> Dataset:
-    """Samples for every recipe: train and test from "train" recipes, unseen from the rest.
+                  options: DatasetOptions = DatasetOptions(), foon: Sequence[FoonLike] = ()) -> Dataset:
+    """Samples for every recipe: train and test from "train" recipes, unseen from the rest;
+    then, for the DEVELOP part of `foon`, train and foon-test (drawn after the project's,
+    so the project's samples are the same with or without FOON).
 
     The vocabulary comes from the train split alone, so nothing of the test names leaks.
     """
@@ -176,6 +227,10 @@ def build_dataset(recipes: Sequence[RecipeLike], roles: SubstitutionRoles, held_
         make = _train_samples if recipe.split == "train" else _unseen_samples
         for sample in make(recipe, roles, held, options, rng):
             splits[sample.split].append(sample)
+    for foon_recipe in sorted(foon, key=lambda r: r.file):
+        if foon_recipe.part == DEVELOP:
+            for sample in _foon_samples(foon_recipe, held, options, rng):
+                splits[sample.split].append(sample)
     leaked = [s for s in splits["train"] if held & set(s.ingredients)]
     assert not leaked, "a training sample holds a held-out ingredient"
     return Dataset(options, build_vocab(splits["train"]), splits)
@@ -197,6 +252,7 @@ def load_dataset(folder: Path) -> Dataset:
     meta = json.loads((Path(folder) / "meta.json").read_text())
     splits = {name: [Sample.from_json(line) for line in
                      (Path(folder) / f"{name}.jsonl").read_text().splitlines() if line]
+              if (Path(folder) / f"{name}.jsonl").is_file() else []  # written before the split existed
               for name in SPLITS}
     return Dataset(DatasetOptions(**meta["options"]), Vocab.from_dict(meta["vocab"]), splits)
 
@@ -212,6 +268,21 @@ def _count_table(dataset: Dataset) -> list[str]:
     return rows
 
 
+def _foon_rules(dataset: Dataset) -> list[str]:
+    """The card's lines on the FOON share, none where the dataset has no FOON sample."""
+    foon = {s.recipe for s in dataset.splits["train"] + dataset.splits[FOON_TEST] if s.defined}
+    if not foon:
+        return []
+    return [
+        f"- FOON-111 (`../shared/foon`, read at build time): {dataset.options.foon_per_recipe} draws per"
+        f" recipe of the split's DEVELOP part that compiles ({len(foon)} recipe names), with their",
+        "  derived gold subgoals, object replacement over roles from the catalogue (same kind, affording",
+        "  what the recipe does to the ingredient) and order replacement; a draw holding a held-out",
+        "  substitute goes to foon-test (FOON unseen ingredients). The HELD_OUT part's recipes are never",
+        "  drawn: they measure FOON recipes never trained on.",
+    ]
+
+
 def dataset_card(dataset: Dataset, command: str) -> str:
     """The Markdown dataset card, written from the data itself."""
     v = dataset.vocab
@@ -220,11 +291,13 @@ def dataset_card(dataset: Dataset, command: str) -> str:
     lines = [
         "# Proposer dataset", "",
         f"Generated by `{command}` (seed {dataset.options.seed}); regenerate rather than edit.",
-        "Files: `data/cache/datasets/<seed>/{train,test,unseen}.jsonl` and `meta.json` (git-ignored).", "",
+        "Files: `data/cache/datasets/<seed>/{train,test,unseen,foon-test}.jsonl` and `meta.json`"
+        " (git-ignored).", "",
         "## Format", "",
         "One JSON object a line: `recipe` (name), `ingredients` (shuffled list of names), `subgoals`",
         "(list of `{actions, object, relation, target}`), `split`, `substitutions` "
-        "(pairs role -> alternative).", "",
+        "(pairs role -> alternative), `defined` (the names a FOON recipe's reading defines, its",
+        "products and places, choosable beside the fixed candidates; empty for the project's recipes).", "",
         "## Split rules", "",
         "- train: object replacement (a random subset of each recipe's ingredient roles replaced by",
         "  substitutes) and order replacement (adjacent subgoals with equal actions and relation on",
@@ -234,7 +307,8 @@ def dataset_card(dataset: Dataset, command: str) -> str:
         "- unseen (unseen recipes): recipes whose split is `unseen`, never trained on; their own",
         "  ingredients plus at most two substitutions.",
         f"- {dataset.options.samples_per_recipe} draws per training recipe,"
-        f" {dataset.options.unseen_per_recipe} per unseen recipe.", "",
+        f" {dataset.options.unseen_per_recipe} per unseen recipe.",
+        *_foon_rules(dataset), "",
         "## Counts", "", *_count_table(dataset), "",
         "## Vocabularies", "",
         f"- skills ({len(v.skills)}): {', '.join(v.skills)}",

@@ -56,6 +56,15 @@ def check_request(recipe_name: object, ingredients: object, beams: object = 1,
             raise InvalidInputError(f"{name} must be a positive integer, got {value!r}")
 
 
+def check_defined(defined: object) -> None:
+    """InvalidInputError, naming it, for a list of defined names that is not one."""
+    if isinstance(defined, (str, bytes)) or not isinstance(defined, Sequence):
+        raise InvalidInputError(f"defined names must be a list of names, got {defined!r}")
+    for item in defined:
+        if not isinstance(item, str) or not item.strip():
+            raise InvalidInputError(f"defined name {item!r} is not a non-blank string")
+
+
 @dataclass
 class _Scores:
     """Log-probabilities of every choice at one step, for a batch of hypotheses."""
@@ -91,8 +100,11 @@ class Proposer:
             # ours' step as one compiled graph (learned/compiled_decode.py); None: eager tables
             self.compiled = compile_decoder(self.fast, sets, self.outside_sets)
 
-    def inputs(self, recipes: Sequence[str], ingredients: Sequence[Sequence[str]]) -> Inputs:
-        return make_inputs(recipes, ingredients, self.vocab, self.cache.embed)
+    def inputs(self, recipes: Sequence[str], ingredients: Sequence[Sequence[str]],
+               defined: Sequence[Sequence[str]] | None = None) -> Inputs:
+        """`defined`: per request, the names its recipe defines (products, places), choosable
+        beside the ingredients and the fixed candidates."""
+        return make_inputs(recipes, ingredients, self.vocab, self.cache.embed, defined)
 
     def _scores(self, logits: StepLogits, t: int) -> _Scores:
         # log p(set) = sum over its skills of log sigmoid(a) and over the others of
@@ -204,16 +216,19 @@ class Proposer:
         return tuple(self._subgoal(names, *choice) for choice in plan)
 
     def propose(self, recipe_name: str, ingredients: Sequence[str], beams: int = 1,
-                max_steps: int = 60) -> list[Candidate]:
+                max_steps: int = 60, defined: Sequence[str] = ()) -> list[Candidate]:
         """Up to `beams` candidate plans, best first, each with its log-probability;
-        beams=1 is greedy decoding. Raises InvalidInputError for a bad request."""
+        beams=1 is greedy decoding. `defined`: names the recipe itself defines (its products
+        and places, "tortilla wrap"), choosable beside the ingredients and the fixed
+        candidates. Raises InvalidInputError for a bad request."""
         check_request(recipe_name, ingredients, beams, max_steps)
-        return self.candidates(recipe_name, ingredients, beams, max_steps)
+        check_defined(defined)
+        return self.candidates(recipe_name, ingredients, beams, max_steps, defined)
 
     def candidates(self, recipe_name: str, ingredients: Sequence[str], beams: int = 1,
-                   max_steps: int = 60) -> list[Candidate]:
+                   max_steps: int = 60, defined: Sequence[str] = ()) -> list[Candidate]:
         """`propose` for a request its caller has checked (`check_request`)."""
-        inputs = self.inputs([recipe_name], [list(ingredients)])
+        inputs = self.inputs([recipe_name], [list(ingredients)], [list(defined)])
         return self.greedy(inputs, max_steps) if beams == 1 else self.beam(inputs, beams, max_steps)
 
 

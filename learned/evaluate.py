@@ -15,9 +15,11 @@ from dataclasses import replace
 from pathlib import Path
 
 from domains.core import Subgoal
-from domains.errors import UnsupportedMotionError
-from learned.dataset import ROOT, Dataset, Sample
+from domains.foon.split import DEVELOP, HELD_OUT
+from learned.dataset import FOON_TEST, ROOT, Dataset, Sample
 from learned.decode import Proposer, load_proposer
+from learned.foon_data import Skipped, read_foon
+from learned.foon_data import foon_recipe_name as foon_recipe_name  # its old home, still imported
 from learned.train import TrainOptions, embedding_table, fit
 
 RESULTS_DIR = ROOT / "data" / "results"
@@ -33,7 +35,8 @@ def generate(proposer: Proposer, samples: Sequence[Sample], batch: int = 64,
     plans: list[tuple[Subgoal, ...]] = []
     for start in range(0, len(samples), batch):
         chunk = samples[start:start + batch]
-        inputs = proposer.inputs([s.recipe for s in chunk], [s.ingredients for s in chunk])
+        inputs = proposer.inputs([s.recipe for s in chunk], [s.ingredients for s in chunk],
+                                 [s.defined for s in chunk])
         plans.extend(c.subgoals for c in proposer.greedy(inputs, max_steps))
     return plans
 
@@ -43,14 +46,22 @@ def evaluate_split(proposer: Proposer, samples: Sequence[Sample], scorer: Scorer
 
 
 def evaluate(proposer: Proposer, dataset: Dataset, scorer: Scorer, name: str = "ours") -> dict:
-    """{"model", "unseen_ingredients", "unseen_recipes", "whole_plan_exact", ...}."""
+    """{"model", "unseen_ingredients", "unseen_recipes", "whole_plan_exact", ...}, and
+    "foon_unseen_ingredients" where the dataset holds FOON test samples."""
     test = evaluate_split(proposer, dataset.splits["test"], scorer)
     unseen = evaluate_split(proposer, dataset.splits["unseen"], scorer)
-    return {"model": name, "unseen_ingredients": test.success_rate,
-            "unseen_recipes": unseen.success_rate, "whole_plan_exact": test.whole_plan_exact,
-            "whole_plan_exact_unseen_recipes": unseen.whole_plan_exact,
-            "samples": {"unseen_ingredients": len(dataset.splits["test"]),
-                        "unseen_recipes": len(dataset.splits["unseen"])}}
+    result = {"model": name, "unseen_ingredients": test.success_rate,
+              "unseen_recipes": unseen.success_rate, "whole_plan_exact": test.whole_plan_exact,
+              "whole_plan_exact_unseen_recipes": unseen.whole_plan_exact,
+              "samples": {"unseen_ingredients": len(dataset.splits["test"]),
+                          "unseen_recipes": len(dataset.splits["unseen"])}}
+    foon_test = dataset.splits.get(FOON_TEST, [])
+    if foon_test:
+        foon = evaluate_split(proposer, foon_test, scorer)
+        result["foon_unseen_ingredients"] = foon.success_rate
+        result["whole_plan_exact_foon_unseen_ingredients"] = foon.whole_plan_exact
+        result["samples"]["foon_unseen_ingredients"] = len(foon_test)
+    return result
 
 
 def evaluate_draws(proposers: dict[str, Proposer], draws: Sequence[Sequence[Sample]],
@@ -61,39 +72,31 @@ def evaluate_draws(proposers: dict[str, Proposer], draws: Sequence[Sequence[Samp
             for name, proposer in proposers.items()}
 
 
-def foon_recipe_name(subgraph_name: str) -> str:
-    """"0001-whipped_cream" -> "whipped cream"."""
-    return re.sub(r"^\d+[-_ ]*", "", subgraph_name).replace("_", " ").strip()
-
-
-def foon_samples(foon_dir: Path) -> tuple[list[Sample], int]:
-    """A sample per FOON subgraph whose motions the robot covers, and the count skipped."""
-    from domains.foon.format import read_subgraphs
-    from domains.recipe import Recipe
-
-    folder = Path(foon_dir)
-    folder = folder / "subgraphs" if (folder / "subgraphs").is_dir() else folder
-    samples, skipped = [], 0
-    for graph in read_subgraphs(folder):
-        recipe = Recipe(foon_recipe_name(graph.name), graph, split="unseen")
-        try:
-            subgoals, ingredients = recipe.subgoals, recipe.ingredients
-        except UnsupportedMotionError:
-            skipped += 1
-            continue
-        names = tuple(dict.fromkeys(i for i in ingredients if i.strip()))
-        if subgoals and names:
-            samples.append(Sample(recipe.name, names, subgoals, "foon"))
-        else:
-            skipped += 1
-    return samples, skipped
+def foon_samples(foon_dir: Path) -> tuple[list[Sample], list[Skipped]]:
+    """A sample per FOON subgraph that compiles (its defined names choosable), and the
+    subgraphs skipped with their reasons."""
+    recipes, skipped = read_foon(Path(foon_dir))
+    return [r.sample() for r in recipes], skipped
 
 
 def evaluate_foon(proposer: Proposer, foon_dir: Path, scorer: Scorer) -> dict:
-    samples, skipped = foon_samples(foon_dir)
-    result = evaluate_split(proposer, samples, scorer)
-    return {"recipes": len(samples), "skipped_unsupported": skipped, "success": result.success_rate,
-            "whole_plan_exact": result.whole_plan_exact}
+    """{"recipes", "success", "whole_plan_exact", "skipped": [{"recipe", "reason"}], "parts":
+    {part: {"recipes", "success", "whole_plan_exact"}}} over every FOON recipe that compiles,
+    each as written, and per part of the FOON split (develop: trained on where the model's
+    data held FOON; held-out: never)."""
+    recipes, skipped = read_foon(Path(foon_dir))
+    samples = [r.sample() for r in recipes]
+    plans = generate(proposer, samples)
+
+    def scored(part: str | None) -> dict:
+        pairs = [(plan, s.subgoals) for plan, s, r in zip(plans, samples, recipes, strict=True)
+                 if part in (None, r.part)]
+        result = scorer(pairs) if pairs else None
+        return {"recipes": len(pairs), "success": float(getattr(result, "success_rate", 0.0)),
+                "whole_plan_exact": float(getattr(result, "whole_plan_exact", 0.0))}
+
+    return {**scored(None), "skipped": [{"recipe": s.recipe, "reason": s.reason} for s in skipped],
+            "parts": {part: scored(part) for part in (DEVELOP, HELD_OUT)}}
 
 
 def compare_models(options: TrainOptions, dataset: Dataset, scorer: Scorer,

@@ -152,9 +152,9 @@ class FastDecoder:
                             read_row(model.begin, weights), None, weights, columns)
 
     def context(self, inputs: Inputs) -> FastContext:
-        n, shared = inputs.ingredients.shape[1], self.shared
+        n, shared = inputs.own, self.shared  # the request's own candidates: ingredients, defined names
         ctx = self.model.context(inputs, shared.fixed_keys)
-        feeds, e_tgt = _read_together(_feeds(self.model, inputs.ingredients), ctx.e_tgt, shared.readers)
+        feeds, e_tgt = _read_together(_feeds(self.model, inputs.candidates[:, :n]), ctx.e_tgt, shared.readers)
         own = CandidateRows(*_pointer_rows(self.model, ctx.object_keys[:, :n], ctx.target_keys[:, :n]), feeds)
         return FastContext(ctx, own.then(shared.fixed), e_tgt, ~inputs.candidate_mask.unsqueeze(1))
 

@@ -388,9 +388,12 @@ def read_records(read: torch.Tensor, scale: float, records: torch.Tensor, candid
 def _keys(project: nn.Module, context: nn.Module, inputs: Inputs, encoded: torch.Tensor,
           fixed: torch.Tensor | None = None) -> torch.Tensor:
     """Pointer keys: the projected frozen embedding of every candidate, plus for the input
-    ingredients their object-encoder output; the fixed candidates are the same in every row
-    of a batch, so they are projected once, not once per sample (or given, once per model)."""
-    n, batch = inputs.ingredients.shape[1], inputs.candidates.shape[0]
-    fixed = project(inputs.candidates[0, n:]) if fixed is None else fixed
-    own = project(inputs.ingredients) + context(encoded)
-    return torch.cat([own, fixed.unsqueeze(0).expand(batch, -1, -1)], dim=1)
+    ingredients their object-encoder output (the names a recipe defines are no encoder
+    input, so theirs is the projection alone); the fixed candidates are the same in every
+    row of a batch, so they are projected once, not once per sample (or given, once per model)."""
+    n, own, batch = inputs.ingredients.shape[1], inputs.own, inputs.candidates.shape[0]
+    fixed = project(inputs.candidates[0, own:]) if fixed is None else fixed
+    keys = project(inputs.ingredients) + context(encoded)
+    if own > n:
+        keys = torch.cat([keys, project(inputs.candidates[:, n:own])], dim=1)
+    return torch.cat([keys, fixed.unsqueeze(0).expand(batch, -1, -1)], dim=1)

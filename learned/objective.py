@@ -37,7 +37,8 @@ def disguise_names(inputs: Inputs, swap: float, noise: float) -> Inputs:
     disguised = ing.masked_scatter(mask.unsqueeze(-1), flat)
     n = ing.shape[1]
     candidates = torch.cat([disguised, inputs.candidates[:, n:]], dim=1)
-    return Inputs(disguised, mask, inputs.recipe, candidates, inputs.candidate_mask, inputs.names)
+    return Inputs(disguised, mask, inputs.recipe, candidates, inputs.candidate_mask, inputs.names,
+                  inputs.defined)
 
 
 def _pick(logits: torch.Tensor, gold: torch.Tensor) -> torch.Tensor:

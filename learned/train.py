@@ -18,7 +18,14 @@ from tqdm import tqdm
 from domains.errors import InvalidInputError
 from learned.baselines import MODELS, build_model, records_refusal
 from learned.batch import collate
-from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, config_from_dict, resume_path, save_checkpoint
+from learned.checkpoint import (
+    DEFAULT_CHECKPOINT,
+    Checkpoint,
+    config_from_dict,
+    load_checkpoint,
+    resume_path,
+    save_checkpoint,
+)
 from learned.dataset import (
     Dataset,
     DatasetOptions,
@@ -47,10 +54,18 @@ class TrainOptions:
     progress: bool = True
     # None: the model's own (ours keeps records, the paper's baselines none)
     object_records: bool | None = None
+    # start from this checkpoint's weights (same model and shapes), not from random ones:
+    # fine-tuning a trained model on more data, with a replay of the data it saw
+    init: Path | None = None
+    # with init: train on this many of the project's own samples (a replay of what the
+    # initial model saw, drawn by the seed) beside every sample of a FOON recipe
+    replay: int | None = None
 
     def check(self) -> None:
         if self.model not in MODELS:
             raise InvalidInputError(f"--model {self.model!r}: choose from {sorted(MODELS)}")
+        if self.replay is not None and (self.init is None or self.replay < 0):
+            raise InvalidInputError(f"replay {self.replay}: give a count of at least 0, with init")
         for name in ("epochs", "batch_size", "samples_per_recipe", "hidden"):
             if getattr(self, name) < 1:
                 raise InvalidInputError(f"{name} must be at least 1, got {getattr(self, name)}")
@@ -67,11 +82,20 @@ def embedding_table(dataset: Dataset, encoder: str,
     return dict(zip(phrases, cache.embed(phrases), strict=True))
 
 
-def _batches(n: int, size: int, rng: random.Random) -> Iterable[list[int]]:
-    order = list(range(n))
+def _batches(groups: Sequence[int], size: int, rng: random.Random) -> list[list[int]]:
+    """Shuffled batches of sample indices, each within one group (`groups[i]`, the source
+    of sample i): a batch runs as many decoder steps as its longest plan, and FOON plans are
+    longer than the project's, so mixing them would make every batch as slow as FOON's.
+    With one group this is the plain shuffled split the project always trained on."""
+    order = list(range(len(groups)))
     rng.shuffle(order)
-    for start in range(0, n, size):
-        yield order[start:start + size]
+    batches = []
+    for group in sorted(set(groups)):
+        members = [i for i in order if groups[i] == group]
+        batches.extend(members[start:start + size] for start in range(0, len(members), size))
+    if len(set(groups)) > 1:
+        rng.shuffle(batches)
+    return batches
 
 
 def _budget(options: TrainOptions) -> dict:
@@ -79,6 +103,11 @@ def _budget(options: TrainOptions) -> dict:
     budget = {k: v for k, v in asdict(options).items() if k not in ("epochs", "out", "resume", "progress")}
     if budget["object_records"] in (None, _own_records(options.model)):  # as runs from before the option
         del budget["object_records"]
+    for name in ("init", "replay"):  # as runs from before the options
+        if budget[name] is None:
+            del budget[name]
+    if "init" in budget:
+        budget["init"] = str(budget["init"])
     return budget
 
 
@@ -94,6 +123,10 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
     train = dataset.splits["train"]
     if options.train_size is not None:
         train = random.Random(options.seed).sample(train, min(options.train_size, len(train)))
+    if options.replay is not None:
+        own = [sample for sample in train if not sample.defined]
+        train = (random.Random(options.seed).sample(own, min(options.replay, len(own)))
+                 + [sample for sample in train if sample.defined])
     if not train:
         raise InvalidInputError("the training split is empty: no recipe has split 'train'")
     dim = next(iter(table.values())).shape[-1]
@@ -102,6 +135,8 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
                          skills=len(dataset.vocab.skills), relations=len(dataset.vocab.relations),
                          object_records=records)
     model = build_model(config)
+    if options.init is not None:
+        _warm_start(model, Path(options.init))
     optimizer = torch.optim.Adam(model.parameters(), lr=options.lr)
 
     def embed(names: list[str]) -> torch.Tensor:
@@ -125,7 +160,8 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
         model.train()
         rng = random.Random(options.seed * 1000 + epoch)
         total, count = 0.0, 0
-        bar = tqdm(list(_batches(len(train), options.batch_size, rng)),
+        groups = [int(bool(sample.defined)) for sample in train]  # 1: a FOON recipe's sample
+        bar = tqdm(_batches(groups, options.batch_size, rng),
                    desc=f"{options.model} epoch {epoch + 1}/{options.epochs}",
                    disable=not options.progress, leave=False)
         for idx in bar:
@@ -146,6 +182,15 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
     meta = {"options": {k: str(v) for k, v in asdict(options).items()}, "history": history,
             "train_samples": len(train), "dataset": asdict(dataset.options), "train_seconds": seconds}
     return save_checkpoint(options.out, Checkpoint(model, dataset.vocab, options.encoder, table, meta))
+
+
+def _warm_start(model: torch.nn.Module, path: Path) -> None:
+    """The weights of the checkpoint at `path`, which must hold the same model."""
+    init = load_checkpoint(path)
+    if init.model.config != model.config:  # type: ignore[attr-defined]
+        raise InvalidInputError(f"--init {path}: its model ({init.model.config}) is not the one "
+                                f"trained here ({model.config})")  # type: ignore[attr-defined]
+    model.load_state_dict(init.model.state_dict())
 
 
 def train(options: TrainOptions, recipes: Sequence[RecipeLike], roles: SubstitutionRoles,

@@ -59,7 +59,7 @@ def test_results_file_records_the_command(tmp_path):
 
 def test_foon_samples_are_read_at_run_time(foon_dir):
     samples, skipped = foon_samples(foon_dir)
-    assert len(samples) + skipped == len(list((foon_dir / "subgraphs").glob("*.txt")))
+    assert len(samples) + len(skipped) == len(list((foon_dir / "subgraphs").glob("*.txt")))
     assert len(samples) > 50
     assert all(s.subgoals and s.ingredients for s in samples)
     assert all(len(set(s.ingredients)) == len(s.ingredients) for s in samples)

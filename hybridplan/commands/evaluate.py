@@ -1,5 +1,7 @@
 """`hybridplan evaluate`: the proposer's success rate (progress-line alignment) on unseen
-ingredients and unseen recipes; optionally on FOON-111, all four models, and ablations."""
+ingredients and unseen recipes; optionally on FOON-111 (every recipe that compiles, per
+part of the FOON split, and the develop part's unseen ingredients), all four models, and
+ablations."""
 
 from __future__ import annotations
 
@@ -27,6 +29,7 @@ from learned.evaluate import (
     save_results,
     size_ablation,
 )
+from learned.foon_data import read_foon
 from learned.knowledge import cooking_knowledge
 from learned.train import TrainOptions
 from verify.metrics import score
@@ -85,11 +88,14 @@ def run(args: argparse.Namespace) -> int:
     recipes, roles, held_out = cooking_knowledge()
     data_options = DatasetOptions(**{k: v for k, v in ckpt.meta.get("dataset", {}).items()
                                      if k in DatasetOptions.__dataclass_fields__})
-    dataset = build_dataset(recipes, roles, held_out, data_options)
+    if args.foon_dir is not None and not Path(args.foon_dir).is_dir():
+        raise InvalidInputError(f"--foon-dir {args.foon_dir}: no such folder")
+    # with FOON, the dataset also holds the develop part's draws: its foon-test split is
+    # FOON's unseen ingredients, and the project's splits stay what they were
+    foon = read_foon(args.foon_dir)[0] if args.foon_dir is not None else []
+    dataset = build_dataset(recipes, roles, held_out, data_options, foon)
     result = evaluate(proposer, dataset, score, ckpt.model.config.kind)
     if args.foon_dir is not None:
-        if not Path(args.foon_dir).is_dir():
-            raise InvalidInputError(f"--foon-dir {args.foon_dir}: no such folder")
         result["foon"] = evaluate_foon(proposer, args.foon_dir, score)
     command = _command(args)
     if args.all_models:

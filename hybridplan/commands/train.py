@@ -1,5 +1,6 @@
-"""`hybridplan train`: build the augmented dataset from the cooking knowledge base and train
-a proposer (the shipped default: ours, to data/models/ours.pt)."""
+"""`hybridplan train`: build the augmented dataset from the cooking knowledge base (and, with
+--foon-dir, the FOON-111 recipes of the split's develop part) and train a proposer (the
+shipped default: ours, to data/models/ours.pt)."""
 
 from __future__ import annotations
 
@@ -9,9 +10,11 @@ from pathlib import Path
 
 import torch
 
+from domains.errors import InvalidInputError
 from learned.baselines import MODELS
 from learned.checkpoint import DEFAULT_CHECKPOINT
 from learned.dataset import CARD_PATH, DatasetOptions, build_dataset, dataset_card, save_dataset
+from learned.foon_data import read_foon
 from learned.knowledge import cooking_knowledge
 from learned.train import TrainOptions, embedding_table, fit
 
@@ -30,6 +33,11 @@ def register(p: argparse.ArgumentParser) -> None:
                    help=f"seed of the dataset draw and the weights (default {TrainOptions.seed})")
     p.add_argument("--samples-per-recipe", type=int, default=TrainOptions.samples_per_recipe,
                    help=f"augmented samples drawn per recipe (default {TrainOptions.samples_per_recipe})")
+    p.add_argument("--foon-dir", type=Path, default=None,
+                   help="also train on the FOON recipes here that compile (the develop part of the "
+                        "FOON split; e.g. ../shared/foon)")
+    p.add_argument("--foon-per-recipe", type=int, default=DatasetOptions.foon_per_recipe,
+                   help=f"augmented samples per FOON recipe (default {DatasetOptions.foon_per_recipe})")
     p.add_argument("--encoder", default=TrainOptions.encoder,
                    help="text encoder of the names: minilm, minilm-mean, bert:PATH, ... "
                         f"(default {TrainOptions.encoder})")
@@ -39,6 +47,12 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", type=Path, default=None,
                    help=f"checkpoint path (default {DEFAULT_CHECKPOINT} for ours)")
     p.add_argument("--resume", action="store_true", help="continue from the last finished epoch")
+    p.add_argument("--init", type=Path, default=None, metavar="CHECKPOINT",
+                   help="start from this checkpoint's weights (the same model) rather than random "
+                        "ones: fine-tune it on the data built here")
+    p.add_argument("--replay", type=int, default=None, metavar="N",
+                   help="with --init: of the project's own samples train on N only (a replay of "
+                        "what the checkpoint saw), beside every FOON sample")
     p.add_argument("--write-card", action="store_true", help=f"also rewrite {CARD_PATH.name}")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--threads", type=int, default=1, help="torch threads (default 1)")
@@ -52,17 +66,24 @@ def run(args: argparse.Namespace) -> int:
     options = TrainOptions(model=args.model, epochs=args.epochs, batch_size=args.batch_size, lr=args.lr,
                            seed=args.seed, samples_per_recipe=args.samples_per_recipe, out=out,
                            resume=args.resume, encoder=args.encoder, progress=not args.quiet,
-                           object_records=args.object_records)
+                           object_records=args.object_records, init=args.init,
+                           replay=args.replay)
     options.check()
     began = time.perf_counter()
+    if args.foon_per_recipe < 1:
+        raise InvalidInputError(f"--foon-per-recipe must be at least 1, got {args.foon_per_recipe}")
     recipes, roles, held_out = cooking_knowledge()
+    foon = read_foon(args.foon_dir)[0] if args.foon_dir is not None else []
     dataset = build_dataset(recipes, roles, held_out,
-                            DatasetOptions(seed=args.seed, samples_per_recipe=args.samples_per_recipe))
+                            DatasetOptions(seed=args.seed, samples_per_recipe=args.samples_per_recipe,
+                                           foon_per_recipe=args.foon_per_recipe), foon)
     folder = save_dataset(dataset)
     if args.write_card:
         CARD_PATH.parent.mkdir(parents=True, exist_ok=True)
+        with_foon = f" --foon-dir {args.foon_dir} --foon-per-recipe {args.foon_per_recipe}" if foon else ""
         CARD_PATH.write_text(dataset_card(dataset, f"hybridplan train --write-card --seed {args.seed}"
-                                                   f" --samples-per-recipe {args.samples_per_recipe}"))
+                                                   f" --samples-per-recipe {args.samples_per_recipe}"
+                                                   + with_foon))
     counts = {k: len(v) for k, v in dataset.splits.items()}
     print(f"dataset {folder}: {counts}")
     path = fit(options, dataset, embedding_table(dataset, options.encoder))

@@ -1,17 +1,20 @@
 """Proposer latency: loading the shipped checkpoint, and a 32-step proposal on one thread,
 on the compiled graph (learned/compiled_decode.py) and, for comparison, the eager fast path.
 
-Run: python tests/benchmarks/bench_proposer.py  (prints the figures; acceptance: load under
-2 s, a greedy proposal in at most 2.5 host probes, a beam of 4 in at most 2.5 greedy
-proposals). The request is chicken noodle soup, whose plan is 32 steps. `load_s` includes
-scripting the graph; `first_call_ms` is the first proposal after loading.
+Run: python tests/benchmarks/bench_proposer.py [CHECKPOINT]  (default: the shipped one;
+prints the figures; acceptance: load under 2 s, a greedy proposal in at most 2.5 host
+probes, a beam of 4 in at most 2.5 greedy proposals). The request is chicken noodle soup,
+whose plan is 32 steps. `load_s` includes scripting the graph; `first_call_ms` is the first
+proposal after loading.
 """
 
 from __future__ import annotations
 
 import statistics
+import sys
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import torch
 from host_probe import HostProbe
@@ -34,10 +37,10 @@ def _timed(run: Callable[[], object], repeats: int, probe: HostProbe) -> tuple[l
     return times, statistics.median(t / p for t, p in zip(times, probes, strict=True))
 
 
-def main(repeats: int = 30) -> dict:
+def main(repeats: int = 30, checkpoint: Path | None = None) -> dict:
     torch.set_num_threads(1)
     began = time.perf_counter()
-    proposer = load_proposer()
+    proposer = load_proposer(checkpoint)
     load_s = time.perf_counter() - began
     proposer.inputs([RECIPE], [INGREDIENTS])  # embeds "shallot" once if new: the encoder is not timed
     began = time.perf_counter()
@@ -64,4 +67,4 @@ def main(repeats: int = 30) -> dict:
 
 
 if __name__ == "__main__":
-    main()
+    main(checkpoint=Path(sys.argv[1]) if len(sys.argv) > 1 else None)

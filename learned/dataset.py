@@ -274,12 +274,12 @@ def _foon_rules(dataset: Dataset) -> list[str]:
     if not foon:
         return []
     return [
-        f"- FOON-111 (`../shared/foon`, read at build time): {dataset.options.foon_per_recipe} draws per"
-        f" recipe of the split's DEVELOP part that compiles ({len(foon)} recipe names), with their",
-        "  derived gold subgoals, object replacement over roles from the catalogue (same kind, affording",
-        "  what the recipe does to the ingredient) and order replacement; a draw holding a held-out",
-        "  substitute goes to foon-test (FOON unseen ingredients). The HELD_OUT part's recipes are never",
-        "  drawn: they measure FOON recipes never trained on.",
+        f"- FOON-111 (`../shared/foon`, read at build time): {dataset.options.foon_per_recipe} draws per",
+        f"  recipe of the FOON split's DEVELOP part that compiles ({len(foon)} recipe names), with",
+        "  their derived gold subgoals, object replacement over roles from the catalogue (same kind,",
+        "  affording what the recipe does to the ingredient) and order replacement; a draw holding a",
+        "  held-out substitute goes to foon-test (FOON unseen ingredients). The HELD_OUT part's",
+        "  recipes are never drawn: they measure FOON recipes never trained on.",
     ]
 
 
@@ -296,8 +296,9 @@ def dataset_card(dataset: Dataset, command: str) -> str:
         "## Format", "",
         "One JSON object a line: `recipe` (name), `ingredients` (shuffled list of names), `subgoals`",
         "(list of `{actions, object, relation, target}`), `split`, `substitutions` "
-        "(pairs role -> alternative), `defined` (the names a FOON recipe's reading defines, its",
-        "products and places, choosable beside the fixed candidates; empty for the project's recipes).", "",
+        "(pairs role -> alternative), `defined` (the names a FOON recipe's reading defines,",
+        "its products and places, choosable beside the fixed candidates; empty for the project's",
+        "recipes).", "",
         "## Split rules", "",
         "- train: object replacement (a random subset of each recipe's ingredient roles replaced by",
         "  substitutes) and order replacement (adjacent subgoals with equal actions and relation on",

@@ -135,8 +135,8 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
                          skills=len(dataset.vocab.skills), relations=len(dataset.vocab.relations),
                          object_records=records)
     model = build_model(config)
-    if options.init is not None:
-        _warm_start(model, Path(options.init))
+    # what the initial weights were trained on, kept: the file at options.init may be replaced
+    init_meta = None if options.init is None else _warm_start(model, Path(options.init))
     optimizer = torch.optim.Adam(model.parameters(), lr=options.lr)
 
     def embed(names: list[str]) -> torch.Tensor:
@@ -181,16 +181,20 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
     model.eval()
     meta = {"options": {k: str(v) for k, v in asdict(options).items()}, "history": history,
             "train_samples": len(train), "dataset": asdict(dataset.options), "train_seconds": seconds}
+    if init_meta is not None:
+        meta["init"] = init_meta
     return save_checkpoint(options.out, Checkpoint(model, dataset.vocab, options.encoder, table, meta))
 
 
-def _warm_start(model: torch.nn.Module, path: Path) -> None:
-    """The weights of the checkpoint at `path`, which must hold the same model."""
+def _warm_start(model: torch.nn.Module, path: Path) -> dict:
+    """Load the weights of the checkpoint at `path`, which must hold the same model, into
+    `model`; returns the checkpoint's meta (what its weights were trained on)."""
     init = load_checkpoint(path)
     if init.model.config != model.config:  # type: ignore[attr-defined]
         raise InvalidInputError(f"--init {path}: its model ({init.model.config}) is not the one "
                                 f"trained here ({model.config})")  # type: ignore[attr-defined]
     model.load_state_dict(init.model.state_dict())
+    return init.meta
 
 
 def train(options: TrainOptions, recipes: Sequence[RecipeLike], roles: SubstitutionRoles,

@@ -180,6 +180,7 @@ def test_training_starts_from_a_checkpoint_given_and_refuses_another_model(tmp_p
                            out=tmp_path / "a.pt")
     first = fit(options, data, table)
     zero = fit(replace(options, out=tmp_path / "b.pt", lr=1e-12, init=first), data, table)
+    assert load_checkpoint(zero).meta["init"]["train_samples"] == load_checkpoint(first).meta["train_samples"]
     a, b = load_checkpoint(first).model.state_dict(), load_checkpoint(zero).model.state_dict()
     assert all(torch.allclose(a[k], b[k], atol=1e-2) for k in a)  # a vanishing step from the same start
     with pytest.raises(InvalidInputError, match="init"):
@@ -227,3 +228,40 @@ def test_foon_evaluation_reports_every_recipe_that_compiles_per_part(foon_dir):
     assert result["recipes"] + len(result["skipped"]) == len(list((foon_dir / "subgraphs").glob("*.txt")))
     for block in (result, *parts.values()):
         assert 0.0 <= block["success"] <= 1.0 and 0.0 <= block["whole_plan_exact"] <= 1.0
+
+
+def test_bad_foon_training_options_exit_2_with_one_line(capsys, tmp_path):
+    from hybridplan.cli import main
+
+    for args, word in ((["--foon-per-recipe", "0"], "--foon-per-recipe"), (["--replay", "10"], "replay"),
+                       (["--foon-dir", str(tmp_path / "nowhere")], "nowhere")):
+        assert main(["train", *args, "--out", str(tmp_path / "x.pt"), "--quiet"]) == 2
+        err = capsys.readouterr().err
+        assert word in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.slow
+def test_train_with_foon_then_evaluate_foon_json(capsys, tmp_path, foon_dir):
+    import json
+
+    from hybridplan.cli import main
+
+    out = tmp_path / "tiny.pt"
+    # a seed of its own, so the default dataset cache (seed 0) is left alone
+    assert main(["train", "--seed", "7", "--samples-per-recipe", "2", "--foon-dir", str(foon_dir),
+                 "--foon-per-recipe", "2", "--epochs", "1", "--out", str(out), "--quiet"]) == 0
+    capsys.readouterr()
+    assert main(["evaluate", "--model", str(out), "--json", "--foon-dir", str(foon_dir)]) == 0
+    result = json.loads(capsys.readouterr().out)
+    foon = result["foon"]
+    assert set(foon) == {"recipes", "success", "whole_plan_exact", "skipped", "parts"}
+    assert set(foon["parts"]) == {DEVELOP, HELD_OUT} and foon["recipes"] > 70
+    assert 0.0 <= result["foon_unseen_ingredients"] <= 1.0
+
+
+def test_a_fine_tuned_checkpoint_lends_no_table_row():
+    from hybridplan.commands.evaluate import _check_same_budget
+
+    meta = {"options": {"epochs": "2", "lr": "0.0001", "init": "data/models/ours.pt"}}
+    with pytest.raises(InvalidInputError, match="fine-tuned"):
+        _check_same_budget(meta, TrainOptions(epochs=2, lr=1e-4))

@@ -172,6 +172,9 @@ BUDGET = ("epochs", "batch_size", "lr", "seed", "samples_per_recipe", "encoder",
 def _check_same_budget(meta: dict, options: TrainOptions) -> None:
     """The evaluated checkpoint may stand in Table I for a retrained copy only if it was
     trained under the comparison's budget."""
+    if meta.get("options", {}).get("init", "None") != "None":  # fine-tuned: no budget to share
+        raise InvalidInputError("the evaluated checkpoint was fine-tuned from another (train --init); "
+                                "add its model to --models")
     trained = _train_options(meta, None, None)
     saved_size = meta.get("options", {}).get("train_size", "None")
     differ = [k for k in BUDGET if k != "train_size" and getattr(trained, k) != getattr(options, k)]

@@ -187,8 +187,8 @@ class FastDecoder:
                             read_row(model.begin, weights), None, weights, columns)
 
     def context(self, inputs: Inputs) -> FastContext:
-        n, shared = inputs.ingredients.shape[1], self.shared
-        feeds, named = self.names(inputs.ingredients)
+        n, shared = inputs.own, self.shared  # the request's own candidates: ingredients, defined names
+        feeds, named = self.names(inputs.candidates[:, :n])
         ctx = self.model.context(inputs, shared.fixed_keys, (named[:, 0], named[:, 1]))
         own = CandidateRows(*_pointer_rows(self.model, ctx.object_keys[:, :n], ctx.target_keys[:, :n]), feeds)
         return FastContext(ctx, own.then(shared.fixed), read_row(ctx.e_tgt, shared.readers),

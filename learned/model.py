@@ -212,8 +212,9 @@ class Proposal(nn.Module):
                 name_keys: tuple[torch.Tensor, torch.Tensor] | None = None) -> Context:
         """The encoder's output and the pointer keys; `fixed_keys`, the fixed candidates'
         (object, target) keys where already projected: they are the same in every request;
-        `name_keys`, the input ingredients' object_key and target_key of their names (B, N, H)
-        where already projected: they depend on the name alone."""
+        `name_keys`, the request's own candidates' (ingredients', then defined names')
+        object_key and target_key of their names (B, own, H) where already projected: they
+        depend on the name alone."""
         if self.training:
             inputs = disguise_names(inputs, self.config.name_swap, self.config.name_noise)
         e_tgt, tokens, pad = self.encoder(inputs)
@@ -394,10 +395,13 @@ def read_records(read: torch.Tensor, scale: float, records: torch.Tensor, candid
 def _keys(project: nn.Module, context: nn.Module, inputs: Inputs, encoded: torch.Tensor,
           fixed: torch.Tensor | None = None, named: torch.Tensor | None = None) -> torch.Tensor:
     """Pointer keys: the projected frozen embedding of every candidate, plus for the input
-    ingredients their object-encoder output; the fixed candidates are the same in every row
-    of a batch, so they are projected once, not once per sample (or given, once per model),
-    and the ingredients' projected names may be given (`named`, (B, N, H))."""
-    n, batch = inputs.ingredients.shape[1], inputs.candidates.shape[0]
-    fixed = project(inputs.candidates[0, n:]) if fixed is None else fixed
-    own = (project(inputs.ingredients) if named is None else named) + context(encoded)
-    return torch.cat([own, fixed.unsqueeze(0).expand(batch, -1, -1)], dim=1)
+    ingredients their object-encoder output (the names a recipe defines are no encoder
+    input, so theirs is the projection alone); the fixed candidates are the same in every
+    row of a batch, so they are projected once, not once per sample (or given, once per
+    model), and the request's own candidates' projected names may be given (`named`,
+    (B, own, H): ingredients, then defined names)."""
+    n, own, batch = inputs.ingredients.shape[1], inputs.own, inputs.candidates.shape[0]
+    fixed = project(inputs.candidates[0, own:]) if fixed is None else fixed
+    names = project(inputs.candidates[:, :own]) if named is None else named
+    keys = torch.cat([names[:, :n] + context(encoded), names[:, n:]], dim=1)
+    return torch.cat([keys, fixed.unsqueeze(0).expand(batch, -1, -1)], dim=1)

@@ -51,6 +51,7 @@ from hybridplan.resolve import NameResolver
 from learned.dataset import Sample
 from learned.decode import Proposer
 from learned.evaluate import generate
+from learned.foon_data import defined_names
 from verify.metrics import score
 from verify.sense import check_sense
 from verify.symbolic import validate
@@ -140,9 +141,13 @@ def check_gold(recipe: Recipe, kitchen: Kitchen = DEFAULT_KITCHEN) -> str | None
 
 
 def _request(title: str, recipe: Recipe, rng: random.Random) -> Sample:
+    """The request: the title and the recipe's ingredients, shuffled, with the names its
+    reading defines as candidates, as for a FOON recipe (`learned.foon_data`): a recipe
+    learned from its text defines them the same way."""
     ingredients = list(recipe.ingredients)
     rng.shuffle(ingredients)
-    return Sample(title, tuple(ingredients), recipe.subgoals, "checked")
+    return Sample(title, tuple(ingredients), recipe.subgoals, "checked",
+                  defined=defined_names(recipe, ingredients))
 
 
 def authored_samples(folder: Path = AUTHORED_DIR, unseen_only: bool = True) -> list[Sample]:

@@ -13,7 +13,7 @@ samples and unseen-ingredient test samples, HELD_OUT ones are never trained on.
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -92,9 +92,15 @@ def foon_recipe(subgraph: Subgraph, file: str, part: str) -> FoonRecipe:
     if not subgoals or not ingredients:
         raise InvalidInputError(f"recipe {recipe.name!r} gives no subgoal or no ingredient")
     labels = reading_labels(recipe.reading.subgraph) | {TABLE}
-    defined = tuple(sorted(labels - set(ingredients)))
-    return FoonRecipe(recipe.name, file, part, ingredients, subgoals, defined,
+    return FoonRecipe(recipe.name, file, part, ingredients, subgoals, defined_names(recipe, ingredients),
                       catalogue_roles(recipe, ingredients, labels))
+
+
+def defined_names(recipe: Recipe, ingredients: Sequence[str]) -> tuple[str, ...]:
+    """The names `recipe`'s reading defines beyond `ingredients` (its products, vessels,
+    tools and places, and the table): a request's candidates after its ingredients."""
+    labels = reading_labels(recipe.reading.subgraph) | {TABLE}
+    return tuple(sorted(labels - set(ingredients)))
 
 
 def reading_labels(subgraph: Subgraph) -> set[str]:

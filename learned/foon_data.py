@@ -91,7 +91,7 @@ def foon_recipe(subgraph: Subgraph, file: str, part: str) -> FoonRecipe:
     ingredients = tuple(dict.fromkeys(i for i in recipe.ingredients if i.strip()))
     if not subgoals or not ingredients:
         raise InvalidInputError(f"recipe {recipe.name!r} gives no subgoal or no ingredient")
-    labels = reading_labels(recipe.reading.subgraph) | {TABLE}
+    labels = recipe.reading.subgraph.labels() | {TABLE}
     return FoonRecipe(recipe.name, file, part, ingredients, subgoals, defined_names(recipe, ingredients),
                       catalogue_roles(recipe, ingredients, labels))
 
@@ -99,21 +99,8 @@ def foon_recipe(subgraph: Subgraph, file: str, part: str) -> FoonRecipe:
 def defined_names(recipe: Recipe, ingredients: Sequence[str]) -> tuple[str, ...]:
     """The names `recipe`'s reading defines beyond `ingredients` (its products, vessels,
     tools and places, and the table): a request's candidates after its ingredients."""
-    labels = reading_labels(recipe.reading.subgraph) | {TABLE}
+    labels = recipe.reading.subgraph.labels() | {TABLE}
     return tuple(sorted(labels - set(ingredients)))
-
-
-def reading_labels(subgraph: Subgraph) -> set[str]:
-    """Every name a subgraph uses: object labels, `[x]` places and `{...}` contents."""
-    labels: set[str] = set()
-    for unit in subgraph.units:
-        for node in (*unit.inputs, *unit.outputs):
-            labels.add(node.label)
-            for state in node.states:
-                labels.update(state.contents)
-                if state.relative:
-                    labels.add(state.relative)
-    return labels
 
 
 def catalogue_roles(recipe: Recipe, ingredients: Iterable[str],

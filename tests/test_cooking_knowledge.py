@@ -153,27 +153,16 @@ def test_held_out_alternatives():
         assert len(held) >= 2, name
 
 
-def _labels(recipe: Recipe) -> set[str]:
-    labels = set()
-    for unit in recipe.subgraph.units:
-        for node in unit.inputs + unit.outputs:
-            labels.add(node.label)
-            for state in node.states:
-                labels.update(state.contents)
-                labels.update([state.relative] if state.relative else [])
-    return labels
-
-
 def test_substitute_renames_everywhere():
     club = get_recipe("club sandwich")
     swapped = substitute(club, {"ham": "salami", "mayonnaise": "mustard"})
-    labels = _labels(swapped)
+    labels = swapped.subgraph.labels()
     assert "ham" not in labels and "mayonnaise" not in labels
     assert {"salami", "mustard"} <= labels
     assert "salami" in swapped.ingredients and "ham" not in swapped.ingredients
     assert any(s.object == "cheddar cheese" and s.target == "salami" for s in swapped.subgoals)
     assert len(swapped.subgoals) == len(club.subgoals)
-    assert "ham" in _labels(club)  # the original is untouched
+    assert "ham" in club.subgraph.labels()  # the original is untouched
     assert (swapped.name, swapped.split, swapped.category) == (club.name, club.split,
                                                                club.category)
 

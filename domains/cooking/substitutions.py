@@ -16,7 +16,7 @@ from types import MappingProxyType
 
 from domains.cooking.catalogue import get_ingredient
 from domains.errors import InvalidInputError
-from domains.foon.model import FunctionalUnit, ObjectNode, State, Subgraph
+from domains.foon.model import FunctionalUnit, ObjectNode, State
 from domains.motions import unit_skills
 from domains.recipe import Recipe
 
@@ -319,7 +319,7 @@ def substitute(recipe: Recipe, mapping: Mapping[str, str]) -> Recipe:
     object labels, `[x]` places and `{...}` contents. Keys must be roles of the recipe;
     values any catalogue ingredient not already in it (a clash would merge two objects)."""
     roles = ROLES.get(recipe.name, {})
-    labels = _labels(recipe.subgraph)
+    labels = recipe.subgraph.labels()
     for old, new in mapping.items():
         if old not in roles:
             raise InvalidInputError(f"{old!r} is not a replaceable ingredient of "
@@ -339,18 +339,6 @@ def rename_ingredients(recipe: Recipe, rename: Mapping[str, str]) -> Recipe:
     """The recipe with labels renamed everywhere, unchecked: `substitute` checks."""
     units = tuple(_rename_unit(unit, dict(rename)) for unit in recipe.subgraph.units)
     return replace(recipe, subgraph=replace(recipe.subgraph, units=units))
-
-
-def _labels(subgraph: Subgraph) -> set[str]:
-    labels: set[str] = set()
-    for unit in subgraph.units:
-        for node in unit.inputs + unit.outputs:
-            labels.add(node.label)
-            for state in node.states:
-                labels.update(state.contents)
-                if state.relative:
-                    labels.add(state.relative)
-    return labels
 
 
 def _rename_unit(unit: FunctionalUnit, rename: dict[str, str]) -> FunctionalUnit:

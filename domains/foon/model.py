@@ -78,3 +78,15 @@ class Subgraph:
     comments: tuple[str, ...] = field(default=(), compare=False)
     # What the reader repaired to read the file ("path:line: what"); see domains.foon.format.
     warnings: tuple[str, ...] = field(default=(), compare=False)
+
+    def labels(self) -> set[str]:
+        """Every name the subgraph uses: object labels, `[x]` places and `{...}` contents."""
+        labels: set[str] = set()
+        for unit in self.units:
+            for node in (*unit.inputs, *unit.outputs):
+                labels.add(node.label)
+                for state in node.states:
+                    labels.update(state.contents)
+                    if state.relative:
+                        labels.add(state.relative)
+        return labels

@@ -42,6 +42,15 @@ PINNED = json.loads((Path(__file__).parent / "data" / "kinds_pinned.json").read_
 FOON = Path(__file__).resolve().parents[2] / "shared" / "foon" / "subgraphs"
 
 
+def _labels(subgraph: Subgraph) -> set[str]:
+    labels = set()
+    for unit in subgraph.units:
+        for node in (*unit.inputs, *unit.outputs):
+            labels |= {node.label, *node.contents}
+            labels |= {s.relative for s in node.states if s.relative}
+    return labels
+
+
 def signature(subgraph: Subgraph) -> dict[str, str]:
     raw, reading = classify(subgraph), read(subgraph)
     try:
@@ -51,7 +60,7 @@ def signature(subgraph: Subgraph) -> dict[str, str]:
     traced = raw.traced_food() - SKIPPED
     kinds = reading.kinds
     signature = {}
-    for label in reading.subgraph.labels():
+    for label in _labels(reading.subgraph):
         flags = (kinds.is_item(label), kinds.is_vessel(label), kinds.is_equipment(label),
                  is_tool_label(label), is_appliance_label(label), raw.is_food(label),
                  label in traced)

@@ -3,11 +3,13 @@ input is a 4xx with the library's one-line message, never a 500."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
 import threading
 import time
+from collections.abc import Iterator
 
 import httpx
 import pytest
@@ -174,17 +176,26 @@ def served(monkeypatch):
     gate = Gate()
     monkeypatch.setattr(PlanCall, "run", lambda call: gate(call))
     app = create_app(ServeOptions(max_pending=1, warm=False, grace_s=1.0, max_time_limit=2.0, workers=1))
+    with running(app, start_s=20) as url:
+        yield url, gate
+        gate.opened.set()
+
+
+@contextlib.contextmanager
+def running(app, start_s: float) -> Iterator[str]:
+    """`app` served by a real uvicorn on a free loopback port (waiting at most `start_s`
+    for it to start), as its URL; stopped on leaving."""
     server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=0, log_level="warning"))
     thread = threading.Thread(target=server.run, daemon=True)
     thread.start()
-    deadline = time.monotonic() + 20
+    deadline = time.monotonic() + start_s
     while not server.started and time.monotonic() < deadline:
         time.sleep(0.02)
-    port = server.servers[0].sockets[0].getsockname()[1]
-    yield f"http://127.0.0.1:{port}", gate
-    gate.opened.set()
-    server.should_exit = True
-    thread.join(10)
+    try:
+        yield f"http://127.0.0.1:{server.servers[0].sockets[0].getsockname()[1]}"
+    finally:
+        server.should_exit = True
+        thread.join(30)
 
 
 def test_a_slow_plan_blocks_neither_health_nor_refusals(served):
@@ -219,15 +230,8 @@ def test_planning_processes_answer_as_the_library_and_outlive_a_dead_worker():
     killed under the pool fails its request with a 503, and the next request is planned by
     a new pool."""
     app = create_app(ServeOptions(warm=False, workers=2, max_time_limit=60.0))
-    server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=0, log_level="warning"))
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + 120
-    while not server.started and time.monotonic() < deadline:
-        time.sleep(0.05)
-    url = f"http://127.0.0.1:{server.servers[0].sockets[0].getsockname()[1]}"
     body = {"recipe": "club sandwich", "ingredients": CLUB, "beams": 1, "repair": False}
-    try:
+    with running(app, start_s=120) as url:
         assert httpx.get(f"{url}/health", timeout=5).json()["workers"] == 2
         answers: list[httpx.Response] = []
         def post() -> None:
@@ -248,6 +252,3 @@ def test_planning_processes_answer_as_the_library_and_outlive_a_dead_worker():
         assert app.state.worker is not pool
         again = httpx.post(f"{url}/plan", json=body, timeout=120)
         assert again.status_code == 200 and without_timings(again.json()) == expected
-    finally:
-        server.should_exit = True
-        thread.join(30)

@@ -34,6 +34,8 @@ from typing import Any
 from unified_planning.model import FNode, InstantaneousAction, Problem
 from unified_planning.model.types import Type
 
+from domains.pddl.compile import is_a
+
 MAX_TERMS = 256  # disjuncts one condition may expand to before the task counts as too large
 
 # A fact's literal: +(i + 1) is fact i true, -(i + 1) fact i false. A condition after
@@ -196,7 +198,7 @@ class _Grounder:
 
     def _domain(self, kind: Type) -> tuple[str, ...]:
         if kind not in self.domains:
-            self.domains[kind] = tuple(o.name for o in self.problem.all_objects if _is_a(o.type, kind))
+            self.domains[kind] = tuple(o.name for o in self.problem.all_objects if is_a(o.type, kind))
         return self.domains[kind]
 
     def _fact(self, key: tuple[str, tuple[str, ...]]) -> int:
@@ -353,7 +355,8 @@ def _dnf(formula: Formula, limit: int) -> list[Term]:
     else:
         terms = [frozenset()]
         for part in parts:
-            terms = list(dict.fromkeys(t | u for t in terms for u in _dnf(part, limit) if _consistent(t, u)))
+            disjuncts = _dnf(part, limit)  # once: a comprehension's inner loop is evaluated per term
+            terms = list(dict.fromkeys(t | u for t in terms for u in disjuncts if _consistent(t, u)))
             if not terms:
                 break
     if len(terms) > limit:
@@ -410,7 +413,8 @@ def _operator(action: str, binding: tuple[str, ...], precondition: Term, blocks:
         if literal < 0 and -literal in conditional:
             guard = _folded([_folded([-c for c in t], disjunction=True) for t in conditional[-literal]],
                             disjunction=False)
-            terms = [t | g for t in terms for g in _dnf(guard, limit) if _consistent(t, g)]
+            guards = _dnf(guard, limit)
+            terms = [t | g for t in terms for g in guards if _consistent(t, g)]
         for t in dict.fromkeys(terms) if len(terms) > 1 else terms:
             if literal not in t:  # an effect that sets what its condition says is none
                 effects.append((t - {-literal} if -literal in t else t, literal))
@@ -491,10 +495,3 @@ def _reachable(reached: set[Literal], operators: list[Operator]) -> set[Literal]
 
 def _name(key: tuple[str, tuple[str, ...]]) -> str:
     return f"{key[0]}({', '.join(key[1])})"
-
-
-def _is_a(kind: Type | None, wanted: Type) -> bool:
-    while kind is not None and kind != wanted:
-        kind = kind.father
-    return kind is not None
-

@@ -16,6 +16,7 @@ whole, through unified-planning, translator and all.
 
 from __future__ import annotations
 
+import itertools
 import multiprocessing
 import multiprocessing.connection
 import multiprocessing.process
@@ -40,7 +41,7 @@ from domains.pddl.environment import quiet_environment
 from verify.downward import OUT_OF_MEMORY, OUT_OF_TIME, SUCCESS, UNSOLVED_INCOMPLETE, run_search
 from verify.downward import UNSOLVABLE as PROVEN_UNSOLVABLE
 from verify.ground import NotGroundable, OutOfTime, ground
-from verify.reduce import reduce_problem
+from verify.reduce import objects_in, reduce_problem
 
 PLANNERS = ("fast-downward", "pyperplan")
 # Fast Downward's search: greedy best-first on h^FF with preferred operators, eager. On these
@@ -140,8 +141,8 @@ def planning_problem(compiled: CompiledProblem, initial_state: Mapping[FNode, ob
     goals = list(source.goals if goals is None else goals)
     if not goals:
         raise InvalidInputError("goals is empty: give at least one condition to reach")
-    used = set().union(*(_objects_in(e) for e in goals),
-                       *(_objects_in(f) for f, value in values.items() if _is_true(value)))
+    used = set().union(*(objects_in(e) for e in goals),
+                       *(objects_in(f) for f, value in values.items() if _is_true(value)))
     utensil = compiled.vocabulary.utensil
     problem = Problem(source.name)
     for fluent in source.fluents:
@@ -149,7 +150,7 @@ def planning_problem(compiled: CompiledProblem, initial_state: Mapping[FNode, ob
     problem.add_objects(o for o in source.all_objects if o.type != utensil or o in used)
     problem.add_actions(a for skills, a in compiled.actions.items() if compounds or len(skills) == 1)
     for fluent, value in values.items():
-        if _objects_in(fluent) <= set(problem.all_objects):
+        if objects_in(fluent) <= set(problem.all_objects):
             problem.set_initial_value(fluent, value)
     for goal in goals:
         problem.add_goal(goal)
@@ -160,10 +161,11 @@ def _reduced_first(compiled: CompiledProblem, problem: Problem, options: Symboli
                    start: float) -> Outcome:
     """Plan on the reduced problem (`verify.reduce`), whose plans are plans of `problem`;
     where it has none, on the one that also moves things into sources; then on `problem`
-    itself. Each try has what is left of the time limit."""
-    tries = [reduce_problem(compiled, problem), reduce_problem(compiled, problem, sources=True)] \
-        if options.reduce else []
-    for reduced in tries + [None]:
+    itself. Each try has what is left of the time limit, and each problem is built only
+    when the try before it found none."""
+    sources = (False, True) if options.reduce else ()
+    tries = (reduce_problem(compiled, problem, sources=s) for s in sources)
+    for reduced in itertools.chain(tries, [None]):
         left = options.time_limit - (time.monotonic() - start)
         if left < 1.0:
             return TIMEOUT, [], f"no plan within {options.time_limit:g} s", {}
@@ -174,12 +176,6 @@ def _reduced_first(compiled: CompiledProblem, problem: Problem, options: Symboli
         if reduced is None or status != UNSOLVABLE:
             return status, raw if reduced is None else reduced.full_plan(raw), reason, statistics
     raise AssertionError("unreachable: the last try returns")
-
-
-def _objects_in(expression: FNode) -> set:
-    if expression.is_object_exp():
-        return {expression.object()}
-    return set().union(set(), *(_objects_in(a) for a in expression.args))
 
 
 def _is_true(value: object) -> bool:

@@ -45,11 +45,10 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
 from unified_planning.model import Effect, Fluent, FNode, InstantaneousAction, Object, Problem
-from unified_planning.model.types import Type
 from unified_planning.shortcuts import BoolType
 
 from domains.kinds import TABLE
-from domains.pddl.compile import CompiledProblem
+from domains.pddl.compile import CompiledProblem, is_a
 from domains.pddl.schemas import Vocabulary
 
 TAKES = "hp_takes"  # the reduced problem's static fluent: what may take things, and how
@@ -124,7 +123,7 @@ def receivers(compiled: CompiledProblem, problem: Problem, kept: Sequence[Object
     `sources`."""
     v = compiled.vocabulary
     initial = problem.explicit_initial_values
-    named = set().union(set(), *(_objects(goal) for goal in problem.goals))
+    named = set().union(set(), *(objects_in(goal) for goal in problem.goals))
     starts = {atom.args[1].object() for atom, value in initial.items()
               if atom.fluent() == v.at and value.is_true()}
     used = (v.work_surface, v.cookware, v.tableware, v.heat_source)
@@ -144,7 +143,7 @@ def receivers(compiled: CompiledProblem, problem: Problem, kept: Sequence[Object
             if a.is_fluent_exp() and a.fluent() == v.lies and a.args[0] in places:
                 ways.setdefault(places[a.args[0]].object(), set()).add(a.args[1].object())
     spatial = [o for o in problem.all_objects if o.type == v.spatial]
-    return [(o, r) for o in kept if _is_a(o.type, v.thing) and not source(o)
+    return [(o, r) for o in kept if is_a(o.type, v.thing) and not source(o)
             for r in (spatial if o.type == v.food else ways.get(o, spatial))]
 
 
@@ -182,22 +181,23 @@ def _kept_objects(problem: Problem, v: Vocabulary) -> list[Object]:
     """Every object but the tools nothing starts in, no goal names and no schema names."""
     named: set[Object] = set()
     for goal in problem.goals:
-        named |= _objects(goal)
+        named |= objects_in(goal)
     for action in problem.actions:
         for condition in action.preconditions:
-            named |= _objects(condition)
+            named |= objects_in(condition)
         for effect in action.effects:
-            named |= _objects(effect.fluent) | _objects(effect.condition)
+            named |= objects_in(effect.fluent) | objects_in(effect.condition)
     for atom, value in problem.explicit_initial_values.items():
         if atom.fluent() == v.at and value.is_true():
             named.add(atom.args[1].object())
     return [o for o in problem.all_objects if o.type != v.utensil or o in named]
 
 
-def _objects(expression: FNode) -> set[Object]:
+def objects_in(expression: FNode) -> set[Object]:
+    """The objects an expression names, at any depth."""
     if expression.is_object_exp():
         return {expression.object()}
-    return set().union(set(), *(_objects(a) for a in expression.args))
+    return set().union(set(), *(objects_in(a) for a in expression.args))
 
 
 def _instances(action: InstantaneousAction, kept: Sequence[Object], v: Vocabulary,
@@ -212,7 +212,7 @@ def _instances(action: InstantaneousAction, kept: Sequence[Object], v: Vocabular
     machine, against 96 actions in 1.2 s and 1.6 s)."""
     fixed = action.parameters[:1]
     free = [p for p in action.parameters if p not in fixed]
-    domains = [[o for o in kept if _is_a(o.type, p.type)] for p in fixed]
+    domains = [[o for o in kept if is_a(o.type, p.type)] for p in fixed]
     em = action.environment.expression_manager
     for objects in itertools.product(*domains):
         instance = InstantaneousAction(f"{action.name}__{numbered}",
@@ -308,12 +308,6 @@ def _folded(args: list[FNode], disjunction: bool) -> FNode:
     return left[0] if len(left) == 1 else (em.Or(*left) if disjunction else em.And(*left))
 
 
-def _is_a(kind: Type | None, wanted: Type) -> bool:
-    while kind is not None and kind != wanted:
-        kind = kind.father
-    return kind is not None
-
-
 def _add_fluents(reduced: Problem, problem: Problem, kept: set[Object]) -> None:
     """The fluents the reduced actions and goals read or write, with their initial values
     over the kept objects."""
@@ -328,7 +322,7 @@ def _add_fluents(reduced: Problem, problem: Problem, kept: set[Object]) -> None:
         if fluent in used:
             reduced.add_fluent(fluent, default_initial_value=problem.fluents_defaults.get(fluent))
     for atom, value in problem.explicit_initial_values.items():
-        if atom.fluent() in used and _objects(atom) <= kept:
+        if atom.fluent() in used and objects_in(atom) <= kept:
             reduced.set_initial_value(atom, value)
 
 

@@ -12,6 +12,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 from unified_planning.model import InstantaneousAction, Object, Problem, ProblemKind
+from unified_planning.model.types import Type
 from unified_planning.plans import ActionInstance, SequentialPlan
 
 from domains.cooking.kitchen import Kitchen
@@ -122,7 +123,7 @@ class CompiledProblem:
         t = self.objects[instances[subgoal.target]]
         for name, obj, parameter in zip((subgoal.object, subgoal.target), (x, t),
                                         action.parameters[:2], strict=True):
-            if not _is_a(obj.type, parameter.type):
+            if not is_a(obj.type, parameter.type):
                 return Grounding(None, f"{'+'.join(subgoal.actions)} cannot take {name!r}, "
                                        f"a {self.world.kinds[instances[name]]}")
         return Grounding(ActionInstance(action, (x, t, relation)))
@@ -145,7 +146,8 @@ class CompiledProblem:
         return Subgoal(skills, self.names[x.name], relation, self.names[t.name])
 
 
-def _is_a(kind, wanted) -> bool:
+def is_a(kind: Type | None, wanted: Type) -> bool:
+    """Whether the type `kind` is `wanted` or below it."""
     while kind is not None and kind != wanted:
         kind = kind.father
     return kind is not None

@@ -55,15 +55,6 @@ class CaseSpec:
     dishes: tuple[str, ...] = ()
     size: int = 0
 
-    def to_dict(self) -> dict:
-        return {"workload": self.workload, "case": self.case, "seed": self.seed, "recipe": self.recipe,
-                "ingredients": list(self.ingredients), "dishes": list(self.dishes), "size": self.size}
-
-    @classmethod
-    def from_dict(cls, data: dict) -> CaseSpec:
-        return cls(data["workload"], data["case"], data["seed"], data["recipe"],
-                   tuple(data["ingredients"]), tuple(data["dishes"]), data["size"])
-
 
 @dataclass(frozen=True)
 class Outcome:

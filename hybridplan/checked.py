@@ -181,8 +181,19 @@ def web_samples(web_file: Path = WEB_FILE, folder: Path = CHECKED_DIR) -> list[S
 
 def score_set(proposer: Proposer, samples: Sequence[Sample]) -> dict:
     """{"recipes", "success", "whole_plan_exact"} of greedy proposals against the gold."""
-    result = score(zip(generate(proposer, samples), (s.subgoals for s in samples), strict=True))
-    return {"recipes": len(samples), "success": result.success_rate,
+    return _figures(_proposed(proposer, samples))
+
+
+Pairs = list[tuple[tuple[Subgoal, ...], tuple[Subgoal, ...]]]  # (proposed, gold) per request
+
+
+def _proposed(proposer: Proposer, samples: Sequence[Sample]) -> Pairs:
+    return list(zip(generate(proposer, samples), (s.subgoals for s in samples), strict=True))
+
+
+def _figures(pairs: Pairs) -> dict:
+    result = score(pairs)
+    return {"recipes": len(pairs), "success": result.success_rate,
             "whole_plan_exact": result.whole_plan_exact}
 
 
@@ -190,19 +201,19 @@ def score_checked(proposer: Proposer, web_file: Path = WEB_FILE) -> dict:
     """The proposer on the hand-checked unseen recipes: `recipes` and `success` over the
     authored unseen texts and the web golds together, each set's own figures under `sets`
     (with the six authored training recipes as a seen reference), and `skipped` saying why
-    a set was left out."""
+    a set was left out. Each request is proposed once, for its set and the pooled figures."""
     authored = authored_samples()
-    sets = {"authored_unseen": score_set(proposer, authored),
-            "authored_seen": score_set(proposer, [s for s in authored_samples(unseen_only=False)
-                                                  if s.recipe not in {a.recipe for a in authored}])}
+    unseen = _proposed(proposer, authored)
+    seen = [s for s in authored_samples(unseen_only=False) if s.recipe not in {a.recipe for a in authored}]
+    sets = {"authored_unseen": _figures(unseen), "authored_seen": score_set(proposer, seen)}
     skipped = {}
-    web: list[Sample] = []
+    web: Pairs = []
     if Path(web_file).is_file():
-        web = web_samples(web_file)
-        sets["web"] = score_set(proposer, web)
+        web = _proposed(proposer, web_samples(web_file))
+        sets["web"] = _figures(web)
     else:
         skipped["web"] = f"{web_file} is absent: the web golds are asked by their titles, read from there"
-    overall = score_set(proposer, authored + web)
+    overall = _figures(unseen + web)
     return {"recipes": overall["recipes"], "success": overall["success"],
             "whole_plan_exact": overall["whole_plan_exact"], "sets": sets, "skipped": skipped}
 

@@ -48,6 +48,7 @@ from fastapi.responses import JSONResponse
 from domains.core import MAX_INGREDIENTS
 from domains.errors import HybridPlanError, InvalidInputError
 from hybridplan.request import MAX_BEAMS, check_limits, normal_request
+from hybridplan.workers import one_thread
 
 FIELDS = ("recipe", "ingredients", "beams", "repair", "motion", "time_limit", "planner_seconds")
 REQUIRED = ("recipe", "ingredients")
@@ -258,9 +259,7 @@ async def start_pool(workers: int, options: ServeOptions) -> Executor:
     a thread of this process for one worker, else `workers` spawned processes."""
     loop = asyncio.get_running_loop()
     if workers == 1:
-        import torch
-
-        torch.set_num_threads(1)  # two threads ran 10-60 times slower on a busy two-core host
+        one_thread()  # two threads ran 10-60 times slower on a busy two-core host
         thread = ThreadPoolExecutor(max_workers=1, thread_name_prefix="plan")
         if options.warm:
             await loop.run_in_executor(thread, warm_up)
@@ -286,9 +285,7 @@ def process_pool(workers: int, warm: bool = True) -> ProcessPoolExecutor:
 
 
 def start_worker(warm: bool) -> None:
-    import torch
-
-    torch.set_num_threads(1)
+    one_thread()
     if warm:
         warm_up()
 

@@ -36,7 +36,7 @@ from domains.pddl.compile import compile_recipe
 from domains.recipe import TRAIN, Recipe
 from domains.steps import ConversionTask, format_steps
 from hybridplan.intake import RecipeText, read_recipe_texts
-from hybridplan.learning import VERBS, judge
+from hybridplan.learning import judge, verbs
 from hybridplan.pseudo import (
     DEVELOPMENT_ROWS,
     FOON_DIR,
@@ -128,7 +128,7 @@ def check_gold(recipe: Recipe, kitchen: Kitchen = DEFAULT_KITCHEN) -> str | None
     """The learn filter's checks on a gold recipe: written back as step lines and judged
     as a converter's output would be (lifted, compiled, validated, sense-checked), it must
     pass and give the file's own subgoals; and those validate and make sense in its world."""
-    task = ConversionTask(recipe.name, recipe.ingredients, (), kitchen.names(), VERBS)
+    task = ConversionTask(recipe.name, recipe.ingredients, (), kitchen.names(), verbs())
     try:
         lifted, _, reason = judge(task, format_steps(steps_of(recipe)), kitchen)
         if reason is not None:

@@ -15,6 +15,7 @@ before any conversion.
 
 from __future__ import annotations
 
+import functools
 import re
 import time
 from collections.abc import Iterator, Sequence
@@ -42,10 +43,15 @@ from verify.sense import check_sense
 from verify.symbolic import validate
 
 ACCEPTED, REFUSED, FAILED = "accepted", "refused", "failed"
-# The verbs a step line may use: the cooking lexicon, the waits, and the motion names the
-# project's own recipes use ("halve", "scramble", "turn on": a converter that may not write
-# them writes another verb of the same skill, "break" for a halving).
-VERBS = tuple(sorted({*LEXICON, *WAITS, *motion_vocabulary()}))
+
+
+@functools.cache
+def verbs() -> tuple[str, ...]:
+    """The verbs a step line may use: the cooking lexicon, the waits, and the motion names
+    the project's own recipes use ("halve", "scramble", "turn on": a converter that may not
+    write them writes another verb of the same skill, "break" for a halving). Read from the
+    recipes on first use, not when the module loads."""
+    return tuple(sorted({*LEXICON, *WAITS, *motion_vocabulary()}))
 
 
 @dataclass(frozen=True)
@@ -194,7 +200,7 @@ def conversion_task(text: RecipeText, matches: Sequence[IngredientMatch], kitche
     ranked = resolver.similarities([text.title], [r.name for r in known])[0].argsort(descending=True)
     shown = tuple(_example(known[int(i)]) for i in ranked[:examples])
     return ConversionTask(text.title, tuple(m.step_name for m in matches), text.instructions,
-                          kitchen.names(), VERBS, shown, tuple(_typed_as(m) for m in matches))
+                          kitchen.names(), verbs(), shown, tuple(_typed_as(m) for m in matches))
 
 
 def _typed_as(match: IngredientMatch) -> str:

@@ -18,8 +18,7 @@ from domains.core import Subgoal
 from domains.foon.split import DEVELOP, HELD_OUT
 from learned.dataset import FOON_TEST, ROOT, Dataset, Sample
 from learned.decode import Proposer, load_proposer
-from learned.foon_data import Skipped, read_foon
-from learned.foon_data import foon_recipe_name as foon_recipe_name  # its old home, still imported
+from learned.foon_data import FoonRecipe, Skipped, read_foon
 from learned.train import TrainOptions, embedding_table, fit
 
 RESULTS_DIR = ROOT / "data" / "results"
@@ -79,12 +78,12 @@ def foon_samples(foon_dir: Path) -> tuple[list[Sample], list[Skipped]]:
     return [r.sample() for r in recipes], skipped
 
 
-def evaluate_foon(proposer: Proposer, foon_dir: Path, scorer: Scorer) -> dict:
+def evaluate_foon(proposer: Proposer, recipes: Sequence[FoonRecipe], skipped: Sequence[Skipped],
+                  scorer: Scorer) -> dict:
     """{"recipes", "success", "whole_plan_exact", "skipped": [{"recipe", "reason"}], "parts":
-    {part: {"recipes", "success", "whole_plan_exact"}}} over every FOON recipe that compiles,
-    each as written, and per part of the FOON split (develop: trained on where the model's
-    data held FOON; held-out: never)."""
-    recipes, skipped = read_foon(Path(foon_dir))
+    {part: {"recipes", "success", "whole_plan_exact"}}} over every FOON recipe that compiles
+    (`read_foon`'s recipes and skipped subgraphs), each as written, and per part of the FOON
+    split (develop: trained on where the model's data held FOON; held-out: never)."""
     samples = [r.sample() for r in recipes]
     plans = generate(proposer, samples)
 

@@ -8,7 +8,8 @@ from learned.baselines import build_model
 from learned.checkpoint import Checkpoint
 from learned.decode import Proposer
 from learned.embedding_cache import EmbeddingCache
-from learned.evaluate import evaluate, evaluate_draws, foon_recipe_name, foon_samples, generate, save_results
+from learned.evaluate import evaluate, evaluate_draws, foon_samples, generate, save_results
+from learned.foon_data import foon_recipe_name
 from learned.model import ModelConfig
 from learned.train import embedding_table
 from test_learned_dataset import HashEncoder, small_dataset

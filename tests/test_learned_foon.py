@@ -222,7 +222,7 @@ def test_foon_evaluation_reports_every_recipe_that_compiles_per_part(foon_dir):
     cache = _cache()
     proposer = Proposer(Checkpoint(model, data.vocab, "hash", embedding_table(data, "hash", cache)), cache)
     proposer.cache.factory = lambda name: HashEncoder()
-    result = evaluate_foon(proposer, foon_dir, score)
+    result = evaluate_foon(proposer, *read_foon(foon_dir), score)
     parts = result["parts"]
     assert result["recipes"] == parts[DEVELOP]["recipes"] + parts[HELD_OUT]["recipes"] > 70
     assert result["recipes"] + len(result["skipped"]) == len(list((foon_dir / "subgraphs").glob("*.txt")))

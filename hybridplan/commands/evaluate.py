@@ -92,11 +92,11 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidInputError(f"--foon-dir {args.foon_dir}: no such folder")
     # with FOON, the dataset also holds the develop part's draws: its foon-test split is
     # FOON's unseen ingredients, and the project's splits stay what they were
-    foon = read_foon(args.foon_dir)[0] if args.foon_dir is not None else []
+    foon, skipped = read_foon(args.foon_dir) if args.foon_dir is not None else ([], [])
     dataset = build_dataset(recipes, roles, held_out, data_options, foon)
     result = evaluate(proposer, dataset, score, ckpt.model.config.kind)
     if args.foon_dir is not None:
-        result["foon"] = evaluate_foon(proposer, args.foon_dir, score)
+        result["foon"] = evaluate_foon(proposer, foon, skipped, score)
     command = _command(args)
     if args.all_models:
         kept = {ckpt.model.config.kind: _checkpoint_row(result, ckpt.meta)} if borrowed else {}

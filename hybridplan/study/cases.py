@@ -160,7 +160,7 @@ class FoonCase(StudyCase):
 
     @cached_property
     def recipe(self) -> Recipe:
-        from learned.evaluate import foon_recipe_name
+        from learned.foon_data import foon_recipe_name
 
         graph = read_subgraph(Path(self.spec.recipe))
         return Recipe(foon_recipe_name(graph.name), graph, UNSEEN)

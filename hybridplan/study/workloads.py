@@ -77,7 +77,7 @@ def foon_cases(folder: Path) -> list[CaseSpec]:
     stderr, when the folder is absent."""
     from domains.foon.format import read_subgraph
     from domains.pddl.compile import compile_recipe
-    from learned.evaluate import foon_recipe_name
+    from learned.foon_data import foon_recipe_name
 
     paths = sorted((folder / "subgraphs").glob("*.txt"))
     if not paths:

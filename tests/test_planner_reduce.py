@@ -12,6 +12,7 @@ from domains.pddl.compile import compile_recipe
 from domains.pddl.environment import quiet_environment
 from domains.recipe import Recipe
 from tests.test_planner import SLICED_TOMATO
+from verify import planner
 from verify.planner import SymbolicOptions, plan_symbolic, planning_problem
 from verify.reduce import TAKES, reduce_problem
 from verify.symbolic import validate
@@ -49,14 +50,25 @@ def test_a_reduced_plan_maps_back_and_validates_on_the_full_problem(compiled):
     assert any(s.actions == ("cut",) and s.target == "cutting board" for s in result.subgoals)
 
 
-def test_a_goal_only_a_source_reaches_falls_back_to_the_full_problem(compiled):
-    """The tomato back into its basket: the reduced problem has no plan (a basket takes
-    nothing), so the planner asks again with sources; the plan is valid and ends there."""
+def test_a_goal_of_a_thing_back_in_its_source_is_planned(compiled):
+    """The tomato cut and back in its basket: planned, ending there. (Its first reduced
+    problem solves it: this goal does not reach the try with sources.)"""
     v, obj = compiled.vocabulary, compiled.objects
     goals = [v.at(obj["tomato"], obj["basket"]), v.has(obj["tomato"], v.states["cut"])]
     result = plan_symbolic(compiled, SymbolicOptions(time_limit=60), goals=goals)
     assert result.solved, result.reason
     assert result.subgoals[-1].target == "basket"
+
+
+def test_a_solved_reduced_problem_builds_no_second_one(compiled, monkeypatch):
+    asked: list[bool] = []
+
+    def recording(compiled, problem, sources=False):
+        asked.append(sources)
+        return reduce_problem(compiled, problem, sources)
+    monkeypatch.setattr(planner, "reduce_problem", recording)
+    assert plan_symbolic(compiled, SymbolicOptions(time_limit=30)).solved
+    assert asked == [False]
 
 
 def test_a_goal_no_step_can_change_is_left_to_the_full_problem(compiled):

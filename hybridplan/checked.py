@@ -218,6 +218,17 @@ def score_checked(proposer: Proposer, web_file: Path = WEB_FILE) -> dict:
             "whole_plan_exact": overall["whole_plan_exact"], "sets": sets, "skipped": skipped}
 
 
+def pseudo_column(before: Proposer, after: Proposer, web_file: Path = WEB_FILE) -> dict:
+    """Table I's Pseudo column: {"recipes", "before", "after", "sets", "skipped"}, the
+    success on the hand-checked unseen recipes of a model trained without pseudo-data
+    (`before`) and of one retrained on it (`after`), pooled and per set."""
+    first, then = score_checked(before, web_file), score_checked(after, web_file)
+    sets = {name: {"before": first["sets"][name]["success"], "after": figures["success"],
+                   "recipes": figures["recipes"]} for name, figures in then["sets"].items()}
+    return {"recipes": then["recipes"], "before": first["success"], "after": then["success"],
+            "sets": sets, "skipped": then["skipped"]}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """`python -m hybridplan.checked [--model CKPT]`: the figures as one JSON object."""
     import argparse

@@ -30,6 +30,7 @@ from hybridplan.request import check_limits, normal_request, shown
 from hybridplan.resolve import MIN_RECIPE_SIMILARITY, Match, NameResolver, Resolution
 from learned.convert import Converter
 from learned.decode import Proposer, load_proposer
+from learned.foon_data import defined_names
 from verify.align import align_to_suggestions
 from verify.prune import prune_senseless
 from verify.repair import RepairOptions, repair_plan
@@ -85,7 +86,8 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
     repair call Fast Downward (for that long a call) where the recipe's own steps cannot
     mend the plan; it is off by default because one call takes 5 to 50 s here. A custom
     `proposer` needs `candidates(recipe, ingredients, beams=...)`, called with the request
-    already checked. Names are normalised first (`hybridplan.request`); `time_limit` bounds
+    already checked (and, for a learned recipe, `defined=`: the names its reading
+    defines). Names are normalised first (`hybridplan.request`); `time_limit` bounds
     the whole call, checked between stages (a stage already running is not cut short).
 
     A recipe the knowledge base lacks is planned from a `Recipe` (one `hybridplan learn`
@@ -133,7 +135,9 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
     if missing:
         return PlanReport(status=FAILED, steps=(), reason=f"the kitchen has no {missing}, "
                           f"which {fitted.template!r} needs", **report)
-    candidates = (proposer or default_proposer()).candidates(recipe, list(ingredients), beams=beams)
+    # a learned recipe's own names (its products, places) are offered beside the fixed ones
+    own = {"defined": defined_names(template, template.ingredients)} if template is not None else {}
+    candidates = (proposer or default_proposer()).candidates(recipe, list(ingredients), beams=beams, **own)
     lap("propose")
     if time.perf_counter() > deadline:
         return PlanReport(status=FAILED, steps=(), reason=_out_of_time(time_limit, "proposing"),

@@ -187,6 +187,16 @@ def _foon_samples(recipe: FoonLike, held_out: frozenset[str], options: DatasetOp
         yield _sample(recipe, mapping, FOON_TEST if holds else TRAIN, rng, options.swap_tries, recipe.defined)
 
 
+def foon_draws(foon: Sequence[FoonLike], held_out: frozenset[str], options: DatasetOptions,
+               rng: random.Random) -> Iterable[Sample]:
+    """The draws of every DEVELOP recipe of `foon`, in file order: `foon_per_recipe` each,
+    TRAIN or FOON_TEST (a draw holding a held-out name). A pseudo recipe is drawn the same
+    way: it too names products of its own and takes its roles from the catalogue."""
+    for recipe in sorted(foon, key=lambda r: r.file):
+        if recipe.part == DEVELOP:
+            yield from _foon_samples(recipe, held_out, options, rng)
+
+
 def _replace_held_out(recipe: FoonLike, mapping: dict[str, str], held_out: frozenset[str],
                       rng: random.Random) -> None:
     """Map each held-out ingredient of the recipe itself that `mapping` keeps to an
@@ -227,10 +237,8 @@ def build_dataset(recipes: Sequence[RecipeLike], roles: SubstitutionRoles, held_
         make = _train_samples if recipe.split == "train" else _unseen_samples
         for sample in make(recipe, roles, held, options, rng):
             splits[sample.split].append(sample)
-    for foon_recipe in sorted(foon, key=lambda r: r.file):
-        if foon_recipe.part == DEVELOP:
-            for sample in _foon_samples(foon_recipe, held, options, rng):
-                splits[sample.split].append(sample)
+    for sample in foon_draws(foon, held, options, rng):
+        splits[sample.split].append(sample)
     leaked = [s for s in splits["train"] if held & set(s.ingredients)]
     assert not leaked, "a training sample holds a held-out ingredient"
     return Dataset(options, build_vocab(splits["train"]), splits)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import re
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from domains.core import Subgoal
@@ -100,19 +100,45 @@ def evaluate_foon(proposer: Proposer, recipes: Sequence[FoonRecipe], skipped: Se
 
 def compare_models(options: TrainOptions, dataset: Dataset, scorer: Scorer,
                    models: Sequence[str] = ("rnn", "trnsf", "mem", "ours"), out_dir: Path | None = None,
-                   table: dict | None = None) -> dict:
+                   table: dict | None = None, more: Callable[[Proposer], dict] | None = None,
+                   retrain: Retraining | None = None) -> dict:
     """Table I: every model trained on the same data for the same epochs, then evaluated.
-    `table` is the phrase -> embedding table (computed with options.encoder when absent)."""
-    table = table or embedding_table(dataset, options.encoder)
+    `table` is the phrase -> embedding table (computed with options.encoder when absent;
+    with `retrain`, it must cover the retraining data too). `more(proposer)` adds fields
+    to each model's row (figures measured above this layer: the hand-checked unseen
+    recipes). With `retrain`, each model is then fine-tuned from its own weights on that
+    data (pseudo-data beside a replay of the project's), and its row gains "after", the
+    fine-tuned model's row."""
+    table = table or embedding_table(retrain.dataset if retrain else dataset, options.encoder)
     out_dir = Path(out_dir or CHECKPOINTS)
     results = {}
     for name in models:
         path = fit(replace(options, model=name, out=out_dir / f"{name}.pt"), dataset, table)
-        proposer = load_proposer(path)
-        results[name] = evaluate(proposer, dataset, scorer, name)
-        # the checkpoint's own count, which a resumed run adds up across its sessions
-        results[name]["train_seconds"] = round(float(proposer.meta["train_seconds"]), 1)
+        results[name] = _row(load_proposer(path), dataset, scorer, name, more)
+        if retrain is not None:
+            tuned = fit(replace(options, model=name, out=out_dir / f"{name}-retrained.pt",
+                                epochs=retrain.epochs, init=path, replay=retrain.replay),
+                        retrain.dataset, table)
+            results[name]["after"] = _row(load_proposer(tuned), dataset, scorer, name, more)
     return results
+
+
+@dataclass(frozen=True)
+class Retraining:
+    """What Table I's models are fine-tuned on for its Pseudo column: a dataset with the
+    pseudo samples in its train split, its epochs, and the project samples replayed."""
+
+    dataset: Dataset
+    epochs: int
+    replay: int
+
+
+def _row(proposer: Proposer, dataset: Dataset, scorer: Scorer, name: str,
+         more: Callable[[Proposer], dict] | None) -> dict:
+    row = {**evaluate(proposer, dataset, scorer, name), **(more(proposer) if more else {})}
+    # the checkpoint's own count, which a resumed run adds up across its sessions
+    row["train_seconds"] = round(float(proposer.meta["train_seconds"]), 1)
+    return row
 
 
 def size_ablation(options: TrainOptions, dataset: Dataset, scorer: Scorer,

@@ -155,16 +155,18 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
         model.load_state_dict(state["model"])
         optimizer.load_state_dict(state["optimizer"])
         start, history, seconds = state["epoch"], state["history"], state["seconds"]
+    groups = [int(bool(sample.defined)) for sample in train]  # 1: a FOON or pseudo recipe's sample
+    per_epoch = len(_batches(groups, options.batch_size, random.Random(0)))
+    # one bar over every epoch left, so that its estimate is the whole run's
+    bar = tqdm(total=per_epoch * max(0, options.epochs - start), disable=not options.progress,
+               leave=False, unit="batch")
     for epoch in range(start, options.epochs):
         began = time.perf_counter()
         model.train()
         rng = random.Random(options.seed * 1000 + epoch)
         total, count = 0.0, 0
-        groups = [int(bool(sample.defined)) for sample in train]  # 1: a FOON recipe's sample
-        bar = tqdm(_batches(groups, options.batch_size, rng),
-                   desc=f"{options.model} epoch {epoch + 1}/{options.epochs}",
-                   disable=not options.progress, leave=False)
-        for idx in bar:
+        bar.set_description(f"{options.model} epoch {epoch + 1}/{options.epochs}")
+        for idx in _batches(groups, options.batch_size, rng):
             inputs, targets = collate([train[i] for i in idx], dataset.vocab, embed)
             loss, _ = model.loss(inputs, targets)
             optimizer.zero_grad()
@@ -172,12 +174,14 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
             torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
             optimizer.step()
             total, count = total + loss.item(), count + 1
+            bar.update()
             bar.set_postfix(loss=f"{total / count:.3f}")
         seconds += time.perf_counter() - began
         history.append({"epoch": epoch + 1, "loss": total / max(1, count), "seconds": seconds})
         atomic_save({"model": model.state_dict(), "optimizer": optimizer.state_dict(),
                      "epoch": epoch + 1, "history": history, "seconds": seconds,
                      "budget": _budget(options), "config": config.to_dict()}, resume)
+    bar.close()
     model.eval()
     meta = {"options": {k: str(v) for k, v in asdict(options).items()}, "history": history,
             "train_samples": len(train), "dataset": asdict(dataset.options), "train_seconds": seconds}

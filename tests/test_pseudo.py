@@ -128,8 +128,10 @@ def test_samples_from_the_folder_hold_nothing_held_out(generated) -> None:
     assert [r.name for r in recipes] == ["Midnight Sparrow Special"] and recipes[0].split == "train"
     roles = catalogue_roles(recipes[0])
     assert roles and all(len(alts) <= 4 and not set(alts) & HELD_OUT for alts in roles.values())
-    samples = pseudo_samples(out, DatasetOptions(samples_per_recipe=30, test_fraction=0.0))
+    samples = pseudo_samples(out, per_recipe=30)
     assert len(samples) == 30 and all(s.split == "train" for s in samples)
+    assert samples == pseudo_samples(out, per_recipe=30)  # drawn by the seed
+    assert "table" in samples[0].defined and not set(samples[0].defined) & set(recipes[0].ingredients)
     assert any(s.substitutions for s in samples)
     assert not any(HELD_OUT & set(s.ingredients) for s in samples)
 
@@ -153,8 +155,11 @@ def test_the_training_hook_adds_pseudo_samples(generated) -> None:
     added = [s for s in more.splits["train"] if s.recipe == "Midnight Sparrow Special"]
     assert len(added) == 7 and len(more.splits["train"]) == len(dataset.splits["train"]) + 7
     assert more.splits["test"] == dataset.splits["test"] and more.splits["unseen"] == dataset.splits["unseen"]
-    products = {sg.object for s in added for sg in s.subgoals} - set(added[0].ingredients)
-    assert products and products <= set(more.vocab.fixed) | {i for s in added for i in s.ingredients}
+    # the products are the recipe's own names, offered per request, not fixed candidates
+    assert more.vocab.fixed == dataset.vocab.fixed
+    for sample in added:
+        named = {n for sg in sample.subgoals for n in (sg.object, sg.target)} - set(sample.ingredients)
+        assert named <= set(sample.defined)
     assert add_pseudo(dataset, None) is dataset
     with pytest.raises(InvalidInputError, match="no such folder"):
         add_pseudo(dataset, out / "absent")

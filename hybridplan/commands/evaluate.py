@@ -14,12 +14,14 @@ from pathlib import Path
 import torch
 
 from domains.errors import InvalidInputError
-from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, load_checkpoint
+from domains.foon.split import HELD_OUT
+from learned.checkpoint import BEFORE_PSEUDO_CHECKPOINT, DEFAULT_CHECKPOINT, Checkpoint, load_checkpoint
 from learned.dataset import DatasetOptions, build_dataset
 from learned.decode import Proposer, load_proposer
 from learned.evaluate import (
     CHECKPOINTS,
     RECORDS_VARIANTS,
+    Retraining,
     compare_models,
     encoder_ablation,
     evaluate,
@@ -41,9 +43,15 @@ def register(p: argparse.ArgumentParser) -> None:
     """Add the options of `hybridplan evaluate` to its parser."""
     p.description = __doc__
     p.add_argument("--model", type=Path, default=None, help="checkpoint (default: the shipped one)")
+    p.add_argument("--before", type=Path, default=BEFORE_PSEUDO_CHECKPOINT, metavar="CHECKPOINT",
+                   help="the model before retraining on pseudo-data, beside the evaluated one in the "
+                        f"Pseudo figures (default {BEFORE_PSEUDO_CHECKPOINT.name}, shipped)")
     p.add_argument("--json", action="store_true", help="print JSON only")
     p.add_argument("--foon-dir", type=Path, default=None, help="also evaluate on the FOON subgraphs here")
     p.add_argument("--all-models", action="store_true", help="train and evaluate RNN, Trnsf, Mem and Ours")
+    p.add_argument("--pseudo-dir", type=Path, default=None, metavar="DIR",
+                   help="with --all-models, also fine-tune each model on the pseudo-data in DIR "
+                        "(python -m hybridplan.pseudo) as the shipped model was: Pseudo after")
     p.add_argument("--models", type=_model_list, default=None, metavar="LIST",
                    help="with --all-models, train only these (comma-separated, e.g. rnn,trnsf,mem); "
                         "a model left out takes its row from the checkpoint evaluated, which must "
@@ -67,16 +75,30 @@ def register(p: argparse.ArgumentParser) -> None:
 
 
 def _table(models: dict) -> str:
-    lines = ["| model | unseen ingredients | unseen recipes |", "|---|---|---|"]
+    """Table I's analogue: FOON (its unseen ingredients), Unseen (unseen recipes), Pseudo
+    (the hand-checked unseen recipes, before and after retraining on pseudo-data) and the
+    average of FOON, Unseen and Pseudo after, as the paper averages its three columns."""
+    lines = ["| model | unseen ingredients | FOON | Unseen | Pseudo before | Pseudo after | Average |",
+             "|---|---|---|---|---|---|---|"]
     for key, label in ROWS:
         if key in models:
             m = models[key]
-            lines.append(f"| {label} | {m['unseen_ingredients']:.1%} | {m['unseen_recipes']:.1%} |")
+            after = m.get("after", {})
+            final = after or m  # the model Table I keeps: retrained where it was
+            columns = [final.get("foon_unseen_ingredients"), final["unseen_recipes"], after.get("pseudo")]
+            average = sum(columns) / 3 if None not in columns else None  # type: ignore[arg-type]
+            cells = [m["unseen_ingredients"], columns[0], columns[1], m.get("pseudo"), columns[2], average]
+            lines.append(f"| {label} | " + " | ".join("–" if c is None else f"{c:.1%}" for c in cells) + " |")
     return "\n".join(lines)
 
 
 def run(args: argparse.Namespace) -> int:
     torch.set_num_threads(args.threads)  # two threads on a shared machine ran many times slower
+    if args.pseudo_dir is not None and not args.all_models:
+        raise InvalidInputError("--pseudo-dir needs --all-models (the shipped models' Pseudo "
+                                "figures need no folder)")
+    if args.pseudo_dir is not None and not Path(args.pseudo_dir).is_dir():
+        raise InvalidInputError(f"--pseudo-dir {args.pseudo_dir}: no such folder")
     if not 0 <= args.draws <= 20:
         raise InvalidInputError(f"--draws {args.draws}: give 0 to 20 more test draws")
     ckpt = load_checkpoint(args.model or DEFAULT_CHECKPOINT)
@@ -97,11 +119,14 @@ def run(args: argparse.Namespace) -> int:
     result = evaluate(proposer, dataset, score, ckpt.model.config.kind)
     if args.foon_dir is not None:
         result["foon"] = evaluate_foon(proposer, foon, skipped, score)
+    result["pseudo"] = _pseudo(args, proposer)
     command = _command(args)
     if args.all_models:
         kept = {ckpt.model.config.kind: _checkpoint_row(result, ckpt.meta)} if borrowed else {}
         trained = args.models or [key for key, _ in ROWS]
-        result["models"] = {**compare_models(options, dataset, score, models=trained), **kept}
+        result["models"] = {**compare_models(options, dataset, score, models=trained,
+                                             more=_more_figures(foon, skipped),
+                                             retrain=_retraining(args.pseudo_dir, dataset)), **kept}
         save_results("table1", result["models"], command)
     for kind in args.ablation:
         if kind == "size":
@@ -130,6 +155,40 @@ def run(args: argparse.Namespace) -> int:
         if "models" in result:
             print(_table(result["models"]))
     return 0
+
+
+def _more_figures(foon: list, skipped: list):
+    """Each Table I model's figures beyond the project's splits: the hand-checked unseen
+    recipes (Pseudo) and, with FOON, the FOON recipes never trained on."""
+    from hybridplan.checked import score_checked
+
+    def more(proposer: Proposer) -> dict:
+        figures = {"pseudo": score_checked(proposer)["success"]}
+        if foon:
+            parts = evaluate_foon(proposer, foon, skipped, score)["parts"]
+            figures["foon_held_out"] = parts[HELD_OUT]["success"]
+        return figures
+
+    return more
+
+
+def _retraining(folder: Path | None, dataset) -> Retraining | None:
+    """Table I's retraining on pseudo-data, under the shipped model's budget; None without a folder."""
+    if folder is None:
+        return None
+    from hybridplan.pseudo_samples import PseudoBudget, add_pseudo
+
+    budget = PseudoBudget()
+    return Retraining(add_pseudo(dataset, folder, budget.per_recipe), budget.epochs, budget.replay)
+
+
+def _pseudo(args: argparse.Namespace, after: Proposer) -> dict:
+    """The hand-checked unseen recipes (they ship in data/), scored by the model before
+    pseudo-data and by the one evaluated."""
+    from hybridplan.checked import pseudo_column
+
+    same = Path(args.before).resolve() == Path(args.model or DEFAULT_CHECKPOINT).resolve()
+    return pseudo_column(after if same else load_proposer(args.before), after)
 
 
 def _draws(args: argparse.Namespace, proposer: Proposer, kind: str, result: dict, dataset,
@@ -199,14 +258,17 @@ def _own_row(result: dict, ckpt: Checkpoint, options: TrainOptions, row: str | N
 
 
 def _checkpoint_row(result: dict, meta: dict) -> dict:
-    row = {k: v for k, v in result.items() if k not in ("models", "foon")}
+    row = {k: v for k, v in result.items() if k not in ("models", "foon", "pseudo")}
     return {**row, "train_seconds": round(float(meta.get("train_seconds", 0.0)), 1), "checkpoint": True}
 
 
 def _command(args: argparse.Namespace) -> str:
     """The command line that reproduces these results, for the results file."""
     words = ["hybridplan", "evaluate"]
-    for flag, value in (("--model", args.model), ("--foon-dir", args.foon_dir), ("--epochs", args.epochs),
+    before = None if args.before == BEFORE_PSEUDO_CHECKPOINT else args.before
+    for flag, value in (("--model", args.model), ("--before", before), ("--foon-dir", args.foon_dir),
+                        ("--pseudo-dir", args.pseudo_dir),
+                        ("--epochs", args.epochs),
                         ("--train-size", args.train_size)):
         if value is not None:
             words += [flag, str(value)]

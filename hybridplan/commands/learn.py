@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 from domains.errors import InvalidInputError
-from hybridplan.commands.common import writable_folder
+from hybridplan.commands.common import writable_file, writable_folder
 
 BACKENDS = ("rules", "local", "openai")
 DEFAULT_BACKEND = "rules"  # learned.convert.backends.DEFAULT_BACKEND, without importing it
@@ -78,6 +78,17 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", type=Path, default=None,
                    help=f"folder for the learned FOON files (default {default_folder()})")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    retraining = p.add_argument_group("retraining the proposer on the learned recipes")
+    retraining.add_argument("--retrain", action="store_true",
+                            help="then fine-tune the shipped proposer on every recipe in --out, beside a "
+                                 "replay of the project's own, into --model-out")
+    retraining.add_argument("--model-out", type=Path, default=None, metavar="FILE",
+                            help="the retrained checkpoint (default ~/.local/share/hybridplan/models/"
+                                 "ours.pt, or $HYBRIDPLAN_HOME/models/ours.pt); plan with it: "
+                                 "plan --model FILE")
+    retraining.add_argument("--epochs", type=int, default=2, help="retraining epochs (default 2)")
+    retraining.add_argument("--replay", type=int, default=2000,
+                            help="the project's own samples replayed beside them (default 2000)")
     p.set_defaults(run=run)
 
 
@@ -86,6 +97,7 @@ def run(args: argparse.Namespace) -> int:
 
     check_converter_options(args)
     folder = writable_folder(args.out or default_folder(), "--out")
+    retraining = _retraining(args)
     texts = [text for path in args.files for text in read_recipe_texts(path, url=args.url)]
     import torch
     from tqdm import tqdm
@@ -108,4 +120,26 @@ def run(args: argparse.Namespace) -> int:
             print(f"{r.title}: {r.status} after {len(r.attempts)} attempt(s)"
                   + (f" ({r.reason})" if r.reason else "") + where)
         print(f"{summary['accepted']} of {summary['recipes']} accepted")
+    if retraining is not None:
+        from hybridplan.retrain import retrain
+
+        out, options = retraining
+        path = retrain(folder, out, options, announce=lambda line: print(line, file=sys.stderr))
+        print(f"retrained model: {path} (plan with it: hybridplan plan --model {path} ...)", file=sys.stderr)
     return 0 if summary["accepted"] == summary["recipes"] else 1
+
+
+def _retraining(args: argparse.Namespace):
+    """(model out, RetrainOptions) with --retrain, checked before any learning; else None."""
+    if not args.retrain:
+        if args.model_out is not None:
+            raise InvalidInputError("--model-out needs --retrain")
+        return None
+    from hybridplan.retrain import RetrainOptions, check_model_out, default_model_out
+
+    out = args.model_out or default_model_out()
+    check_model_out(out)
+    options = RetrainOptions(epochs=args.epochs, replay=args.replay, progress=not args.json)
+    options.check()
+    writable_file(out, "--model-out")
+    return out, options

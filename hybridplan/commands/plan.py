@@ -27,6 +27,9 @@ def register(p: argparse.ArgumentParser) -> None:
                    help="text for a terminal, md for Markdown, json for a PlanReport (default text)")
     p.add_argument("--motion", action=argparse.BooleanOptionalAction, default=False,
                    help="also check every step's motion on the simulated UR5e (slower)")
+    p.add_argument("--model", type=Path, default=None, metavar="FILE",
+                   help="the proposer's checkpoint (default: the shipped one; e.g. one that "
+                        "'hybridplan learn --retrain' wrote)")
     p.add_argument("--no-repair", action="store_true", help="report the proposal's verdict without repairing")
     p.add_argument("--planner-seconds", type=float, default=0.0,
                    help="let repair call Fast Downward for up to this long (default 0: off; it takes 5-50 s)")
@@ -53,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
         report = plan_and_verify(recipe, ingredients, beams=args.beams, repair=not args.no_repair,
                                  motion=args.motion, time_limit=args.time_limit,
                                  planner_seconds=args.planner_seconds, verbose=args.verbose,
-                                 proposer=load_proposer(compiled=False))
+                                 proposer=load_proposer(args.model, compiled=False))
     if args.format == "json":
         print(report.to_json())
     elif args.format == "md":

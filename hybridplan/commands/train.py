@@ -1,5 +1,6 @@
 """`hybridplan train`: build the augmented dataset from the cooking knowledge base (and, with
---foon-dir, the FOON-111 recipes of the split's develop part) and train a proposer (the
+--foon-dir, the FOON-111 recipes of the split's develop part; with --pseudo-dir, learned
+recipes) and train a proposer (the
 shipped default: ours, to data/models/ours.pt)."""
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from pathlib import Path
 import torch
 
 from domains.errors import InvalidInputError
+from hybridplan.pseudo_samples import SAMPLES_PER_RECIPE, add_pseudo
 from learned.baselines import MODELS
 from learned.checkpoint import DEFAULT_CHECKPOINT
 from learned.dataset import CARD_PATH, DatasetOptions, build_dataset, dataset_card, save_dataset
@@ -38,6 +40,11 @@ def register(p: argparse.ArgumentParser) -> None:
                         "FOON split; e.g. ../shared/foon)")
     p.add_argument("--foon-per-recipe", type=int, default=DatasetOptions.foon_per_recipe,
                    help=f"augmented samples per FOON recipe (default {DatasetOptions.foon_per_recipe})")
+    p.add_argument("--pseudo-dir", type=Path, default=None, metavar="DIR",
+                   help="also train on the learned recipes in DIR (the pseudo-data that `python -m "
+                        "hybridplan.pseudo` or `hybridplan learn` wrote)")
+    p.add_argument("--pseudo-per-recipe", type=int, default=SAMPLES_PER_RECIPE,
+                   help=f"augmented samples per pseudo recipe (default {SAMPLES_PER_RECIPE})")
     p.add_argument("--encoder", default=TrainOptions.encoder,
                    help="text encoder of the names: minilm, minilm-mean, bert:PATH, ... "
                         f"(default {TrainOptions.encoder})")
@@ -52,7 +59,7 @@ def register(p: argparse.ArgumentParser) -> None:
                         "ones: fine-tune it on the data built here")
     p.add_argument("--replay", type=int, default=None, metavar="N",
                    help="with --init: of the project's own samples train on N only (a replay of "
-                        "what the checkpoint saw), beside every FOON sample")
+                        "what the checkpoint saw), beside every FOON and pseudo sample")
     p.add_argument("--write-card", action="store_true", help=f"also rewrite {CARD_PATH.name}")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--threads", type=int, default=1, help="torch threads (default 1)")
@@ -70,13 +77,16 @@ def run(args: argparse.Namespace) -> int:
                            replay=args.replay)
     options.check()
     began = time.perf_counter()
-    if args.foon_per_recipe < 1:
-        raise InvalidInputError(f"--foon-per-recipe must be at least 1, got {args.foon_per_recipe}")
+    for name in ("foon_per_recipe", "pseudo_per_recipe"):
+        if getattr(args, name) < 1:
+            flag = "--" + name.replace("_", "-")
+            raise InvalidInputError(f"{flag} must be at least 1, got {getattr(args, name)}")
     recipes, roles, held_out = cooking_knowledge()
     foon = read_foon(args.foon_dir)[0] if args.foon_dir is not None else []
     dataset = build_dataset(recipes, roles, held_out,
                             DatasetOptions(seed=args.seed, samples_per_recipe=args.samples_per_recipe,
                                            foon_per_recipe=args.foon_per_recipe), foon)
+    dataset = add_pseudo(dataset, args.pseudo_dir, args.pseudo_per_recipe)
     folder = save_dataset(dataset)
     if args.write_card:
         CARD_PATH.parent.mkdir(parents=True, exist_ok=True)

@@ -276,9 +276,20 @@ def _count_table(dataset: Dataset) -> list[str]:
     return rows
 
 
-def _foon_rules(dataset: Dataset) -> list[str]:
+def _pseudo_rules(pseudo: int, per_recipe: int) -> list[str]:
+    """The card's lines on the pseudo-data share, none without it."""
+    if not pseudo:
+        return []
+    return [
+        "- pseudo-data (web recipes converted from text and verified, `python -m hybridplan.pseudo`):",
+        f"  {per_recipe} draws per recipe ({pseudo} recipes), train split only, with object replacement",
+        "  over roles from the catalogue and order replacement; their products are their own names.",
+    ]
+
+
+def _foon_rules(dataset: Dataset, pseudo: frozenset[str]) -> list[str]:
     """The card's lines on the FOON share, none where the dataset has no FOON sample."""
-    foon = {s.recipe for s in dataset.splits["train"] + dataset.splits[FOON_TEST] if s.defined}
+    foon = {s.recipe for s in dataset.splits["train"] + dataset.splits[FOON_TEST] if s.defined} - pseudo
     if not foon:
         return []
     return [
@@ -291,8 +302,10 @@ def _foon_rules(dataset: Dataset) -> list[str]:
     ]
 
 
-def dataset_card(dataset: Dataset, command: str) -> str:
-    """The Markdown dataset card, written from the data itself."""
+def dataset_card(dataset: Dataset, command: str, pseudo: frozenset[str] = frozenset(),
+                 pseudo_per_recipe: int = 0) -> str:
+    """The Markdown dataset card, written from the data itself; `pseudo` names the train
+    split's pseudo recipes, drawn `pseudo_per_recipe` times each."""
     v = dataset.vocab
     held = sorted({i for s in dataset.splits["test"] for i in s.ingredients}
                   - {i for s in dataset.splits["train"] for i in s.ingredients})
@@ -304,9 +317,9 @@ def dataset_card(dataset: Dataset, command: str) -> str:
         "## Format", "",
         "One JSON object a line: `recipe` (name), `ingredients` (shuffled list of names), `subgoals`",
         "(list of `{actions, object, relation, target}`), `split`, `substitutions` "
-        "(pairs role -> alternative), `defined` (the names a FOON recipe's reading defines,",
-        "its products and places, choosable beside the fixed candidates; empty for the project's",
-        "recipes).", "",
+        "(pairs role -> alternative), `defined` (the names a FOON or pseudo recipe's reading",
+        "defines, its products and places, choosable beside the fixed candidates; empty for the",
+        "project's recipes).", "",
         "## Split rules", "",
         "- train: object replacement (a random subset of each recipe's ingredient roles replaced by",
         "  substitutes) and order replacement (adjacent subgoals with equal actions and relation on",
@@ -317,7 +330,7 @@ def dataset_card(dataset: Dataset, command: str) -> str:
         "  ingredients plus at most two substitutions.",
         f"- {dataset.options.samples_per_recipe} draws per training recipe,"
         f" {dataset.options.unseen_per_recipe} per unseen recipe.",
-        *_foon_rules(dataset), "",
+        *_foon_rules(dataset, pseudo), *_pseudo_rules(len(pseudo), pseudo_per_recipe), "",
         "## Counts", "", *_count_table(dataset), "",
         "## Vocabularies", "",
         f"- skills ({len(v.skills)}): {', '.join(v.skills)}",

@@ -32,7 +32,7 @@ from hybridplan.pseudo_samples import (
     read_pseudo,
     without_held_out,
 )
-from learned.dataset import DatasetOptions, build_dataset
+from learned.dataset import DatasetOptions, build_dataset, dataset_card
 from learned.knowledge import cooking_knowledge
 
 OMELETTE = ["3 eggs", "2 tablespoons chopped chives"]
@@ -160,6 +160,8 @@ def test_the_training_hook_adds_pseudo_samples(generated) -> None:
     for sample in added:
         named = {n for sg in sample.subgoals for n in (sg.object, sg.target)} - set(sample.ingredients)
         assert named <= set(sample.defined)
+    card = dataset_card(more, "hybridplan train --pseudo-dir X", frozenset({"Midnight Sparrow Special"}), 7)
+    assert "7 draws per recipe (1 recipes)" in card and "FOON-111" not in card
     assert add_pseudo(dataset, None) is dataset
     with pytest.raises(InvalidInputError, match="no such folder"):
         add_pseudo(dataset, out / "absent")

@@ -86,14 +86,18 @@ def run(args: argparse.Namespace) -> int:
     dataset = build_dataset(recipes, roles, held_out,
                             DatasetOptions(seed=args.seed, samples_per_recipe=args.samples_per_recipe,
                                            foon_per_recipe=args.foon_per_recipe), foon)
+    foon_names = {s.recipe for s in dataset.splits["train"] if s.defined}
     dataset = add_pseudo(dataset, args.pseudo_dir, args.pseudo_per_recipe)
+    pseudo = frozenset(s.recipe for s in dataset.splits["train"] if s.defined) - foon_names
     folder = save_dataset(dataset)
     if args.write_card:
         CARD_PATH.parent.mkdir(parents=True, exist_ok=True)
         with_foon = f" --foon-dir {args.foon_dir} --foon-per-recipe {args.foon_per_recipe}" if foon else ""
+        if pseudo:
+            with_foon += f" --pseudo-dir {args.pseudo_dir} --pseudo-per-recipe {args.pseudo_per_recipe}"
         CARD_PATH.write_text(dataset_card(dataset, f"hybridplan train --write-card --seed {args.seed}"
                                                    f" --samples-per-recipe {args.samples_per_recipe}"
-                                                   + with_foon))
+                                                   + with_foon, pseudo, args.pseudo_per_recipe))
     counts = {k: len(v) for k, v in dataset.splits.items()}
     print(f"dataset {folder}: {counts}")
     path = fit(options, dataset, embedding_table(dataset, options.encoder))

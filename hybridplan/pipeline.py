@@ -11,7 +11,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import lru_cache, partial
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -79,7 +79,9 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
                     snapshots: Path | None = None, planner_seconds: float = 0.0,
                     verbose: bool = False, recipe_text: str | None = None,
                     converter: Converter | None = None) -> PlanReport:
-    """Plan `recipe` with `ingredients` and check the plan; see PlanReport.status.
+    """Plan `recipe` with `ingredients` and check the plan; see PlanReport.status. The
+    greedy proposal is judged first; only when it does not verify are `beams` candidates
+    searched (the best of them is the one repaired).
     With `motion`, every step is also run on the simulated arm, and with `snapshots` a
     picture of the scene after each step is saved in that folder (`verbose`: with
     pybullet's own messages on stderr). `planner_seconds` lets
@@ -137,40 +139,47 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
                           f"which {fitted.template!r} needs", **report)
     # a learned recipe's own names (its products, places) are offered beside the fixed ones
     own = {"defined": defined_names(template, template.ingredients)} if template is not None else {}
-    candidates = (proposer or default_proposer()).candidates(recipe, list(ingredients), beams=beams, **own)
-    lap("propose")
-    if time.perf_counter() > deadline:
-        return PlanReport(status=FAILED, steps=(), reason=_out_of_time(time_limit, "proposing"),
-                          candidates=len(candidates), **report)
-    named = {n for c in candidates for s in c.subgoals for n in (s.object, s.target)}
-    # An extra with no role in the recipe is reported unused (`resolved["unused"]`), not
-    # forced into the dish where no step of the recipe would put it.
-    compiled = compiled_problem(fitted, kitchen, frozenset(named & set(kitchen.names())))
-    lap("compile")
-    report["candidates"] = len(candidates)
-    checks = MotionRequest(motion, snapshots, kitchen, deadline, verbose)
+    propose = (proposer or default_proposer()).candidates
+    judged_plans: dict[tuple[Subgoal, ...], Verdict] = {}
     allowed = {*ingredients, *kitchen.names()}
+    checks = MotionRequest(motion, snapshots, kitchen, deadline, verbose)
 
-    def sense(plan: Sequence[Subgoal]) -> SenseReport:
-        return check_sense(compiled.world, plan, allowed, fitted.recipe.subgoals)
+    def sense_in(problem: CompiledProblem, plan: Sequence[Subgoal]) -> SenseReport:
+        return check_sense(problem.world, plan, allowed, fitted.recipe.subgoals)
 
+    # Greedy first: most requests verify on the greedy proposal, which costs a third of a
+    # beam search; the beams are searched only when it does not verify.
+    for width in dict.fromkeys((1, beams)):
+        candidates = propose(recipe, list(ingredients), beams=width, **own)
+        lap("propose")
+        if time.perf_counter() > deadline:
+            return PlanReport(status=FAILED, steps=(), reason=_out_of_time(time_limit, "proposing"),
+                              candidates=len(candidates), **report)
+        named = {n for c in candidates for s in c.subgoals for n in (s.object, s.target)}
+        # An extra with no role in the recipe is reported unused (`resolved["unused"]`), not
+        # forced into the dish where no step of the recipe would put it.
+        compiled = compiled_problem(fitted, kitchen, frozenset(named & set(kitchen.names())))
+        lap("compile")
+        report["candidates"] = len(candidates)
+        for candidate in candidates:
+            if candidate.subgoals in judged_plans:
+                continue  # the greedy proposal again, among the beams
+            if judged_plans and time.perf_counter() > deadline:
+                break  # the best candidate is always judged; repair and the report need a verdict
+            verdict = judged_plans[candidate.subgoals] = validate(compiled, candidate.subgoals)
+            if verdict.valid and (judged := sense_in(compiled, candidate.subgoals)).ok:
+                lap("validate")
+                return _finish(VERIFIED, compiled, candidate.subgoals, verdict, judged, (),
+                               checks, report, lap)
+        lap("validate")
     best = candidates[0].subgoals if candidates else ()
-    verdicts = []
-    for candidate in candidates:
-        if verdicts and time.perf_counter() > deadline:
-            break  # the best candidate is always judged; repair and the report need a verdict
-        verdicts.append(validate(compiled, candidate.subgoals))
-        if verdicts[-1].valid and (judged := sense(candidate.subgoals)).ok:
-            lap("validate")
-            return _finish(VERIFIED, compiled, candidate.subgoals, verdicts[-1], judged, (),
-                           checks, report, lap)
-    lap("validate")
+    sense = partial(sense_in, compiled)
     if not repair:
-        verdict = verdicts[0] if verdicts else validate(compiled, best)  # no candidate: the empty plan's
+        verdict = judged_plans.get(best) or validate(compiled, best)  # no candidate: the empty plan's
         return _finish(FAILED, compiled, best, verdict, sense(best), (), checks, report, lap)
     left = deadline - time.perf_counter()
     if left <= 0:
-        verdict = verdicts[0] if verdicts else validate(compiled, best)
+        verdict = judged_plans.get(best) or validate(compiled, best)
         return _finish(FAILED, compiled, best, verdict, sense(best), (), checks, report, lap,
                        reason=_out_of_time(time_limit, "validating, before repair"))
     result = repair_plan(compiled, best, fitted.recipe.subgoals,

@@ -209,3 +209,27 @@ def test_property_never_verified_or_repaired_unless_the_validator_accepts(data):
         assert independent_verdict(RECIPE, given_ingredients, final_plan(report)).valid
     else:
         assert report.reason
+
+
+class WidthRecorder(ScriptedProposer):
+    """A scripted proposer that records the beam widths it is asked for: the greedy
+    proposal is `greedy`, a beam search gives `plans`."""
+
+    def __init__(self, greedy, *plans) -> None:
+        super().__init__(*plans)
+        self.greedy, self.widths = greedy, []
+
+    def candidates(self, recipe, ingredients, beams=1):
+        self.widths.append(beams)
+        return [Candidate(tuple(self.greedy), 0.0)] if beams == 1 else super().candidates(recipe, ingredients)
+
+
+def test_the_beams_are_searched_only_when_the_greedy_proposal_does_not_verify():
+    plan, ingredients = gold()
+    verified = WidthRecorder(plan, plan[1:])
+    assert plan_and_verify(RECIPE, ingredients, beams=3, proposer=verified).status == "verified"
+    assert verified.widths == [1]
+    searched = WidthRecorder(plan[1:], plan[1:], plan)  # the greedy plan again, then a good one
+    report = plan_and_verify(RECIPE, ingredients, beams=3, proposer=searched)
+    assert searched.widths == [1, 3] and report.status == "verified" and final_plan(report) == plan
+    assert report.candidates == 2

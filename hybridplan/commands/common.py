@@ -34,7 +34,8 @@ def add_request_options(p: argparse.ArgumentParser, recipe_optional: bool = Fals
                    help='an ingredient at hand (repeat; "bread, ham" is read as two). Names are '
                         "matched ignoring case, extra spaces and a plural ending")
     p.add_argument("--beams", type=int, default=3,
-                   help=f"candidate plans to propose, 1 to {MAX_BEAMS} (default 3)")
+                   help=f"candidate plans to search when the greedy proposal does not verify, 1 to "
+                        f"{MAX_BEAMS} (default 3)")
     p.add_argument("--time-limit", type=float, default=30.0, metavar="S",
                    help="seconds for the whole call: proposal, repair and motion (default 30)")
     p.add_argument("--verbose", action="store_true",

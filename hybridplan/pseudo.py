@@ -92,10 +92,10 @@ def training_titles(foon_dir: Path | None = FOON_DIR) -> tuple[str, ...]:
     FOON-111 recipes when `foon_dir` is a folder (the FOON column trains on them)."""
     titles = [r.name for r in load_recipes() if r.split == TRAIN]
     if foon_dir is not None and Path(foon_dir).is_dir():
-        from domains.foon.format import read_subgraphs
+        from domains.foon.format import read_subgraph
+        from learned.foon_data import subgraph_files
 
-        folder = Path(foon_dir) / "subgraphs" if (Path(foon_dir) / "subgraphs").is_dir() else Path(foon_dir)
-        titles += [foon_title(g.name) for g in read_subgraphs(folder)]
+        titles += [foon_title(read_subgraph(path).name) for path in subgraph_files(foon_dir)]
     return tuple(sorted({t for t in titles if t}))
 
 

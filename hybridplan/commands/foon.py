@@ -32,6 +32,7 @@ from domains.motions import read_motion
 from domains.pddl.compile import CompiledProblem, compile_recipe
 from domains.recipe import Recipe
 from hybridplan.commands.recipes import mark
+from learned.foon_data import subgraph_files
 from verify.symbolic import validate
 
 DEFAULT_TIME_LIMIT = 10.0
@@ -88,7 +89,7 @@ def register(p: argparse.ArgumentParser) -> None:
 def run_check(args: argparse.Namespace) -> int:
     if args.time_limit <= 0:
         raise InvalidInputError(f"--time-limit must be positive, not {args.time_limit}")
-    paths = subgraph_paths(args.dir)
+    paths = subgraph_files(args.dir)
     parts = split_names(path.name for path in paths)
     checks = [check_file(path, args.dir / "progress_lines",
                          None if args.no_plan else args.time_limit, args.strict)
@@ -100,16 +101,6 @@ def run_check(args: argparse.Namespace) -> int:
                         for part in sorted(set(parts.values()))}
     print(json.dumps(summary, indent=2) if args.json else render(checks, summary))
     return 0 if summary["parsed"] else 1
-
-
-def subgraph_paths(folder: Path) -> list[Path]:
-    """DIR/subgraphs/*.txt, sorted; InvalidInputError naming DIR when there are none."""
-    if not folder.is_dir():
-        raise InvalidInputError(f"FOON folder not found: {str(folder)!r}")
-    paths = sorted((folder / "subgraphs").glob("*.txt"))
-    if not paths:
-        raise InvalidInputError(f"FOON folder {str(folder)!r} has no subgraphs/*.txt")
-    return paths
 
 
 def check_file(path: Path, progress_dir: Path, time_limit: float | None,

@@ -31,7 +31,6 @@ import hashlib
 import json
 import os
 import random
-import re
 import sys
 from collections import Counter
 from collections.abc import Sequence
@@ -79,23 +78,15 @@ def read_web_rows(path: Path = WEB_FILE) -> list[RecipeText]:
     return read_recipe_texts(path)
 
 
-def foon_title(subgraph_name: str) -> str:
-    """A FOON-111 subgraph's dish: "0001-whipped_cream" and "ACT-0024-tuna sandwich-1"
-    are "whipped cream" and "tuna sandwich"."""
-    name = re.sub(r"^(?:[A-Za-z]+-)?\d+[-_ ]*", "", subgraph_name)
-    name = re.sub(r"-\d+$", "", name)
-    return " ".join(name.replace("_", " ").split()).strip()
-
-
 def training_titles(foon_dir: Path | None = FOON_DIR) -> tuple[str, ...]:
     """The titles the proposer is trained on: the project's training recipes, and the
     FOON-111 recipes when `foon_dir` is a folder (the FOON column trains on them)."""
     titles = [r.name for r in load_recipes() if r.split == TRAIN]
     if foon_dir is not None and Path(foon_dir).is_dir():
         from domains.foon.format import read_subgraph
-        from learned.foon_data import subgraph_files
+        from learned.foon_data import foon_recipe_name, subgraph_files
 
-        titles += [foon_title(read_subgraph(path).name) for path in subgraph_files(foon_dir)]
+        titles += [foon_recipe_name(read_subgraph(path).name) for path in subgraph_files(foon_dir)]
     return tuple(sorted({t for t in titles if t}))
 
 

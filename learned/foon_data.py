@@ -53,8 +53,12 @@ class Skipped:
 
 
 def foon_recipe_name(subgraph_name: str) -> str:
-    """"0001-whipped_cream" -> "whipped cream"."""
-    return re.sub(r"^\d+[-_ ]*", "", subgraph_name).replace("_", " ").strip()
+    """A FOON-111 subgraph's dish, as a request names it: "0001-whipped_cream" and
+    "ACT-0024-tuna_sandwich-1" are "whipped cream" and "tuna sandwich" (the catalogue code
+    and the variant's number are no part of the dish's name)."""
+    name = re.sub(r"^(?:[A-Za-z]+-)?\d+[-_ ]*", "", subgraph_name)
+    name = re.sub(r"-\d+$", "", name)
+    return " ".join(name.replace("_", " ").split())
 
 
 def subgraph_files(foon_dir: Path) -> list[Path]:

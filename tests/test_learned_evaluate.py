@@ -65,6 +65,7 @@ def test_foon_samples_are_read_at_run_time(foon_dir):
     assert all(s.subgoals and s.ingredients for s in samples)
     assert all(len(set(s.ingredients)) == len(s.ingredients) for s in samples)
     assert foon_recipe_name("0001-whipped_cream") == "whipped cream"
+    assert foon_recipe_name("ACT-0024-tuna_sandwich-1") == "tuna sandwich"  # no code, no variant number
 
 
 def test_compare_and_size_ablation_train_every_model_under_one_budget(tmp_path):

@@ -17,7 +17,6 @@ from hybridplan.pseudo import (
     NEAR_EVALUATION,
     SIMILAR,
     PseudoOptions,
-    foon_title,
     generate,
     main,
     read_web_rows,
@@ -62,11 +61,6 @@ def options(web_file: Path, **changes) -> PseudoOptions:
 def generated(web_file: Path, tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
     out = tmp_path_factory.mktemp("pseudo")
     return out, generate(options(web_file), out, progress=False)
-
-
-def test_foon_titles_lose_their_numbers() -> None:
-    assert foon_title("0001-whipped_cream") == "whipped cream"
-    assert foon_title("ACT-0024-tuna sandwich-1") == "tuna sandwich"
 
 
 def test_threshold_counts_keep_what_lies_below() -> None:

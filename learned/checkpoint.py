@@ -21,8 +21,8 @@ from learned.model import ModelConfig, Proposal
 
 MODELS_DIR = ROOT / "data" / "models"
 DEFAULT_CHECKPOINT = MODELS_DIR / "ours.pt"
-# the shipped model before its retraining on pseudo-data (Table I's Pseudo column, before)
-BEFORE_PSEUDO_CHECKPOINT = MODELS_DIR / "ours-before-pseudo.pt"
+# the shipped model retrained on pseudo-data (Table I's Pseudo column, after; docs/pseudo.md)
+PSEUDO_CHECKPOINT = MODELS_DIR / "ours-pseudo.pt"
 
 # what the models of configs written before these fields existed had
 _LEGACY = {"step_positions": False, "gate_reads_query": False, "object_records": False}

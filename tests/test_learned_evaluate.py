@@ -111,3 +111,28 @@ def test_records_ablation_trains_ours_and_mem_with_and_without_records(tmp_path)
     kinds = [(c.kind, c.object_records) for c in kept.values()]
     assert kinds == [("ours", False), ("mem", False), ("mem", True)]
     assert not (tmp_path / "ours.pt").exists()  # the known row is not trained again
+
+
+def test_table_one_retrains_each_model_for_its_pseudo_column(tmp_path):
+    """With a retraining set, each model is fine-tuned from its own weights on it (its
+    learned samples beside a replay of the project's) and its row gains "after"; `more`
+    adds the figures measured above this layer to both rows."""
+    from dataclasses import replace
+
+    from learned.checkpoint import load_checkpoint
+    from learned.dataset import Dataset
+    from learned.evaluate import Retraining, compare_models
+    from learned.train import TrainOptions
+
+    data = small_dataset(6)
+    learned = [replace(s, recipe="learned dish", defined=("learned mixture",))
+               for s in data.splits["train"][:5]]
+    retrain = Dataset(data.options, data.vocab, {**data.splits, "train": data.splits["train"] + learned})
+    cache = EmbeddingCache("hash", root=None, factory=lambda name: HashEncoder())
+    table = embedding_table(retrain, "hash", cache)
+    options = TrainOptions(epochs=1, batch_size=16, hidden=32, progress=False, encoder="hash")
+    rows = compare_models(options, data, score, models=("rnn",), out_dir=tmp_path, table=table,
+                          more=lambda proposer: {"pseudo": 0.5}, retrain=Retraining(retrain, 1, 4))
+    assert rows["rnn"]["pseudo"] == 0.5 and rows["rnn"]["after"]["pseudo"] == 0.5
+    tuned = load_checkpoint(tmp_path / "rnn-retrained.pt")
+    assert tuned.meta["train_samples"] == 4 + 5 and tuned.meta["options"]["init"] == str(tmp_path / "rnn.pt")

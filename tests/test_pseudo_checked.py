@@ -152,3 +152,27 @@ def test_the_shipped_model_is_scored_on_both_sets(tmp_path: Path) -> None:
         both = score_checked(proposer)
         assert both["recipes"] == 6 + len(GOLDS) and not both["skipped"]
         assert both["sets"]["web"]["recipes"] == len(GOLDS)
+
+
+def test_the_pseudo_column_scores_both_shipped_models(tmp_path: Path) -> None:
+    """Before (the shipped default, trained on the project's recipes) and after (retrained on
+    pseudo-data) are both shipped, so the column needs no training; each set is scored by
+    both, pooled as score_checked pools them."""
+    from hybridplan.checked import pseudo_column, score_checked
+    from learned.checkpoint import DEFAULT_CHECKPOINT, PSEUDO_CHECKPOINT, load_checkpoint
+    from learned.decode import Proposer
+
+    before, after = (Proposer(load_checkpoint(p)) for p in (DEFAULT_CHECKPOINT, PSEUDO_CHECKPOINT))
+    column = pseudo_column(before, after, tmp_path / "absent.jsonl")
+    assert column["recipes"] == 6 and set(column["sets"]) == {"authored_unseen", "authored_seen"}
+    assert column["before"] == score_checked(before, tmp_path / "absent.jsonl")["success"]
+    assert column["before"] != column["after"]  # two different models
+    assert "web" in column["skipped"]
+
+
+def test_evaluate_refuses_a_missing_pseudo_model_before_any_work(capsys, tmp_path: Path) -> None:
+    from hybridplan.cli import main
+
+    assert main(["evaluate", "--after", str(tmp_path / "none.pt")]) == 2
+    err = capsys.readouterr().err
+    assert "--after" in err and "none.pt" in err and len(err.strip().splitlines()) == 1

@@ -15,7 +15,7 @@ import torch
 
 from domains.errors import InvalidInputError
 from domains.foon.split import HELD_OUT
-from learned.checkpoint import BEFORE_PSEUDO_CHECKPOINT, DEFAULT_CHECKPOINT, Checkpoint, load_checkpoint
+from learned.checkpoint import DEFAULT_CHECKPOINT, PSEUDO_CHECKPOINT, Checkpoint, load_checkpoint
 from learned.dataset import DatasetOptions, build_dataset
 from learned.decode import Proposer, load_proposer
 from learned.evaluate import (
@@ -43,9 +43,12 @@ def register(p: argparse.ArgumentParser) -> None:
     """Add the options of `hybridplan evaluate` to its parser."""
     p.description = __doc__
     p.add_argument("--model", type=Path, default=None, help="checkpoint (default: the shipped one)")
-    p.add_argument("--before", type=Path, default=BEFORE_PSEUDO_CHECKPOINT, metavar="CHECKPOINT",
-                   help="the model before retraining on pseudo-data, beside the evaluated one in the "
-                        f"Pseudo figures (default {BEFORE_PSEUDO_CHECKPOINT.name}, shipped)")
+    p.add_argument("--before", type=Path, default=DEFAULT_CHECKPOINT, metavar="CHECKPOINT",
+                   help="the Pseudo figures' model before retraining on pseudo-data "
+                        f"(default the shipped {DEFAULT_CHECKPOINT.name})")
+    p.add_argument("--after", type=Path, default=PSEUDO_CHECKPOINT, metavar="CHECKPOINT",
+                   help="the Pseudo figures' model retrained on pseudo-data "
+                        f"(default the shipped {PSEUDO_CHECKPOINT.name})")
     p.add_argument("--json", action="store_true", help="print JSON only")
     p.add_argument("--foon-dir", type=Path, default=None, help="also evaluate on the FOON subgraphs here")
     p.add_argument("--all-models", action="store_true", help="train and evaluate RNN, Trnsf, Mem and Ours")
@@ -99,6 +102,9 @@ def run(args: argparse.Namespace) -> int:
                                 "figures need no folder)")
     if args.pseudo_dir is not None and not Path(args.pseudo_dir).is_dir():
         raise InvalidInputError(f"--pseudo-dir {args.pseudo_dir}: no such folder")
+    for flag, path in (("--before", args.before), ("--after", args.after)):
+        if not Path(path).is_file():
+            raise InvalidInputError(f"{flag} {path}: no checkpoint there")
     if not 0 <= args.draws <= 20:
         raise InvalidInputError(f"--draws {args.draws}: give 0 to 20 more test draws")
     ckpt = load_checkpoint(args.model or DEFAULT_CHECKPOINT)
@@ -182,13 +188,18 @@ def _retraining(folder: Path | None, dataset) -> Retraining | None:
     return Retraining(add_pseudo(dataset, folder, budget.per_recipe), budget.epochs, budget.replay)
 
 
-def _pseudo(args: argparse.Namespace, after: Proposer) -> dict:
-    """The hand-checked unseen recipes (they ship in data/), scored by the model before
-    pseudo-data and by the one evaluated."""
-    from hybridplan.checked import pseudo_column
+def _pseudo(args: argparse.Namespace, evaluated: Proposer) -> dict:
+    """The hand-checked unseen recipes (they ship in data/), scored by the models before and
+    after retraining on pseudo-data, and by the evaluated one ("model") where it is neither."""
+    from hybridplan.checked import pseudo_column, score_checked
 
-    same = Path(args.before).resolve() == Path(args.model or DEFAULT_CHECKPOINT).resolve()
-    return pseudo_column(after if same else load_proposer(args.before), after)
+    chosen = Path(args.model or DEFAULT_CHECKPOINT).resolve()
+    paths = {"before": Path(args.before), "after": Path(args.after)}
+    models = {k: evaluated if p.resolve() == chosen else load_proposer(p) for k, p in paths.items()}
+    figures = pseudo_column(models["before"], models["after"])
+    if chosen not in {p.resolve() for p in paths.values()}:
+        figures["model"] = score_checked(evaluated)["success"]
+    return figures
 
 
 def _draws(args: argparse.Namespace, proposer: Proposer, kind: str, result: dict, dataset,
@@ -265,8 +276,10 @@ def _checkpoint_row(result: dict, meta: dict) -> dict:
 def _command(args: argparse.Namespace) -> str:
     """The command line that reproduces these results, for the results file."""
     words = ["hybridplan", "evaluate"]
-    before = None if args.before == BEFORE_PSEUDO_CHECKPOINT else args.before
-    for flag, value in (("--model", args.model), ("--before", before), ("--foon-dir", args.foon_dir),
+    before = None if args.before == DEFAULT_CHECKPOINT else args.before
+    after = None if args.after == PSEUDO_CHECKPOINT else args.after
+    for flag, value in (("--model", args.model), ("--before", before), ("--after", after),
+                        ("--foon-dir", args.foon_dir),
                         ("--pseudo-dir", args.pseudo_dir),
                         ("--epochs", args.epochs),
                         ("--train-size", args.train_size)):

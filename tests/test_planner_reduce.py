@@ -71,6 +71,30 @@ def test_a_solved_reduced_problem_builds_no_second_one(compiled, monkeypatch):
     assert asked == [False]
 
 
+def test_an_unsolvable_first_reduction_falls_back_to_the_one_with_sources(compiled, monkeypatch):
+    """Where the first reduced problem has no plan, the try that also moves things into
+    sources is built and planned, and its plan maps back and validates on the full problem."""
+    asked: list[bool] = []
+    runs: list[object] = []
+    real_run = planner._run_in_child
+
+    def recording(compiled, problem, sources=False):
+        asked.append(sources)
+        return reduce_problem(compiled, problem, sources)
+
+    def first_finds_none(problem, options):
+        runs.append(problem)
+        if len(runs) == 1:
+            return planner.UNSOLVABLE, [], "no plan (forced)", {}
+        return real_run(problem, options)
+    monkeypatch.setattr(planner, "reduce_problem", recording)
+    monkeypatch.setattr(planner, "_run_in_child", first_finds_none)
+    result = plan_symbolic(compiled, SymbolicOptions(time_limit=60))
+    assert asked == [False, True] and len(runs) == 2  # solved on the second try: the full problem is not run
+    assert result.solved, result.reason
+    assert validate(compiled, result.subgoals).valid
+
+
 def test_a_goal_no_step_can_change_is_left_to_the_full_problem(compiled):
     v, obj = compiled.vocabulary, compiled.objects
     assert reduce_problem(compiled, planning_problem(compiled, goals=[v.item(obj["basket"])])) is None

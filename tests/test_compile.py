@@ -148,3 +148,18 @@ def test_write_pddl_refuses_a_file_as_folder(tmp_path):
     blocker.write_text("")
     with pytest.raises(InvalidInputError, match="taken"):
         write_pddl(compiled_of("caprese salad"), blocker)
+
+
+def test_a_relation_of_the_wrong_sort_does_not_ground():
+    """An action takes relations of one sort (opening takes a lid's open or closed): a
+    subgoal that gives it another is a step that cannot be taken, reported with the
+    reason, never a type error from the planning library (a learned recipe's proposal
+    once raised one)."""
+    from domains.core import Subgoal
+    from verify.symbolic import validate
+
+    compiled = compile_recipe(get_recipe("banana bread"), DEFAULT_KITCHEN)
+    wrong = Subgoal(("open",), "oven", "in", "oven")
+    assert compiled.ground(wrong).action is None
+    verdict = validate(compiled, [wrong])
+    assert not verdict.valid and "relation 'in' does not fit open" in verdict.reason

@@ -116,7 +116,8 @@ class CompiledProblem:
             return Grounding(None, f"object {missing[0]!r} is not in the problem")
         instances = {n: str(instance) for n, instance in names.items()}
         relation = self.vocabulary.relations.get(_relation_key(subgoal))
-        if relation is None:
+        # an action takes relations of one sort only: a lid's open or closed, not "in"
+        if relation is None or not is_a(relation.type, action.parameters[2].type):
             return Grounding(None, f"relation {subgoal.relation!r} does not fit "
                                    f"{'+'.join(subgoal.actions)}")
         x = self.objects[instances[subgoal.object]]

@@ -35,6 +35,8 @@ import json
 import math
 import multiprocessing
 import os
+import threading
+import time
 from collections.abc import AsyncIterator
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, ThreadPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -281,13 +283,23 @@ def process_pool(workers: int, warm: bool = True) -> ProcessPoolExecutor:
     """`workers` spawned planning processes (spawned, not forked: the server runs threads),
     each setting torch to one thread and, when `warm`, warming up as it starts."""
     return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                               initializer=start_worker, initargs=(warm,))
+                               initializer=start_worker, initargs=(warm, os.getpid()))
 
 
-def start_worker(warm: bool) -> None:
+def start_worker(warm: bool, server: int) -> None:
     one_thread()
+    threading.Thread(target=exit_with_server, args=(server,), daemon=True, name="server-watch").start()
     if warm:
         warm_up()
+
+
+def exit_with_server(server: int, every_s: float = 1.0) -> None:
+    """End this worker once the server process `server` is no longer its parent. A server
+    stopped by a signal exits without waiting for its pool, and its workers would otherwise
+    wait for work forever, each holding a loaded model."""
+    while os.getppid() == server:
+        time.sleep(every_s)
+    os._exit(0)
 
 
 def meet(barrier: Any, timeout: float) -> int:

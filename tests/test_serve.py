@@ -252,3 +252,22 @@ def test_planning_processes_answer_as_the_library_and_outlive_a_dead_worker():
         assert app.state.worker is not pool
         again = httpx.post(f"{url}/plan", json=body, timeout=120)
         assert again.status_code == 200 and without_timings(again.json()) == expected
+
+
+def _watch_a_server_that_is_not_the_parent() -> None:
+    from hybridplan.serve import exit_with_server
+
+    exit_with_server(os.getppid() + 10**6, every_s=0.05)  # no such parent: the server is gone
+    raise AssertionError("exit_with_server returned")
+
+
+def test_a_worker_whose_server_is_gone_exits():
+    """A server stopped by a signal exits without waiting for its pool; each worker watches
+    its parent and ends once the server is no longer it (they were found waiting, each with a
+    model loaded, an hour after their load test ended)."""
+    import multiprocessing
+
+    child = multiprocessing.get_context("spawn").Process(target=_watch_a_server_that_is_not_the_parent)
+    child.start()
+    child.join(30)
+    assert child.exitcode == 0

@@ -72,10 +72,10 @@ def estimate_seconds(meta: dict, dataset: Dataset, options: RetrainOptions) -> f
     own = [s for s in dataset.splits["train"] if not s.defined]
     if not seconds or not samples or not epochs or not own:
         return None
-    per_subgoal = float(seconds) / (epochs * samples * sum(len(s.subgoals) for s in own) / len(own))
-    learned = [s for s in dataset.splits["train"] if s.defined]
-    replayed = min(options.replay, len(own)) * sum(len(s.subgoals) for s in own) / len(own)
-    return per_subgoal * options.epochs * (replayed + sum(len(s.subgoals) for s in learned))
+    own_length = sum(len(s.subgoals) for s in own) / len(own)  # subgoals of a project sample
+    per_subgoal = float(seconds) / (epochs * samples * own_length)
+    learned = sum(len(s.subgoals) for s in dataset.splits["train"] if s.defined)
+    return per_subgoal * options.epochs * (min(options.replay, len(own)) * own_length + learned)
 
 
 def retrain(folder: Path, out: Path, options: RetrainOptions = RetrainOptions(),

@@ -6,6 +6,7 @@ a dataset that is already built so several models can share it under one budget.
 
 from __future__ import annotations
 
+import math
 import random
 import time
 from collections.abc import Iterable, Sequence
@@ -156,7 +157,7 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
         optimizer.load_state_dict(state["optimizer"])
         start, history, seconds = state["epoch"], state["history"], state["seconds"]
     groups = [int(bool(sample.defined)) for sample in train]  # 1: a FOON or pseudo recipe's sample
-    per_epoch = len(_batches(groups, options.batch_size, random.Random(0)))
+    per_epoch = sum(math.ceil(groups.count(g) / options.batch_size) for g in set(groups))  # as _batches cuts
     # one bar over every epoch left, so that its estimate is the whole run's
     bar = tqdm(total=per_epoch * max(0, options.epochs - start), disable=not options.progress,
                leave=False, unit="batch")

@@ -136,7 +136,10 @@ class ConversionTask:
     the cook wrote them; `examples` worked examples, most similar title first; `typed_as`,
     when given, the catalogue entry each ingredient is typed as, in the order of
     `ingredients` (the filter checks what a step does to an ingredient by that entry's
-    affordances: a converter that knows it writes only moves the ingredient allows).
+    affordances: a converter that knows it writes only moves the ingredient allows);
+    `notes`, when given, what the ingredient list says of each ingredient beside its name
+    ("diced", "softened", "" for nothing), in the order of `ingredients`: work the steps
+    then take for done.
     """
 
     title: str
@@ -146,11 +149,16 @@ class ConversionTask:
     verbs: tuple[str, ...]
     examples: tuple[WorkedExample, ...] = ()
     typed_as: tuple[str, ...] = ()
+    notes: tuple[str, ...] = ()
 
     def typing(self) -> dict[str, str]:
         """Each ingredient's catalogue entry, where `typed_as` gives one (it gives one for
         every ingredient or none)."""
         return dict(zip(self.ingredients, self.typed_as, strict=True)) if self.typed_as else {}
+
+    def noted(self) -> dict[str, str]:
+        """Each ingredient's note, where `notes` gives them (for every ingredient or none)."""
+        return dict(zip(self.ingredients, self.notes, strict=True)) if self.notes else {}
 
     def allowed_names(self) -> tuple[str, ...]:
         """Names a step may use before it defines products: ingredients and kitchen objects."""

@@ -88,6 +88,14 @@ class IngredientMatcher:
                 seen.setdefault(match.step_name, match)
         return tuple(seen.values())
 
+    def notes(self, lines: tuple[IngredientLine, ...]) -> dict[str, str]:
+        """Step name -> the note of the first line naming it ("diced"; "" for none)."""
+        found: dict[str, str] = {}
+        for line in lines:
+            for match in self.match_line(line):
+                found.setdefault(match.step_name, line.note or "")
+        return found
+
     def warm(self, names: Iterable[str]) -> None:
         """Encode `names` (and their "and" parts) in one batch: one phrase at a time costs
         a model call each, 2,000 names a batch a fraction of that."""

@@ -18,7 +18,7 @@ from __future__ import annotations
 import functools
 import re
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -118,7 +118,8 @@ def learn_recipe(text: RecipeText, converter: Converter, options: LearnOptions =
     matches = matcher.match_lines(text.ingredients)
     if not matches:
         return Learned(text.title, REFUSED, "no ingredient line names an ingredient", converter.name)
-    task = conversion_task(text, matches, kitchen, matcher.resolver, options.examples)
+    task = conversion_task(text, matches, kitchen, matcher.resolver, options.examples,
+                           matcher.notes(text.ingredients))
     typing = _typing(task.typing())
     deadline = time.perf_counter() + options.time_limit
     attempts: list[Attempt] = []
@@ -193,14 +194,17 @@ def _typing(entries: dict[str, str]) -> Typing:
 
 
 def conversion_task(text: RecipeText, matches: Sequence[IngredientMatch], kitchen: Kitchen,
-                    resolver: NameResolver, examples: int) -> ConversionTask:
+                    resolver: NameResolver, examples: int, notes: Mapping[str, str] | None = None
+                    ) -> ConversionTask:
     """What the converter is asked: the ingredient names step lines must use, the kitchen,
-    the verbs, and the known recipes with the most similar titles as worked examples."""
+    the verbs, the known recipes with the most similar titles as worked examples, and what
+    the ingredient list notes of each ingredient (`notes`: step name -> "diced")."""
     known = load_recipes()
     ranked = resolver.similarities([text.title], [r.name for r in known])[0].argsort(descending=True)
     shown = tuple(_example(known[int(i)]) for i in ranked[:examples])
     return ConversionTask(text.title, tuple(m.step_name for m in matches), text.instructions,
-                          kitchen.names(), verbs(), shown, tuple(_typed_as(m) for m in matches))
+                          kitchen.names(), verbs(), shown, tuple(_typed_as(m) for m in matches),
+                          tuple(notes.get(m.step_name, "") for m in matches) if notes else ())
 
 
 def _typed_as(match: IngredientMatch) -> str:

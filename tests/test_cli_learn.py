@@ -31,7 +31,7 @@ def test_a_learned_recipe_is_saved_and_planned_from_its_file(capsys, tmp_path):
     report = json.loads(out)
     assert code == 0 and report["status"] in ("verified", "repaired")
     assert "rules converter" in report["resolved"]["learned"]
-    assert report["ingredients"] == ["egg", "chives"]
+    assert report["ingredients"] == ["chives", "egg"]  # "chopped chives": chopped before the whisking
 
 
 def test_a_recipe_as_text_is_learned_and_planned_in_one_call(capsys):

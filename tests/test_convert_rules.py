@@ -53,6 +53,18 @@ def test_a_sentence_splits_before_each_verb_phrase():
     assert clauses[1].tail == ("until", "soft")
 
 
+def test_a_steps_heading_is_read_past_and_an_aside_left_out():
+    clauses = split_clauses(("Brown the butter: Melt the butter in a pan.", "Tip: chop the nuts first."))
+    assert [(c.verb, c.words) for c in clauses] == [("melt", ("the", "butter", "in", "a", "pan"))]
+    assert [c.verb for c in split_clauses(("Bake at 200 C for 12 minutes (soft rolls: cover them).",))] \
+        == ["bake"]  # a colon inside a step heads nothing
+
+
+def test_bring_a_pot_of_water_to_a_boil_boils_what_lies_between():
+    (clause,) = split_clauses(("Bring a large pot of salted water to a boil.",))
+    assert clause.verb == "boil" and clause.words == ("a", "large", "pot", "of", "salted", "water")
+
+
 def test_participles_and_nouns_are_no_verbs():
     clauses = split_clauses(("Add the chopped onion over medium heat.", "Add the milk and cream."))
     assert [c.verb for c in clauses] == ["add", "add"]
@@ -295,6 +307,67 @@ def test_what_the_kitchen_cannot_cut_is_left_whole_and_said():
     cuts = [s for s in parse_steps(text) if s.verb == "chop"]
     assert cuts == [StepLine("chop", ("onion",), "on", "cutting board")]
     assert "# flaky salt: the kitchen cannot chop it; left whole" in text
+
+
+def noted_task(ingredients, notes, *steps):
+    return ConversionTask("test dish", tuple(ingredients), tuple(steps), KITCHEN, DEFAULT_VERBS,
+                          notes=tuple(notes))
+
+
+def test_the_cuts_an_ingredient_line_asks_are_done_on_the_board_before_its_first_use():
+    t = noted_task(["onion", "carrot", "olive oil"], ["peeled and diced", "cut into coins", ""],
+                   "Heat the olive oil in a frying pan.", "Add the onion and the carrot and cook until soft.")
+    steps = lines(t)
+    onion = [s for s in steps if "onion" in s.objects]
+    assert [(s.verb, s.target) for s in onion[:3]] == [("place", "cutting board"), ("peel", "cutting board"),
+                                                       ("dice", "cutting board")]
+    assert onion[3].target == "frying pan"
+    assert [s.verb for s in steps if "carrot" in s.objects][:2] == ["place", "cut"]
+    assert not [s for s in steps if "olive oil" in s.objects and s.target == "cutting board"]
+    assert lifted(t).subgoals  # the cut onion still goes on into the pan and cooks
+
+
+def test_a_cut_the_text_writes_replaces_the_one_its_ingredient_line_asks():
+    steps = lines(noted_task(["onion"], ["chopped"], "Slice the onion.", "Put the onion in a bowl."))
+    assert [s.verb for s in steps if s.target == "cutting board"] == ["place", "slice"]
+
+
+def test_a_noted_cut_the_ingredient_does_not_afford_is_left_out():
+    # grated cheese is grated, shredded chicken torn; a "chopped" seasoning is no cut at all
+    t = ConversionTask("test dish", ("cheddar cheese", "salt"),
+                       ("Mix the cheddar cheese and salt in a bowl.",),
+                       KITCHEN, DEFAULT_VERBS, typed_as=("cheddar cheese", "salt"),
+                       notes=("shredded", "chopped"))
+    cut = [s for s in lines(t) if s.target == "cutting board" and s.verb != "place"]
+    assert cut == [StepLine("grate", ("cheddar cheese",), "on", "cutting board")]
+
+
+def test_what_an_ingredient_line_says_is_melted_is_melted_in_a_pan_of_its_own_first():
+    t = noted_task(["onion", "butter", "flour"], ["", "melted", ""], "Cook the onion in a frying pan.",
+                   "Mix the flour and butter in a bowl.")
+    butter = [(s.verb, s.target) for s in lines(t) if "butter" in s.objects]
+    assert butter[:2] == [("place", "saucepan"), ("melt", "saucepan")]
+    assert butter[2] == ("pour", "mixing bowl")  # melted, it pours
+    said = [s for s in lines(noted_task(["butter"], ["melted"], "Melt the butter in a frying pan."))
+            if s.verb == "melt"]
+    assert said == [StepLine("melt", ("butter",), "in", "frying pan")]  # the text melts it itself
+
+
+def test_the_text_names_an_ingredient_by_the_entry_it_is_typed_as():
+    t = ConversionTask("test dish", ("beef stock", "navel end brisket"), ("Slice the beef.",), KITCHEN,
+                       DEFAULT_VERBS, typed_as=("beef broth", "beef"))
+    assert [s for s in lines(t) if s.verb == "slice"] == [
+        StepLine("slice", ("navel end brisket",), "on", "cutting board")]
+
+
+def test_a_kind_word_names_the_ingredients_of_that_kind():
+    steps = lines(task(["spaghetti", "water"], "Bring a pot of water to a boil.", "Cook the pasta."))
+    assert StepLine("cook", ("spaghetti",), "in", "pot") in steps
+
+
+def test_a_food_processor_is_the_blender():
+    steps = lines(task(["flour", "sugar"], "In a food processor, combine the flour and sugar."))
+    assert {s.target for s in steps} == {"blender"}
 
 
 def test_a_verb_in_an_until_clause_is_the_state_awaited_not_a_step():

@@ -8,6 +8,9 @@ that "chopped onion" and "over medium heat" name no step, or a cook's verb the l
 (`EXTRA_VERBS`), or a phrase ("bring to a boil", "let the dough rest", "set aside").
 Words after "until", "for", "while", ... describe when to stop, not what to do: they stay
 in the clause's `tail` (where "until a dough forms" names a product) but are no objects.
+A step's heading ("Brown the butter: Place the butter in a pan ...") names the work the
+step then describes, so it is read past; a step that is an aside ("Note: ...", "Tip:
+...", "Optional: ...") is no work of the recipe and is left out.
 """
 
 from __future__ import annotations
@@ -57,6 +60,10 @@ on onto over until together""".split())
 # Fillers that would read as a verb phrase ("season to taste").
 _FILLERS = re.compile(r"\b(?:to taste|as needed|if needed|if desired|if using|as desired)\b")
 _LET = frozenset({"let", "allow", "leave"})
+# "bring a pot of water to a boil": the heating and, between, what it heats
+_BRING_ENDS = ((("to", "a", "boil"), "boil"), (("to", "boil"), "boil"),
+               (("to", "a", "simmer"), "simmer"), (("to", "simmer"), "simmer"))
+_BRING_REACH = 8
 # Places that end an object in a gapped pair ("the lettuce on the bread and the tomato on ...").
 _GAP_PLACES = frozenset({"on", "onto", "over", "atop", "in", "into"})
 # Where the objects two verbs share end: the rest of the phrase is the second verb's own.
@@ -65,6 +72,11 @@ _SHARED_ENDS = frozenset({"in", "into", "on", "onto", "over", "to", "with", "fro
 # Words that open a sentence with the place its first step works in.
 OPENERS = frozenset({"in", "into", "on", "using", "with"})
 _LET_REACH = 5  # "let the dough rest": the wait verb within this many words of "let"
+# A step's leading heading: a few plain words and a colon ("For the dressing:").
+_HEADING = re.compile(r"^\s*([A-Za-z][A-Za-z&'\- ]{0,40}):\s+(?=\S)")
+_HEADING_WORDS = 6
+_ASIDES = frozenset({"note", "notes", "tip", "tips", "optional", "optional step", "variation", "variations",
+                     "storage", "make ahead", "to store", "serving suggestion"})
 
 
 @dataclass(frozen=True)
@@ -114,6 +126,13 @@ def _verb_at(words: list[str], i: int, loose: bool = False, tail: bool = False
     if i > 0 and words[i] in AMBIGUOUS and words[i - 1] in ("and", "or", ",") \
             and (i + 1 >= len(words) or words[i + 1] not in _AFTER_AMBIGUOUS_VERB):
         return None
+    if words[i] == "bring":
+        for j in range(i + 1, min(i + 1 + _BRING_REACH, len(words))):
+            for end, meaning in _BRING_ENDS:
+                if tuple(words[j:j + len(end)]) == end:
+                    return meaning, j + len(end) - i, tuple(words[i + 1:j])
+            if words[j] in (",", ";"):
+                break
     if words[i] in _LET:
         for j in range(i + 1, min(i + 1 + _LET_REACH, len(words))):
             waits = verb_of(words[j])
@@ -208,6 +227,18 @@ def gapped(clause: Clause) -> list[Clause]:
 
 
 def split_clauses(steps: tuple[str, ...]) -> list[Clause]:
-    """Every clause of a recipe's steps, in order (a gapped pair split, `gapped`)."""
+    """Every clause of a recipe's steps, in order (a gapped pair split, `gapped`), headings
+    read past and asides left out (`without_heading`)."""
+    steps = tuple(filter(None, map(without_heading, steps)))
     return [part for sentence in sentences(steps) for clause in split_sentence(sentence)
             for part in gapped(clause)]
+
+
+def without_heading(step: str) -> str:
+    """`step` less its heading ("Brown the butter: ..."); "" for an aside ("Tip: ...")."""
+    found = _HEADING.match(step)
+    if found is None or len(found.group(1).split()) > _HEADING_WORDS:
+        return step
+    if " ".join(found.group(1).lower().split()) in _ASIDES:
+        return ""
+    return step[found.end():]

@@ -55,6 +55,7 @@ KITCHEN_SYNONYMS: dict[tuple[str, ...], tuple[str, ...]] = {
     ("oven",): ("oven",), ("stove",): ("stove",), ("stovetop",): ("stove",),
     ("burner",): ("stove",), ("hob",): ("stove",), ("microwave",): ("microwave",),
     ("toaster",): ("toaster",), ("blender",): ("blender",),
+    ("food", "processor"): ("blender",), ("processor",): ("blender",),
     ("immersion", "blender"): ("blender",), ("stick", "blender"): ("blender",),
 }
 # The most words a kitchen phrase has (the matcher tries the longest first).

@@ -12,7 +12,7 @@ phrase's words with sizes kept ("medium bowl" is the large bowl).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 
 from domains.cooking.catalogue import CATALOGUE, Ingredient
 from domains.kinds import is_tool_label
@@ -22,6 +22,11 @@ from learned.convert.words import name_words, singular
 # Words that name a product a cook made, not one ingredient.
 PRODUCT_WORDS = frozenset("""mixture batter dough sauce dressing filling glaze frosting icing
 marinade paste soup stew topping streusel syrup custard""".split())
+# A cook's word for a kind of ingredient ("cook the pasta", "add the herbs") -> the
+# catalogue kind it names.
+KIND_WORDS = {"pasta": "pasta", "noodle": "pasta", "meat": "meat", "fish": "fish",
+              "herb": "herb", "spice": "spice", "vegetable": "vegetable", "veggie": "vegetable",
+              "veg": "vegetable", "fruit": "fruit", "nut": "nut"}
 # Words that name a place on a thing, not a thing: "the centre of the pan" is the pan.
 PLACE_WORDS = frozenset("top center centre middle side bottom edge surface half".split())
 EXACT, WHOLE_NAME, SHARED, HEAD = 1000, 100, 10, 5
@@ -42,11 +47,17 @@ def score(phrase: Sequence[str], name: Sequence[str]) -> int:
     return SHARED * len(shared) + HEAD
 
 
-def best_name(phrase: Sequence[str], names: Iterable[str], used: set[str]) -> tuple[str, int] | None:
-    """The name `phrase` (name words) most likely means, with its score; None if none fits."""
+def best_name(phrase: Sequence[str], names: Iterable[str], used: set[str],
+              aliases: Mapping[str, str] | None = None) -> tuple[str, int] | None:
+    """The name `phrase` (name words) most likely means, with its score; None if none fits.
+    A name's alias (the catalogue entry an ingredient is typed as) names it too: the text
+    calls the "navel end brisket" of its list "the beef"."""
     best: tuple[int, int, int, str] | None = None
+    aliases = aliases or {}
     for order, name in enumerate(names):
         found = score(phrase, name_words(name))
+        if name in aliases:
+            found = max(found, score(phrase, name_words(aliases[name])))
         if found and (best is None or (found, name not in used, -order) > best[:3]):
             best = (found, name not in used, -order, name)
     return (best[3], best[0]) if best else None
@@ -107,10 +118,14 @@ def affords(skill: str, entry: Ingredient | None, cracked: bool = False, heated:
     return skill == "scoop" and heated
 
 
-def add_verb(name: str, is_product: bool, cracked: bool, typed: str | None = None) -> str:
+def add_verb(name: str, is_product: bool, cracked: bool, typed: str | None = None,
+             melted: bool = False) -> str:
     """How a cook's "add" moves `name`: crack an egg not yet cracked, sprinkle a spice or
-    herb, pour what pours, place anything else (the kind and affordances of its catalogue
-    entry or of the entry it is `typed` as, else the name's words)."""
+    herb, pour what pours (a melted butter too), place anything else (the kind and
+    affordances of its catalogue entry or of the entry it is `typed` as, else the name's
+    words)."""
+    if melted:
+        return "pour"
     entry = None if is_product else entry_of(name, typed)
     if entry is not None:
         if entry.affords("crackable") and not cracked:

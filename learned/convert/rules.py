@@ -12,7 +12,10 @@ the lines a robot needs:
   more make a product, "<the text's word>" ("batter", "dough", "sauce") when the sentence
   names one, else "<first ingredient> mixture"; the last mixing is the dish, named for the
   title, unless a heating follows it;
-- cutting works on the cutting board (the thing is placed there first);
+- cutting works on the cutting board (the thing is placed there first); the cuts the
+  ingredient list asks ("1 onion, diced") are done there before the ingredient's first
+  use, unless the text cuts it itself, and what it says is melted or toasted is heated
+  then too (`learned.convert.preparations`);
 - heating works in the vessel the thing is in, else the one named, else the verb's own
   (a frying pan to fry, a pot to boil, a baking pan to bake); a pan or pot is set on the
   stove and the stove turned on, a baking pan goes into the preheated oven, bread into the
@@ -55,6 +58,7 @@ from learned.convert.kitchen_words import (
 )
 from learned.convert.names import (
     EXACT,
+    KIND_WORDS,
     PLACE_WORDS,
     PRODUCT_WORDS,
     WHOLE_NAME,
@@ -66,6 +70,7 @@ from learned.convert.names import (
     is_seasoning,
     kitchen_object,
 )
+from learned.convert.preparations import note_cuts, note_heat
 from learned.convert.words import followed, name_words, tokens
 
 MAX_TEXT_CHARS = 20_000  # longer instructions are cut here: the time a recipe takes is bounded
@@ -129,6 +134,7 @@ class _Scene:
     powered: set[str] = field(default_factory=set)
     cracked: set[str] = field(default_factory=set)
     heated: set[str] = field(default_factory=set)  # what a heat line worked (a melted solid pours)
+    melted: set[str] = field(default_factory=set)  # what a melt line worked: "add" pours it
 
     def live(self, name: str) -> str:
         """What `name` is now: the product it went into, followed to the end."""
@@ -187,6 +193,9 @@ class _Writer:
         self.clause_direct: list[str] = []  # what the clause at hand names as its objects
         self.laid_on = False  # the clause's food target follows "on", "onto", "over"
         self.injected: set[str] = set()  # ingredients added unnamed (`inject`)
+        # ingredient -> (cuts, heating) its line's note asks, done before its first use
+        self.to_prepare = {name: work for name, note in task.noted().items()
+                           if name in self.ingredients and any(work := (note_cuts(note), note_heat(note)))}
 
     # ------------------------------------------------------------------ names and lines
 
@@ -234,6 +243,8 @@ class _Writer:
         reading = read_motion(written)
         if reading is not None and "heat" in reading.skills:
             self.scene.heated.update(objects, self.scene.contents.get(target, []))
+        if written == "melt":
+            self.scene.melted.update(objects)
         self.used.update(o for o in objects if o in self.ingredients)
         if product:
             self.products.append(product)
@@ -331,7 +342,10 @@ class _Writer:
         if group is not None:
             return group
         candidates = list(self.ingredients) + [p for p in self.products if p not in self.ingredients]
-        found = best_name(content, candidates, self.used) if content else None
+        found = best_name(content, candidates, self.used, self.typed) if content else None
+        kin = self.of_kind(content)
+        if kin and (found is None or found[1] < WHOLE_NAME):
+            return kin
         place = kitchen_object(plain, self.kitchen)
         if place is not None and (found is None or found[1] < WHOLE_NAME):
             if place[1]:
@@ -347,6 +361,15 @@ class _Writer:
         if set(plain) & _PRONOUNS or (content and set(content) <= PRODUCT_WORDS | self.dish_words()):
             return self.recent(content)
         return self.worked_by(content)
+
+    def of_kind(self, content: list[str]) -> list[str]:
+        """The ingredients a kind word names ("the pasta" is the spaghetti, "the herbs" the
+        parsley and the dill), as they are now; empty when the phrase is no kind word."""
+        kind = KIND_WORDS.get(content[0]) if len(content) == 1 else None
+        if kind is None:
+            return []
+        return list(dict.fromkeys(self.scene.live(i) for i in self.ingredients
+                                  if getattr(self.entry(i), "kind", None) == kind))
 
     def worked_by(self, content: list[str]) -> list[str]:
         """A thing named by the work done to it ("the toast" is the bread toasted): the
@@ -520,6 +543,9 @@ class _Writer:
     def move(self, verb: str, things: list[str], target: str, relation: str | None = None) -> None:
         """Move each thing to `target` (skipped where it already is), one line a verb."""
         relation = relation or (relation_to(target) if target in self.kitchen else "on")
+        for thing in things:
+            if thing in self.to_prepare and target != self.default_vessel("cut"):
+                self.prepare(thing)
         batch: list[str] = []
         batch_verb = ""
         for thing in things:
@@ -528,7 +554,7 @@ class _Writer:
             written = verb
             if verb in ("add", "combine", "mix", "stir", "whisk", "fold", "beat", "toss"):
                 written = add_verb(thing, thing in self.products, thing in self.scene.cracked,
-                                   self.typed.get(thing))
+                                   self.typed.get(thing), thing in self.scene.melted)
             elif verb in ("place", "put", "transfer", "return", "top", "layer", "set") and \
                     thing in self.products and category(self.vessel_of(thing) or "") != "board":
                 written = "pour" if category(self.vessel_of(thing) or "") in ("bowl", "pot") else verb
@@ -540,6 +566,41 @@ class _Writer:
             batch_verb = written
         if batch:
             self.flush_move(batch_verb, batch, target, relation)
+
+    def prepare(self, thing: str) -> None:
+        """The work the ingredient list asks of `thing`, before it is first used: its cuts
+        on the board, then its heating where the verb heats (butter melted in the saucepan
+        on the stove). The steps take that work for done. A cut the thing does not afford
+        is left out (no cheese is torn), and what the steps worked with already is left as
+        it is. What was worked last stays so: "add it" after the cut means what it meant."""
+        noted_cuts, heat = self.to_prepare.pop(thing)
+        if self.place_of(thing) is not None:
+            return
+        last, vessel, bowl = self.last, self.vessel, self.bowl
+        cuts = [v for options in noted_cuts if (v := self.cut_verb(options, thing)) is not None]
+        if cuts:
+            board = self.default_vessel("cut")
+            self.move("place", [thing], board, relation_to(board))
+            for verb in cuts:
+                self.emit(verb, [thing], relation_to(board), board)
+        if heat is not None and self.verb(heat) == heat and self.allows(heat, thing):
+            # in a vessel of its own: the butter is melted before the steps, not in their pan
+            self.heat(heat, [thing], self.free_like(self.default_vessel(HEAT_DEFAULT.get(heat, "fry"))))
+        self.last, self.vessel, self.bowl = last, vessel, bowl
+
+    def done_in_text(self, things: list[str], part: int) -> None:
+        """The text does this part of the noted work itself (0: the cuts, 1: the heating)."""
+        for thing in things:
+            if thing in self.to_prepare:
+                work = list(self.to_prepare[thing])
+                work[part] = () if part == 0 else None
+                self.to_prepare[thing] = (work[0], work[1])
+                if not any(work):
+                    del self.to_prepare[thing]
+
+    def cut_verb(self, options: tuple[str, ...], thing: str) -> str | None:
+        """The first of `options` the task allows and `thing` affords."""
+        return next((v for v in options if self.verb(v) == v and self.allows(v, thing)), None)
 
     def entry(self, thing: str) -> Ingredient | None:
         """What an ingredient is typed as (None for a product or a kitchen object)."""
@@ -852,6 +913,7 @@ class _Writer:
     def cut(self, verb: str, named: list[str]) -> None:
         board = self.default_vessel("cut")
         things = self.things(named)
+        self.done_in_text(things, 0)  # the text says how it is cut
         uncut = [t for t in things if not self.allows(verb, t)]
         if uncut:
             self.comment(f"{', '.join(uncut)}: the kitchen cannot {verb} it; left whole")
@@ -867,6 +929,7 @@ class _Writer:
     def heat(self, verb: str, named: list[str], target: str | None) -> None:
         vessels = [n for n in named if n in self.kitchen and category(n) not in APPLIANCES]
         things = [n for n in named if n not in self.kitchen]
+        self.done_in_text(things, 1)
         kind = HEAT_DEFAULT.get(verb, "fry")
         vessel = target if target is not None and category(target) not in APPLIANCES else None
         vessel = vessel or (vessels[0] if vessels else None)

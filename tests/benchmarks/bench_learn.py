@@ -8,6 +8,10 @@ Two sets:
 - `authored`: the 12 plain-text recipes of data/recipes-text/, each describing a project
   recipe; for them the learned structure's progress lines are compared with the project
   recipe's own (`domains.foon.progress`), ingredient by ingredient.
+- `checked`: the 22 hand-checked web golds of data/recipes-checked/ (docs/pseudo.md): each
+  row's text converted again and its derived subgoals scored against the gold with the
+  proposer's own measure (`verify.metrics.score`, progress-line alignment), pooled: how
+  near a cook's reading the converter's is, which is what pseudo-data teaches a proposer.
 
 For each: accepted share, attempts per accepted recipe, seconds per recipe, refusals with
 their reasons, and for every accepted recipe whether `plan_and_verify` plans it (verified
@@ -32,11 +36,14 @@ import torch
 
 from domains.cooking.recipes import get_recipe
 from domains.foon.progress import compare_progress_lines, progress_lines
+from hybridplan.checked import gold_recipes
 from hybridplan.intake import read_recipe_texts
 from hybridplan.learning import ACCEPTED, Learned, LearnOptions, learn_recipe
 from hybridplan.pipeline import plan_and_verify
+from hybridplan.pseudo import read_web_rows
 from hybridplan.resolve import NameResolver
 from learned.convert.backends import make_converter
+from verify.metrics import score
 
 ROOT = Path(__file__).resolve().parents[2]
 WEB = ROOT.parent / "shared" / "recipes-web" / "recipes.jsonl"
@@ -72,6 +79,20 @@ def run_set(name: str, texts: list, backend: str, attempts: int, plan: bool) -> 
         print(f"[{index}/{len(texts)}] {text.title[:50]:50s} {learned.status:8s} "
               f"{len(learned.attempts)} try {seconds:6.1f}s {row.get('plan', '')}", file=sys.stderr)
     return summarise(name, backend, rows)
+
+
+def run_checked(backend: str, attempts: int) -> dict:
+    """The converter's readings of the hand-checked rows against their golds, pooled."""
+    converter, resolver, rows = make_converter(backend), NameResolver(), read_web_rows(WEB)
+    pairs, accepted = [], 0
+    for gold in gold_recipes():
+        learned = learn_recipe(rows[gold.row - 1], converter, LearnOptions(attempts=attempts), resolver)
+        accepted += learned.status == ACCEPTED
+        pairs.append((learned.recipe.subgoals if learned.recipe is not None else (), gold.recipe.subgoals))
+    result = score(pairs)
+    return {"set": "checked", "backend": backend, "recipes": len(pairs), "accepted": accepted,
+            "success": round(result.success_rate, 4), "subgoals": result.generated,
+            "gold_subgoals": result.gold, "aligned": result.succeeded}
 
 
 def authored_agreement(source: str, learned: Learned) -> float | None:
@@ -124,6 +145,8 @@ def main() -> None:
     parser.add_argument("--dev", type=int, default=0,
                         help="development web recipes to learn (rows 1 to 342, same rule)")
     parser.add_argument("--authored", action=argparse.BooleanOptionalAction, default=True)
+    parser.add_argument("--checked", action=argparse.BooleanOptionalAction, default=True,
+                        help="score the readings of the 22 hand-checked web rows against their golds")
     parser.add_argument("--attempts", type=int, default=5)
     parser.add_argument("--no-plan", action="store_true", help="do not plan the accepted recipes")
     parser.add_argument("--json", type=Path, help="write the figures here")
@@ -138,6 +161,8 @@ def main() -> None:
             sys.exit(f"{WEB} is absent: the web set needs ../shared beside the checkout")
         results.append(run_set("web", web_selection(args.web), args.backend, args.attempts,
                                not args.no_plan))
+    if args.checked and WEB.is_file():
+        results.append(run_checked(args.backend, args.attempts))
     if args.dev:
         results.append(run_set("dev", web_selection(args.dev, development=True), args.backend,
                                args.attempts, not args.no_plan))

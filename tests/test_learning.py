@@ -70,6 +70,7 @@ def test_the_task_names_the_matched_ingredients_and_similar_known_recipes():
     converter = Canned([GOOD])
     learn_recipe(parse_recipe_text(HERB_OMELETTE), converter, LearnOptions(examples=2))
     assert converter.task.ingredients == ("egg", "chives")
+    assert converter.task.notes == ("", "chopped")  # what the list says of each, for the converter
     assert "omelette" in [e.title for e in converter.task.examples]
     assert all(e.steps for e in converter.task.examples)
 

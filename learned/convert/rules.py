@@ -193,9 +193,11 @@ class _Writer:
         self.clause_direct: list[str] = []  # what the clause at hand names as its objects
         self.laid_on = False  # the clause's food target follows "on", "onto", "over"
         self.injected: set[str] = set()  # ingredients added unnamed (`inject`)
-        # ingredient -> (cuts, heating) its line's note asks, done before its first use
-        self.to_prepare = {name: work for name, note in task.noted().items()
-                           if name in self.ingredients and any(work := (note_cuts(note), note_heat(note)))}
+        # what an ingredient's line notes is done before its first use (`prepare`), unless
+        # the text does it itself: its cuts, its heating
+        noted = {name: note for name, note in task.noted().items() if name in self.ingredients}
+        self.noted_cuts = {name: cuts for name, note in noted.items() if (cuts := note_cuts(note))}
+        self.noted_heat = {name: verb for name, note in noted.items() if (verb := note_heat(note))}
 
     # ------------------------------------------------------------------ names and lines
 
@@ -544,7 +546,8 @@ class _Writer:
         """Move each thing to `target` (skipped where it already is), one line a verb."""
         relation = relation or (relation_to(target) if target in self.kitchen else "on")
         for thing in things:
-            if thing in self.to_prepare and target != self.default_vessel("cut"):
+            noted = thing in self.noted_cuts or thing in self.noted_heat
+            if noted and target != self.default_vessel("cut"):
                 self.prepare(thing)
         batch: list[str] = []
         batch_verb = ""
@@ -573,7 +576,7 @@ class _Writer:
         on the stove). The steps take that work for done. A cut the thing does not afford
         is left out (no cheese is torn), and what the steps worked with already is left as
         it is. What was worked last stays so: "add it" after the cut means what it meant."""
-        noted_cuts, heat = self.to_prepare.pop(thing)
+        noted_cuts, heat = self.noted_cuts.pop(thing, ()), self.noted_heat.pop(thing, None)
         if self.place_of(thing) is not None:
             return
         last, vessel, bowl = self.last, self.vessel, self.bowl
@@ -587,16 +590,6 @@ class _Writer:
             # in a vessel of its own: the butter is melted before the steps, not in their pan
             self.heat(heat, [thing], self.free_like(self.default_vessel(HEAT_DEFAULT.get(heat, "fry"))))
         self.last, self.vessel, self.bowl = last, vessel, bowl
-
-    def done_in_text(self, things: list[str], part: int) -> None:
-        """The text does this part of the noted work itself (0: the cuts, 1: the heating)."""
-        for thing in things:
-            if thing in self.to_prepare:
-                work = list(self.to_prepare[thing])
-                work[part] = () if part == 0 else None
-                self.to_prepare[thing] = (work[0], work[1])
-                if not any(work):
-                    del self.to_prepare[thing]
 
     def cut_verb(self, options: tuple[str, ...], thing: str) -> str | None:
         """The first of `options` the task allows and `thing` affords."""
@@ -913,7 +906,8 @@ class _Writer:
     def cut(self, verb: str, named: list[str]) -> None:
         board = self.default_vessel("cut")
         things = self.things(named)
-        self.done_in_text(things, 0)  # the text says how it is cut
+        for thing in things:
+            self.noted_cuts.pop(thing, None)  # the text says how it is cut
         uncut = [t for t in things if not self.allows(verb, t)]
         if uncut:
             self.comment(f"{', '.join(uncut)}: the kitchen cannot {verb} it; left whole")
@@ -929,7 +923,8 @@ class _Writer:
     def heat(self, verb: str, named: list[str], target: str | None) -> None:
         vessels = [n for n in named if n in self.kitchen and category(n) not in APPLIANCES]
         things = [n for n in named if n not in self.kitchen]
-        self.done_in_text(things, 1)
+        for thing in things:
+            self.noted_heat.pop(thing, None)  # the text says how it is heated
         kind = HEAT_DEFAULT.get(verb, "fry")
         vessel = target if target is not None and category(target) not in APPLIANCES else None
         vessel = vessel or (vessels[0] if vessels else None)

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -279,3 +280,9 @@ def test_the_focused_prompt_lists_only_what_the_text_needs_and_one_example():
     assert read_instruction("Fry them in butter.", task).foods == ("butter",)
     # steps-v2: the system message is the same for every recipe (its cache serves the next)
     assert build_messages(task)[0] == build_messages(TOAST)[0]
+
+
+def test_the_request_shows_what_the_ingredient_list_notes():
+    noted = replace(OMELETTE_TASK, notes=("", "", "melted", "grated"))
+    assert "As the list gives them: butter: melted; cheese: grated\n" in build_messages(noted)[-1]["content"]
+    assert "As the list gives them" not in build_messages(OMELETTE_TASK)[-1]["content"]

@@ -67,10 +67,15 @@ def system_prompt(task: ConversionTask, version: str = PROMPT_VERSION) -> str:
 
 
 def recipe_request(title: str, ingredients: tuple[str, ...], instructions: tuple[str, ...],
-                   kitchen: tuple[str, ...] = (), verbs: tuple[str, ...] = ()) -> str:
-    """A recipe as the user turn shows it: title, ingredient names, (in v2) its kitchen
-    objects and verbs, the cook's own steps."""
+                   kitchen: tuple[str, ...] = (), verbs: tuple[str, ...] = (),
+                   notes: tuple[str, ...] = ()) -> str:
+    """A recipe as the user turn shows it: title, ingredient names, what the list notes of
+    them ("chives: chopped", work the steps take for done), (in v2) its kitchen objects and
+    verbs, the cook's own steps."""
     lines = [f"Recipe: {title}", f"Ingredients: {', '.join(ingredients)}"]
+    noted = [f"{name}: {note}" for name, note in zip(ingredients, notes, strict=False) if note]
+    if noted:
+        lines.append(f"As the list gives them: {'; '.join(noted)}")
     if kitchen:
         lines.append(f"Kitchen: {', '.join(kitchen)}")
     if verbs:
@@ -101,8 +106,8 @@ def build_messages(task: ConversionTask, version: str = PROMPT_VERSION) -> list[
     for example in task.examples:
         messages += example_turns(example, version)
     if version == "steps-v1":
-        request = recipe_request(task.title, task.ingredients, task.instructions)
+        request = recipe_request(task.title, task.ingredients, task.instructions, notes=task.notes)
     else:
-        request = recipe_request(task.title, task.ingredients, (), task.kitchen, task.verbs)
+        request = recipe_request(task.title, task.ingredients, (), task.kitchen, task.verbs, task.notes)
     messages.append({"role": "user", "content": request})
     return messages

@@ -222,7 +222,8 @@ def pseudo_column(before: Proposer, after: Proposer, web_file: Path = WEB_FILE) 
     """Table I's Pseudo column: {"recipes", "before", "after", "sets", "skipped"}, the
     success on the hand-checked unseen recipes of a model trained without pseudo-data
     (`before`) and of one retrained on it (`after`), pooled and per set."""
-    first, then = score_checked(before, web_file), score_checked(after, web_file)
+    first = score_checked(before, web_file)
+    then = first if after is before else score_checked(after, web_file)
     sets = {name: {"before": first["sets"][name]["success"], "after": figures["success"],
                    "recipes": figures["recipes"]} for name, figures in then["sets"].items()}
     return {"recipes": then["recipes"], "before": first["success"], "after": then["success"],

@@ -196,6 +196,8 @@ def _pseudo(args: argparse.Namespace, evaluated: Proposer) -> dict:
     chosen = Path(args.model or DEFAULT_CHECKPOINT).resolve()
     paths = {"before": Path(args.before), "after": Path(args.after)}
     models = {k: evaluated if p.resolve() == chosen else load_proposer(p) for k, p in paths.items()}
+    if paths["before"].resolve() == paths["after"].resolve():
+        models["after"] = models["before"]  # one model is scored once
     figures = pseudo_column(models["before"], models["after"])
     if chosen not in {p.resolve() for p in paths.values()}:
         figures["model"] = score_checked(evaluated)["success"]

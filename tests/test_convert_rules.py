@@ -361,8 +361,13 @@ def test_the_text_names_an_ingredient_by_the_entry_it_is_typed_as():
 
 
 def test_a_kind_word_names_the_ingredients_of_that_kind():
-    steps = lines(task(["spaghetti", "water"], "Bring a pot of water to a boil.", "Cook the pasta."))
+    t = task(["spaghetti", "water", "parsley", "basil"], "Bring a pot of water to a boil.", "Cook the pasta.",
+             "Toss the herbs with the pasta in a bowl.")
+    text = RulesConverter().write_steps(t, 0)
+    assert "not named in the steps" not in text  # "the pasta" and "the herbs" name them
+    steps = parse_steps(text)
     assert StepLine("cook", ("spaghetti",), "in", "pot") in steps
+    assert StepLine("sprinkle", ("parsley", "basil"), "in", "mixing bowl") in steps
 
 
 def test_a_food_processor_is_the_blender():

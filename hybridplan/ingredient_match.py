@@ -59,6 +59,9 @@ class IngredientMatch:
     kind: str
 
 
+_FirstLine = tuple[IngredientMatch, IngredientLine]
+
+
 class IngredientMatcher:
     """Matches ingredient names to the catalogue; encodes each distinct name once."""
 
@@ -82,18 +85,18 @@ class IngredientMatcher:
     def match_lines(self, lines: tuple[IngredientLine, ...]) -> tuple[IngredientMatch, ...]:
         """Every ingredient of `lines`, each step name once, in the order first named."""
         self.warm(line.name for line in lines)
-        seen: dict[str, IngredientMatch] = {}
-        for line in lines:
-            for match in self.match_line(line):
-                seen.setdefault(match.step_name, match)
-        return tuple(seen.values())
+        return tuple(match for match, _ in self._first_lines(lines).values())
 
     def notes(self, lines: tuple[IngredientLine, ...]) -> dict[str, str]:
         """Step name -> the note of the first line naming it ("diced"; "" for none)."""
-        found: dict[str, str] = {}
+        return {name: line.note or "" for name, (_, line) in self._first_lines(lines).items()}
+
+    def _first_lines(self, lines: tuple[IngredientLine, ...]) -> dict[str, _FirstLine]:
+        """Step name -> its match and the first line naming it, in the order first named."""
+        found: dict[str, _FirstLine] = {}
         for line in lines:
             for match in self.match_line(line):
-                found.setdefault(match.step_name, line.note or "")
+                found.setdefault(match.step_name, (match, line))
         return found
 
     def warm(self, names: Iterable[str]) -> None:

@@ -194,12 +194,13 @@ def _pseudo(args: argparse.Namespace, evaluated: Proposer) -> dict:
     from hybridplan.checked import pseudo_column, score_checked
 
     chosen = Path(args.model or DEFAULT_CHECKPOINT).resolve()
-    paths = {"before": Path(args.before), "after": Path(args.after)}
-    models = {k: evaluated if p.resolve() == chosen else load_proposer(p) for k, p in paths.items()}
-    if paths["before"].resolve() == paths["after"].resolve():
-        models["after"] = models["before"]  # one model is scored once
-    figures = pseudo_column(models["before"], models["after"])
-    if chosen not in {p.resolve() for p in paths.values()}:
+    before, after = paths = [Path(p).resolve() for p in (args.before, args.after)]
+    loaded = {chosen: evaluated}  # each checkpoint is loaded once, and scored once
+    for path in paths:
+        if path not in loaded:
+            loaded[path] = load_proposer(path)
+    figures = pseudo_column(loaded[before], loaded[after])
+    if chosen not in paths:
         figures["model"] = score_checked(evaluated)["success"]
     return figures
 

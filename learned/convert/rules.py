@@ -580,18 +580,18 @@ class _Writer:
         if self.place_of(thing) is not None:
             return
         last, vessel, bowl = self.last, self.vessel, self.bowl
-        cuts = [v for options in noted_cuts if (v := self.cut_verb(options, thing)) is not None]
+        cuts = [v for options in noted_cuts if (v := self.doable(options, thing)) is not None]
         if cuts:
             board = self.default_vessel("cut")
             self.move("place", [thing], board, relation_to(board))
             for verb in cuts:
                 self.emit(verb, [thing], relation_to(board), board)
-        if heat is not None and self.verb(heat) == heat and self.allows(heat, thing):
+        if heat is not None and self.doable((heat,), thing):
             # in a vessel of its own: the butter is melted before the steps, not in their pan
             self.heat(heat, [thing], self.free_like(self.default_vessel(HEAT_DEFAULT.get(heat, "fry"))))
         self.last, self.vessel, self.bowl = last, vessel, bowl
 
-    def cut_verb(self, options: tuple[str, ...], thing: str) -> str | None:
+    def doable(self, options: tuple[str, ...], thing: str) -> str | None:
         """The first of `options` the task allows and `thing` affords."""
         return next((v for v in options if self.verb(v) == v and self.allows(v, thing)), None)
 

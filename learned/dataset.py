@@ -296,7 +296,8 @@ def _foon_rules(dataset: Dataset, pseudo: frozenset[str]) -> list[str]:
         f"- FOON-111 (`../shared/foon`, read at build time): {dataset.options.foon_per_recipe} draws per",
         f"  recipe of the FOON split's DEVELOP part that compiles ({len(foon)} recipe names), with",
         "  their derived gold subgoals, object replacement over roles from the catalogue (same kind,",
-        "  affording what the recipe does to the ingredient) and order replacement; a draw holding a",
+        "  affording what the recipe does to the ingredient, as far as the ingredient itself does)",
+        "  and order replacement; a draw holding a",
         "  held-out substitute goes to foon-test (FOON unseen ingredients). The HELD_OUT part's",
         "  recipes are never drawn: they measure FOON recipes never trained on.",
     ]

@@ -19,7 +19,7 @@ from pathlib import Path
 
 from domains.cooking.catalogue import CATALOGUE
 from domains.cooking.kitchen import DEFAULT_KITCHEN
-from domains.cooking.substitutions import required_affordances
+from domains.cooking.substitutions import stand_in_needs
 from domains.core import Subgoal
 from domains.errors import HybridPlanError, InvalidInputError
 from domains.foon.format import read_subgraph
@@ -110,14 +110,15 @@ def defined_names(recipe: Recipe, ingredients: Sequence[str]) -> tuple[str, ...]
 def catalogue_roles(recipe: Recipe, ingredients: Iterable[str],
                     labels: set[str]) -> dict[str, tuple[str, ...]]:
     """Each catalogue ingredient of the recipe -> the catalogue ingredients of its kind that
-    afford what the recipe does to it (`required_affordances`), none already in the recipe:
-    the same rule the project's own roles follow, with the kind standing in for an author."""
+    afford what the recipe does to it, as far as the ingredient itself does (`stand_in_needs`),
+    none already in the recipe: the same rule the project's own roles follow, with the kind
+    standing in for an author."""
     roles: dict[str, tuple[str, ...]] = {}
     for name in ingredients:
         entry = CATALOGUE.get(name)
         if entry is None:
             continue
-        needs = required_affordances(recipe, name)
+        needs = stand_in_needs(recipe, name, entry.affordances)
         alternatives = tuple(sorted(other.name for other in CATALOGUE.values()
                                     if other.kind == entry.kind and other.name not in labels
                                     and needs <= other.affordances))

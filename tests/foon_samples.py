@@ -27,3 +27,28 @@ O\tpot\t0
 S\tcontains\t{salt,pepper}
 //
 """
+
+# A lemon cut on a board, then sprinkled into a pot: the catalogue grants a lemon a cut,
+# not a sprinkle (what FOON calls sprinkling a lemon is squeezing its juice).
+CUT_AND_SPRINKLED_LEMON = """\
+O\tlemon\t1
+S\ton\t[cutting board]
+O\tknife\t0
+M\tslice\t<Assumed>
+O\tlemon\t1
+S\tsliced
+S\ton\t[cutting board]
+//
+O\tlemon\t1
+S\tsliced
+S\ton\t[cutting board]
+O\tpot\t0
+S\tempty
+M\tsprinkle\t<Assumed>
+O\tlemon\t1
+S\tsliced
+S\tin\t[pot]
+O\tpot\t0
+S\tcontains\t{lemon}
+//
+"""

@@ -10,9 +10,14 @@ from dataclasses import dataclass, field, replace
 import pytest
 import torch
 
+from domains.cooking.catalogue import CATALOGUE
+from domains.cooking.substitutions import required_affordances
 from domains.core import Subgoal
 from domains.errors import InvalidInputError
+from domains.foon.format import read_subgraph
 from domains.foon.split import DEVELOP, HELD_OUT
+from domains.recipe import UNSEEN, Recipe
+from foon_samples import CUT_AND_SPRINKLED_LEMON
 from learned.baselines import build_model
 from learned.batch import IGNORE, collate
 from learned.checkpoint import Checkpoint, load_checkpoint
@@ -20,7 +25,7 @@ from learned.dataset import FOON_TEST, TRAIN, DatasetOptions, build_dataset, dat
 from learned.decode import Proposer
 from learned.evaluate import evaluate, evaluate_foon
 from learned.fast_decode import FastDecoder
-from learned.foon_data import read_foon
+from learned.foon_data import foon_recipe, read_foon
 from learned.model import ModelConfig
 from learned.train import TrainOptions, _batches, embedding_table, fit
 from test_compiled_decode import _assert_same, _reference
@@ -265,3 +270,17 @@ def test_a_fine_tuned_checkpoint_lends_no_table_row():
     meta = {"options": {"epochs": "2", "lr": "0.0001", "init": "data/models/ours.pt"}}
     with pytest.raises(InvalidInputError, match="fine-tuned"):
         _check_same_budget(meta, TrainOptions(epochs=2, lr=1e-4))
+
+
+def test_a_stand_in_is_asked_what_the_original_affords_and_no_more(tmp_path):
+    path = tmp_path / "0001-lemon_pot.txt"
+    path.write_text(CUT_AND_SPRINKLED_LEMON)
+    subgraph = read_subgraph(path)
+    recipe = foon_recipe(subgraph, path.name, DEVELOP)
+    asked = required_affordances(Recipe(recipe.name, subgraph, split=UNSEEN), "lemon")
+    assert {"cuttable", "sprinklable"} <= asked
+    assert "sprinklable" not in CATALOGUE["lemon"].affordances
+    alternatives = recipe.roles["lemon"]
+    assert "lime" in alternatives  # a fruit that does all a lemon does
+    assert alternatives and all(CATALOGUE[a].affords("cuttable") for a in alternatives)
+    assert "raisins" not in alternatives  # a fruit that cannot be cut

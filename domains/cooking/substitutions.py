@@ -294,6 +294,15 @@ def required_affordances(recipe: Recipe, ingredient: str) -> frozenset[str]:
     return frozenset(needs)
 
 
+def stand_in_needs(recipe: Recipe, ingredient: str, affords: frozenset[str]) -> frozenset[str]:
+    """What a stand-in for `ingredient` must afford: what the recipe's motions ask of it
+    (`required_affordances`), as far as `ingredient` itself affords it (`affords`, its
+    catalogue record). A reading may ask more of an ingredient than the catalogue grants
+    it (FOON pours the lemon it squeezed, heats the lemon it dressed the broccoli with);
+    the original is the bar a stand-in is held to, never more, or such a role has none."""
+    return required_affordances(recipe, ingredient) & affords
+
+
 def _unit_needs(unit: FunctionalUnit, ingredient: str) -> set[str]:
     skills = unit_skills(unit)
     mover = next((n for n in unit.inputs if n.moves), None)

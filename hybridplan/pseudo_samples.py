@@ -37,10 +37,10 @@ from domains.foon.split import DEVELOP
 from domains.recipe import TRAIN, Recipe
 from hybridplan.learning import is_recipe_file, learned_typing, read_learned
 from hybridplan.resolve import NameResolver
+from learned.augment import ALTERNATIVES
 from learned.dataset import Dataset, DatasetOptions, Sample, build_vocab, foon_draws
-from learned.foon_data import FoonRecipe, defined_names
+from learned.foon_data import FoonRecipe, defined_names, nearest_stand_ins
 
-ALTERNATIVES = 4  # per role, as the project's hand-written roles have three to five
 # A pseudo recipe is one of many: fewer draws each than a project recipe's 1,000.
 SAMPLES_PER_RECIPE = 100
 
@@ -85,18 +85,16 @@ def catalogue_roles(recipe: Recipe, resolver: NameResolver | None = None,
     afford what the recipe does to it (none held out, none already in the recipe) whose
     names are nearest its own in the text encoder (broth stands in for broth, not coffee)."""
     typed = learned_typing(recipe)
-    names = set(recipe.ingredients)
+    excluded = set(recipe.ingredients) | HELD_OUT
     resolver = resolver or NameResolver()
     roles = {}
     for ingredient in recipe.ingredients:
         entry = CATALOGUE.get(typed.get(ingredient, ingredient)) or catalogue_typing(ingredient)
         needs = required_affordances(recipe, ingredient)
-        fits = sorted(name for name, other in CATALOGUE.items()
-                      if other.kind == entry.kind and needs <= other.affordances
-                      and name not in names and name not in HELD_OUT)
-        if fits:
-            nearest = resolver.similarities([ingredient], fits)[0].argsort(descending=True)[:limit]
-            roles[ingredient] = tuple(fits[int(k)] for k in nearest)
+        alternatives = nearest_stand_ins(ingredient, entry.kind, needs, excluded, resolver.similarities,
+                                         limit)
+        if alternatives:
+            roles[ingredient] = alternatives
     return roles
 
 

@@ -13,6 +13,9 @@ from collections.abc import Mapping, Sequence
 
 from domains.core import Subgoal
 
+# Stand-ins a role drawn from the catalogue gets, as the hand-written roles have three to five.
+ALTERNATIVES = 4
+
 
 def rename(subgoals: Sequence[Subgoal], mapping: Mapping[str, str]) -> tuple[Subgoal, ...]:
     """Every subgoal with objects and targets renamed by `mapping` (exact names only)."""

@@ -27,7 +27,7 @@ from domains.core import Subgoal
 from domains.errors import InvalidInputError
 from domains.foon.split import DEVELOP
 from domains.skills import SKILLS
-from learned.augment import choose_replacements, rename, swap_orders
+from learned.augment import ALTERNATIVES, choose_replacements, rename, swap_orders
 
 ROOT = Path(__file__).resolve().parents[1]
 CACHE_ROOT = ROOT / "data" / "cache" / "datasets"
@@ -295,9 +295,9 @@ def _foon_rules(dataset: Dataset, pseudo: frozenset[str]) -> list[str]:
     return [
         f"- FOON-111 (`../shared/foon`, read at build time): {dataset.options.foon_per_recipe} draws per",
         f"  recipe of the FOON split's DEVELOP part that compiles ({len(foon)} recipe names), with",
-        "  their derived gold subgoals, object replacement over roles from the catalogue (same kind,",
-        "  affording what the recipe does to the ingredient, as far as the ingredient itself does)",
-        "  and order replacement; a draw holding a",
+        "  their derived gold subgoals, object replacement over roles from the catalogue (the",
+        f"  {ALTERNATIVES} names of the ingredient's kind nearest its own that afford what the recipe does",
+        "  to it, as far as it does itself) and order replacement; a draw holding a",
         "  held-out substitute goes to foon-test (FOON unseen ingredients). The HELD_OUT part's",
         "  recipes are never drawn: they measure FOON recipes never trained on.",
     ]

@@ -5,7 +5,10 @@ its raw ingredients, its gold subgoals (derived from its reading, as `hybridplan
 check` derives them), the names its reading defines (products, vessels, tools, places:
 every label that is no ingredient, and the table where FOON places nothing), which the
 proposer may choose beside the fixed candidates, and its roles for object replacement,
-drawn from the catalogue since FOON names no substitutes. The FOON split
+drawn from the catalogue since FOON names no substitutes: the few alternatives of each
+ingredient's kind nearest its name, as an author would name them (a bean for a bean). A
+role open to its whole kind would let the same names stand in for every vegetable of a
+recipe, and nothing would tell the model which one a stand-in replaced. The FOON split
 (`domains.foon.split`) decides which recipes may be trained on: DEVELOP ones give training
 samples and unseen-ingredient test samples, HELD_OUT ones are never trained on.
 """
@@ -13,9 +16,11 @@ samples and unseen-ingredient test samples, HELD_OUT ones are never trained on.
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Container, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+
+import torch
 
 from domains.cooking.catalogue import CATALOGUE
 from domains.cooking.kitchen import DEFAULT_KITCHEN
@@ -28,7 +33,12 @@ from domains.foon.split import split_names
 from domains.kinds import TABLE
 from domains.pddl.compile import compile_recipe
 from domains.recipe import UNSEEN, Recipe
+from learned.augment import ALTERNATIVES
 from learned.dataset import Sample
+
+# (names, choices) -> a (len(names), len(choices)) tensor of similarities, higher nearer:
+# `hybridplan.resolve.NameResolver.similarities`, the name resolver's text encoder
+Similarities = Callable[[Sequence[str], Sequence[str]], torch.Tensor]
 
 
 @dataclass(frozen=True)
@@ -73,20 +83,21 @@ def subgraph_files(foon_dir: Path) -> list[Path]:
     return paths
 
 
-def read_foon(foon_dir: Path) -> tuple[list[FoonRecipe], list[Skipped]]:
-    """Every recipe of the folder that compiles, and why each other one was skipped."""
+def read_foon(foon_dir: Path, similarities: Similarities) -> tuple[list[FoonRecipe], list[Skipped]]:
+    """Every recipe of the folder that compiles, and why each other one was skipped; roles
+    drawn by `similarities` (`catalogue_roles`)."""
     paths = subgraph_files(foon_dir)
     parts = split_names(path.name for path in paths)
     recipes, skipped = [], []
     for path in paths:
         try:
-            recipes.append(foon_recipe(read_subgraph(path), path.name, parts[path.name]))
+            recipes.append(foon_recipe(read_subgraph(path), path.name, parts[path.name], similarities))
         except HybridPlanError as error:
             skipped.append(Skipped(path.stem, str(error).splitlines()[0]))
     return recipes, skipped
 
 
-def foon_recipe(subgraph: Subgraph, file: str, part: str) -> FoonRecipe:
+def foon_recipe(subgraph: Subgraph, file: str, part: str, similarities: Similarities) -> FoonRecipe:
     """One subgraph as proposer data; HybridPlanError where it does not compile or leaves no
     subgoal or ingredient."""
     recipe = Recipe(foon_recipe_name(subgraph.name), subgraph, split=UNSEEN)
@@ -97,7 +108,7 @@ def foon_recipe(subgraph: Subgraph, file: str, part: str) -> FoonRecipe:
         raise InvalidInputError(f"recipe {recipe.name!r} gives no subgoal or no ingredient")
     labels = recipe.reading.subgraph.labels() | {TABLE}
     return FoonRecipe(recipe.name, file, part, ingredients, subgoals, defined_names(recipe, ingredients),
-                      catalogue_roles(recipe, ingredients, labels))
+                      catalogue_roles(recipe, ingredients, labels, similarities))
 
 
 def defined_names(recipe: Recipe, ingredients: Sequence[str]) -> tuple[str, ...]:
@@ -107,21 +118,31 @@ def defined_names(recipe: Recipe, ingredients: Sequence[str]) -> tuple[str, ...]
     return tuple(sorted(labels - set(ingredients)))
 
 
-def catalogue_roles(recipe: Recipe, ingredients: Iterable[str],
-                    labels: set[str]) -> dict[str, tuple[str, ...]]:
-    """Each catalogue ingredient of the recipe -> the catalogue ingredients of its kind that
-    afford what the recipe does to it, as far as the ingredient itself does (`stand_in_needs`),
-    none already in the recipe: the same rule the project's own roles follow, with the kind
-    standing in for an author."""
+def catalogue_roles(recipe: Recipe, ingredients: Iterable[str], labels: set[str],
+                    similarities: Similarities) -> dict[str, tuple[str, ...]]:
+    """Each catalogue ingredient of the recipe -> its `nearest_stand_ins`: what the recipe
+    does to it asked of them as far as the ingredient itself affords it (`stand_in_needs`),
+    none already named in the recipe (`labels`). Held-out names may be among them: those
+    draws are FOON's unseen-ingredient tests."""
     roles: dict[str, tuple[str, ...]] = {}
     for name in ingredients:
         entry = CATALOGUE.get(name)
         if entry is None:
             continue
         needs = stand_in_needs(recipe, name, entry.affordances)
-        alternatives = tuple(sorted(other.name for other in CATALOGUE.values()
-                                    if other.kind == entry.kind and other.name not in labels
-                                    and needs <= other.affordances))
+        alternatives = nearest_stand_ins(name, entry.kind, needs, labels, similarities)
         if alternatives:
-            roles[name] = alternatives
+            roles[name] = tuple(sorted(alternatives))
     return roles
+
+
+def nearest_stand_ins(name: str, kind: str, needs: frozenset[str], excluded: Container[str],
+                      similarities: Similarities, limit: int = ALTERNATIVES) -> tuple[str, ...]:
+    """The `limit` catalogue ingredients of `kind` that afford `needs`, none in `excluded`,
+    whose names are nearest `name`, nearest first (broth stands in for broth, not coffee)."""
+    fits = sorted(other for other, entry in CATALOGUE.items()
+                  if entry.kind == kind and needs <= entry.affordances and other not in excluded)
+    if not fits:
+        return ()
+    nearest = similarities([name], fits)[0].argsort(descending=True)[:limit]
+    return tuple(fits[int(k)] for k in nearest)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+from hybridplan.resolve import NameResolver
 from learned.baselines import build_model
 from learned.checkpoint import Checkpoint
 from learned.decode import Proposer
@@ -59,7 +60,7 @@ def test_results_file_records_the_command(tmp_path):
 
 
 def test_foon_samples_are_read_at_run_time(foon_dir):
-    samples, skipped = foon_samples(foon_dir)
+    samples, skipped = foon_samples(foon_dir, NameResolver().similarities)
     assert len(samples) + len(skipped) == len(list((foon_dir / "subgraphs").glob("*.txt")))
     assert len(samples) > 50
     assert all(s.subgoals and s.ingredients for s in samples)

@@ -18,6 +18,8 @@ from domains.foon.format import read_subgraph
 from domains.foon.split import DEVELOP, HELD_OUT
 from domains.recipe import UNSEEN, Recipe
 from foon_samples import CUT_AND_SPRINKLED_LEMON
+from hybridplan.resolve import NameResolver
+from learned.augment import ALTERNATIVES
 from learned.baselines import build_model
 from learned.batch import IGNORE, collate
 from learned.checkpoint import Checkpoint, load_checkpoint
@@ -25,7 +27,7 @@ from learned.dataset import FOON_TEST, TRAIN, DatasetOptions, build_dataset, dat
 from learned.decode import Proposer
 from learned.evaluate import evaluate, evaluate_foon
 from learned.fast_decode import FastDecoder
-from learned.foon_data import foon_recipe, read_foon
+from learned.foon_data import foon_recipe, nearest_stand_ins, read_foon
 from learned.model import ModelConfig
 from learned.train import TrainOptions, _batches, embedding_table, fit
 from test_compiled_decode import _assert_same, _reference
@@ -203,7 +205,7 @@ def test_foon_unseen_ingredients_are_evaluated_where_the_data_has_them():
 
 
 def test_every_gold_name_of_a_foon_recipe_is_choosable(foon_dir):
-    recipes, skipped = read_foon(foon_dir)
+    recipes, skipped = read_foon(foon_dir, NameResolver().similarities)
     assert len(recipes) + len(skipped) == len(list((foon_dir / "subgraphs").glob("*.txt")))
     assert len(recipes) > 70 and all(s.reason for s in skipped)
     assert {r.part for r in recipes} == {DEVELOP, HELD_OUT}
@@ -216,6 +218,8 @@ def test_every_gold_name_of_a_foon_recipe_is_choosable(foon_dir):
         assert named <= set(r.ingredients) | set(r.defined) | kitchen, r.name
         for role, alternatives in r.roles.items():
             assert role in r.ingredients and not set(alternatives) & (set(r.ingredients) | set(r.defined))
+            assert 1 <= len(alternatives) <= ALTERNATIVES
+            assert {CATALOGUE[a].kind for a in alternatives} == {CATALOGUE[role].kind}
 
 
 def test_foon_evaluation_reports_every_recipe_that_compiles_per_part(foon_dir):
@@ -227,7 +231,7 @@ def test_foon_evaluation_reports_every_recipe_that_compiles_per_part(foon_dir):
     cache = _cache()
     proposer = Proposer(Checkpoint(model, data.vocab, "hash", embedding_table(data, "hash", cache)), cache)
     proposer.cache.factory = lambda name: HashEncoder()
-    result = evaluate_foon(proposer, *read_foon(foon_dir), score)
+    result = evaluate_foon(proposer, *read_foon(foon_dir, NameResolver().similarities), score)
     parts = result["parts"]
     assert result["recipes"] == parts[DEVELOP]["recipes"] + parts[HELD_OUT]["recipes"] > 70
     assert result["recipes"] + len(result["skipped"]) == len(list((foon_dir / "subgraphs").glob("*.txt")))
@@ -276,7 +280,7 @@ def test_a_stand_in_is_asked_what_the_original_affords_and_no_more(tmp_path):
     path = tmp_path / "0001-lemon_pot.txt"
     path.write_text(CUT_AND_SPRINKLED_LEMON)
     subgraph = read_subgraph(path)
-    recipe = foon_recipe(subgraph, path.name, DEVELOP)
+    recipe = foon_recipe(subgraph, path.name, DEVELOP, NameResolver().similarities)
     asked = required_affordances(Recipe(recipe.name, subgraph, split=UNSEEN), "lemon")
     assert {"cuttable", "sprinklable"} <= asked
     assert "sprinklable" not in CATALOGUE["lemon"].affordances
@@ -284,3 +288,16 @@ def test_a_stand_in_is_asked_what_the_original_affords_and_no_more(tmp_path):
     assert "lime" in alternatives  # a fruit that does all a lemon does
     assert alternatives and all(CATALOGUE[a].affords("cuttable") for a in alternatives)
     assert "raisins" not in alternatives  # a fruit that cannot be cut
+
+
+def test_stand_ins_are_the_nearest_few_of_the_kind_that_do_what_is_asked():
+    nearness = {"lime": 3.0, "orange": 2.5, "raisins": 2.0, "grape": 1.0, "lemon curd": 5.0}
+
+    def similarities(names, choices):
+        return torch.tensor([[nearness.get(c, 0.0) for c in choices] for _ in names])
+
+    assert not CATALOGUE["raisins"].affords("cuttable") and CATALOGUE["grape"].affords("cuttable")
+    found = nearest_stand_ins("lemon", "fruit", frozenset({"cuttable"}), {"orange"}, similarities, limit=2)
+    assert found == ("lime", "grape")  # orange excluded, raisins not cuttable, no spread at all
+    assert len(nearest_stand_ins("lemon", "fruit", frozenset(), set(), similarities)) == ALTERNATIVES
+    assert nearest_stand_ins("lemon", "fruit", frozenset({"crackable"}), set(), similarities) == ()

@@ -15,6 +15,7 @@ import torch
 
 from domains.errors import InvalidInputError
 from domains.foon.split import HELD_OUT
+from hybridplan.resolve import NameResolver
 from learned.checkpoint import DEFAULT_CHECKPOINT, PSEUDO_CHECKPOINT, Checkpoint, load_checkpoint
 from learned.dataset import DatasetOptions, build_dataset
 from learned.decode import Proposer, load_proposer
@@ -120,7 +121,8 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidInputError(f"--foon-dir {args.foon_dir}: no such folder")
     # with FOON, the dataset also holds the develop part's draws: its foon-test split is
     # FOON's unseen ingredients, and the project's splits stay what they were
-    foon, skipped = read_foon(args.foon_dir) if args.foon_dir is not None else ([], [])
+    foon, skipped = (read_foon(args.foon_dir, NameResolver().similarities) if args.foon_dir is not None
+                     else ([], []))
     dataset = build_dataset(recipes, roles, held_out, data_options, foon)
     result = evaluate(proposer, dataset, score, ckpt.model.config.kind)
     if args.foon_dir is not None:

@@ -13,6 +13,7 @@ import torch
 
 from domains.errors import InvalidInputError
 from hybridplan.pseudo_samples import SAMPLES_PER_RECIPE, add_pseudo
+from hybridplan.resolve import NameResolver
 from learned.baselines import MODELS
 from learned.checkpoint import DEFAULT_CHECKPOINT
 from learned.dataset import CARD_PATH, DatasetOptions, build_dataset, dataset_card, save_dataset
@@ -82,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
             flag = "--" + name.replace("_", "-")
             raise InvalidInputError(f"{flag} must be at least 1, got {getattr(args, name)}")
     recipes, roles, held_out = cooking_knowledge()
-    foon = read_foon(args.foon_dir)[0] if args.foon_dir is not None else []
+    foon = read_foon(args.foon_dir, NameResolver().similarities)[0] if args.foon_dir is not None else []
     dataset = build_dataset(recipes, roles, held_out,
                             DatasetOptions(seed=args.seed, samples_per_recipe=args.samples_per_recipe,
                                            foon_per_recipe=args.foon_per_recipe), foon)

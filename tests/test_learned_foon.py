@@ -298,6 +298,6 @@ def test_stand_ins_are_the_nearest_few_of_the_kind_that_do_what_is_asked():
 
     assert not CATALOGUE["raisins"].affords("cuttable") and CATALOGUE["grape"].affords("cuttable")
     found = nearest_stand_ins("lemon", "fruit", frozenset({"cuttable"}), {"orange"}, similarities, limit=2)
-    assert found == ("lime", "grape")  # orange excluded, raisins not cuttable, no spread at all
+    assert found == ("lime", "grape")  # orange excluded, raisins not cuttable, lemon curd no catalogue name
     assert len(nearest_stand_ins("lemon", "fruit", frozenset(), set(), similarities)) == ALTERNATIVES
     assert nearest_stand_ins("lemon", "fruit", frozenset({"crackable"}), set(), similarities) == ()

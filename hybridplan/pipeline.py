@@ -139,7 +139,11 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
                           f"which {fitted.template!r} needs", **report)
     # a learned recipe's own names (its products, places) are offered beside the fixed ones
     own = {"defined": defined_names(template, template.ingredients)} if template is not None else {}
-    propose = (proposer or default_proposer()).candidates
+    proposer = proposer or default_proposer()
+    asked_as = proposer.planned_as([recipe])[0]
+    if asked_as != recipe:  # a recipe the model never trained on: the shape of a known one
+        report["resolved"]["proposed_as"] = asked_as
+    propose = proposer.candidates
     judged_plans: dict[tuple[Subgoal, ...], Verdict] = {}
     allowed = {*ingredients, *kitchen.names()}
     checks = MotionRequest(motion, snapshots, kitchen, deadline, verbose)

@@ -23,6 +23,7 @@ from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, load_checkpoint
 from learned.compiled_decode import CompiledSteps, best_extensions, compile_decoder
 from learned.embedding_cache import EmbeddingCache
 from learned.fast_decode import FastContext, FastDecoder
+from learned.known_recipes import KnownRecipes
 from learned.model import Proposal, StepLogits
 
 
@@ -87,6 +88,8 @@ class Proposer:
         self.vocab = ckpt.vocab
         self.encoder_name = ckpt.encoder
         self.meta = ckpt.meta
+        # what it trained on; None for a checkpoint from before the record: names as given
+        self.known = KnownRecipes.from_dict(ckpt.meta["recipes"]) if "recipes" in ckpt.meta else None
         self.cache = cache or EmbeddingCache(ckpt.encoder)
         for name, vec in ckpt.embeddings.items():
             self.cache.vectors.setdefault(name, vec)
@@ -105,8 +108,14 @@ class Proposer:
     def inputs(self, recipes: Sequence[str], ingredients: Sequence[Sequence[str]],
                defined: Sequence[Sequence[str]] | None = None) -> Inputs:
         """`defined`: per request, the names its recipe defines (products, places), choosable
-        beside the ingredients and the fixed candidates."""
-        return make_inputs(recipes, ingredients, self.vocab, self.cache.embed, defined)
+        beside the ingredients and the fixed candidates. A recipe the model did not train
+        on is asked as the nearest authored one (`planned_as`)."""
+        return make_inputs(self.planned_as(recipes), ingredients, self.vocab, self.cache.embed, defined)
+
+    def planned_as(self, recipes: Sequence[str]) -> list[str]:
+        """The recipe each request is asked as: itself where the model trained on it, else
+        the authored training recipe whose name embeds nearest (learned/known_recipes.py)."""
+        return list(recipes) if self.known is None else self.known.planned_as(recipes, self.cache.embed)
 
     def _scores(self, logits: StepLogits, t: int) -> _Scores:
         # log p(set) = sum over its skills of log sigmoid(a) and over the others of

@@ -36,6 +36,7 @@ from learned.dataset import (
     save_dataset,
 )
 from learned.embedding_cache import EmbeddingCache, atomic_save
+from learned.known_recipes import KnownRecipes, known_recipes
 from learned.model import ModelConfig
 
 
@@ -188,6 +189,8 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
             "train_samples": len(train), "dataset": asdict(dataset.options), "train_seconds": seconds}
     if init_meta is not None:
         meta["init"] = init_meta
+    init_known = KnownRecipes.from_dict(init_meta["recipes"]) if "recipes" in (init_meta or {}) else None
+    meta["recipes"] = known_recipes(train, init_known).to_dict()
     return save_checkpoint(options.out, Checkpoint(model, dataset.vocab, options.encoder, table, meta))
 
 

@@ -267,6 +267,24 @@ def test_tiny_training_run_overfits_to_every_sample(tiny):
     assert beam.subgoals == train[0].subgoals
 
 
+def test_an_unseen_recipe_is_proposed_as_the_nearest_recipe_trained_on(tiny):
+    data, proposer = tiny
+    assert proposer.known is not None and proposer.known.trained == {"pancake", "green salad"}
+    unseen = data.splits["unseen"][0]  # buttered toast, never trained on
+    vectors = F.normalize(_embed([unseen.recipe, "green salad", "pancake"]), dim=-1)
+    nearest = ("green salad", "pancake")[int((vectors[1:] @ vectors[0]).argmax())]
+    assert proposer.planned_as([unseen.recipe, "pancake"]) == [nearest, "pancake"]
+    asked, as_nearest = (proposer.propose(name, list(unseen.ingredients))[0].subgoals
+                         for name in (unseen.recipe, nearest))
+    assert asked == as_nearest
+
+
+def test_a_checkpoint_without_its_recipes_asks_every_name_as_given(untrained):
+    _, proposer = untrained
+    assert proposer.known is None
+    assert proposer.planned_as(["a dish nobody wrote down"]) == ["a dish nobody wrote down"]
+
+
 def test_beam_returns_k_sorted_candidates_with_masks(untrained):
     data, proposer = untrained
     sample = data.splits["train"][0]

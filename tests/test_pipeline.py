@@ -30,6 +30,9 @@ class ScriptedProposer:
     def __init__(self, *plans) -> None:
         self.plans = plans
 
+    def planned_as(self, recipes):
+        return list(recipes)
+
     def candidates(self, recipe, ingredients, beams=1):
         return [Candidate(tuple(plan), -float(i)) for i, plan in enumerate(self.plans)]
 
@@ -233,3 +236,22 @@ def test_the_beams_are_searched_only_when_the_greedy_proposal_does_not_verify():
     report = plan_and_verify(RECIPE, ingredients, beams=3, proposer=searched)
     assert searched.widths == [1, 3] and report.status == "verified" and final_plan(report) == plan
     assert report.candidates == 2
+
+
+class AskedAs(ScriptedProposer):
+    """A scripted proposer that asks every recipe as `known`, as one never trained on is."""
+
+    def __init__(self, known, *plans) -> None:
+        super().__init__(*plans)
+        self.known = known
+
+    def planned_as(self, recipes):
+        return [self.known for _ in recipes]
+
+
+def test_the_report_says_which_known_recipe_an_unknown_one_was_proposed_as():
+    plan, ingredients = gold()
+    asked = plan_and_verify(RECIPE, ingredients, proposer=AskedAs("tomato soup", plan))
+    assert asked.resolved["proposed_as"] == "tomato soup" and asked.status == "verified"
+    plain = plan_and_verify(RECIPE, ingredients, proposer=ScriptedProposer(plan))
+    assert "proposed_as" not in plain.resolved

@@ -18,7 +18,7 @@ from domains.core import Subgoal
 from domains.foon.split import DEVELOP, HELD_OUT
 from learned.dataset import FOON_TEST, ROOT, Dataset, Sample
 from learned.decode import Proposer, load_proposer
-from learned.foon_data import FoonRecipe, Similarities, Skipped, read_foon
+from learned.foon_data import FoonRecipe, Skipped
 from learned.train import TrainOptions, embedding_table, fit
 
 RESULTS_DIR = ROOT / "data" / "results"
@@ -69,13 +69,6 @@ def evaluate_draws(proposers: dict[str, Proposer], draws: Sequence[Sequence[Samp
     figure of one test split moves with the draw, beside the gaps between models."""
     return {name: [evaluate_split(proposer, samples, scorer).success_rate for samples in draws]
             for name, proposer in proposers.items()}
-
-
-def foon_samples(foon_dir: Path, similarities: Similarities) -> tuple[list[Sample], list[Skipped]]:
-    """A sample per FOON subgraph that compiles (its defined names choosable), and the
-    subgraphs skipped with their reasons."""
-    recipes, skipped = read_foon(Path(foon_dir), similarities)
-    return [r.sample() for r in recipes], skipped
 
 
 def evaluate_foon(proposer: Proposer, recipes: Sequence[FoonRecipe], skipped: Sequence[Skipped],

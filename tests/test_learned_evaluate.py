@@ -9,8 +9,8 @@ from learned.baselines import build_model
 from learned.checkpoint import Checkpoint
 from learned.decode import Proposer
 from learned.embedding_cache import EmbeddingCache
-from learned.evaluate import evaluate, evaluate_draws, foon_samples, generate, save_results
-from learned.foon_data import foon_recipe_name
+from learned.evaluate import evaluate, evaluate_draws, generate, save_results
+from learned.foon_data import foon_recipe_name, read_foon
 from learned.model import ModelConfig
 from learned.train import embedding_table
 from test_learned_dataset import HashEncoder, small_dataset
@@ -60,7 +60,8 @@ def test_results_file_records_the_command(tmp_path):
 
 
 def test_foon_samples_are_read_at_run_time(foon_dir):
-    samples, skipped = foon_samples(foon_dir, NameResolver().similarities)
+    recipes, skipped = read_foon(foon_dir, NameResolver().similarities)
+    samples = [r.sample() for r in recipes]
     assert len(samples) + len(skipped) == len(list((foon_dir / "subgraphs").glob("*.txt")))
     assert len(samples) > 50
     assert all(s.subgoals and s.ingredients for s in samples)

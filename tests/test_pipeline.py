@@ -248,10 +248,16 @@ class AskedAs(ScriptedProposer):
     def planned_as(self, recipes):
         return [self.known for _ in recipes]
 
+    def candidates(self, recipe, ingredients, beams=1):
+        self.asked = recipe
+        return super().candidates(recipe, ingredients, beams)
+
 
 def test_the_report_says_which_known_recipe_an_unknown_one_was_proposed_as():
     plan, ingredients = gold()
-    asked = plan_and_verify(RECIPE, ingredients, proposer=AskedAs("tomato soup", plan))
+    proposer = AskedAs("tomato soup", plan)
+    asked = plan_and_verify(RECIPE, ingredients, proposer=proposer)
     assert asked.resolved["proposed_as"] == "tomato soup" and asked.status == "verified"
+    assert proposer.asked == "tomato soup"  # proposed by the name it is asked as
     plain = plan_and_verify(RECIPE, ingredients, proposer=ScriptedProposer(plan))
     assert "proposed_as" not in plain.resolved

@@ -50,3 +50,25 @@ def test_train_then_evaluate_json(capsys, tmp_path):
     assert result["model"] == "ours"
     assert set(result) >= {"unseen_ingredients", "unseen_recipes", "whole_plan_exact"}
     assert all(0.0 <= result[k] <= 1.0 for k in ("unseen_ingredients", "unseen_recipes", "whole_plan_exact"))
+
+
+def test_table_one_averages_each_model_before_and_after_retraining():
+    from hybridplan.commands.evaluate import _table
+
+    before = {"unseen_ingredients": 0.9, "foon_unseen_ingredients": 0.9, "unseen_recipes": 0.3, "pseudo": 0.3}
+    rows = {"rnn": {**before, "foon_held_out": 0.1, "after": {**before, "pseudo": 0.6}},
+            "ours": {**before, "pseudo": None}}  # no Pseudo figure: no average
+    lines = _table(rows).splitlines()
+    assert lines[2] == "| RNN | 90.0% | 90.0% | 10.0% | 30.0% | 30.0% | 60.0% | 50.0% | 60.0% |"
+    assert lines[3] == "| Ours | 90.0% | 90.0% | – | 30.0% | – | – | – | – |"
+
+
+def test_a_borrowed_checkpoint_row_carries_its_own_pseudo_and_held_out_figures():
+    from hybridplan.commands.evaluate import _borrowed_row
+
+    result = {"unseen_ingredients": 0.97, "models": {},
+              "pseudo": {"before": 0.26, "after": 0.27, "model": 0.26},
+              "foon": {"parts": {"develop": {"success": 0.98}, "held-out": {"success": 0.07}}}}
+    row = _borrowed_row(result, {"train_seconds": 60.0})
+    assert row == {"unseen_ingredients": 0.97, "pseudo": 0.26, "foon_held_out": 0.07,
+                   "train_seconds": 60.0, "checkpoint": True}

@@ -79,21 +79,28 @@ def register(p: argparse.ArgumentParser) -> None:
 
 
 def _table(models: dict) -> str:
-    """Table I's analogue: FOON (its unseen ingredients), Unseen (unseen recipes), Pseudo
-    (the hand-checked unseen recipes, before and after retraining on pseudo-data) and the
-    average of FOON, Unseen and Pseudo after, as the paper averages its three columns."""
-    lines = ["| model | unseen ingredients | FOON | Unseen | Pseudo before | Pseudo after | Average |",
-             "|---|---|---|---|---|---|---|"]
+    """Table I's analogue: FOON (its unseen ingredients), FOON recipes never trained on,
+    Unseen (unseen recipes), Pseudo (the hand-checked unseen recipes, before and after
+    retraining on pseudo-data), and the paper's Average of FOON, Unseen and Pseudo: of each
+    model before retraining, and after it where it was retrained."""
+    lines = ["| model | unseen ingredients | FOON | FOON held out | Unseen | Pseudo before | Pseudo after "
+             "| Average before | Average after |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for key, label in ROWS:
         if key in models:
             m = models[key]
             after = m.get("after", {})
-            final = after or m  # the model Table I keeps: retrained where it was
-            columns = [final.get("foon_unseen_ingredients"), final["unseen_recipes"], after.get("pseudo")]
-            average = sum(columns) / 3 if None not in columns else None  # type: ignore[arg-type]
-            cells = [m["unseen_ingredients"], columns[0], columns[1], m.get("pseudo"), columns[2], average]
+            cells = [m["unseen_ingredients"], m.get("foon_unseen_ingredients"), m.get("foon_held_out"),
+                     m["unseen_recipes"], m.get("pseudo"), after.get("pseudo"), _average(m),
+                     _average(after) if after else None]
             lines.append(f"| {label} | " + " | ".join("–" if c is None else f"{c:.1%}" for c in cells) + " |")
     return "\n".join(lines)
+
+
+def _average(row: dict) -> float | None:
+    """The paper's Average column: the mean of FOON, Unseen and Pseudo, where all three were measured."""
+    columns = [row.get("foon_unseen_ingredients"), row.get("unseen_recipes"), row.get("pseudo")]
+    return None if None in columns else sum(columns) / 3
 
 
 def run(args: argparse.Namespace) -> int:
@@ -130,7 +137,7 @@ def run(args: argparse.Namespace) -> int:
     result["pseudo"] = _pseudo(args, proposer)
     command = _command(args)
     if args.all_models:
-        kept = {ckpt.model.config.kind: _checkpoint_row(result, ckpt.meta)} if borrowed else {}
+        kept = {ckpt.model.config.kind: _borrowed_row(result, ckpt.meta)} if borrowed else {}
         trained = args.models or [key for key, _ in ROWS]
         result["models"] = {**compare_models(options, dataset, score, models=trained,
                                              more=_more_figures(foon, skipped),
@@ -192,7 +199,8 @@ def _retraining(folder: Path | None, dataset) -> Retraining | None:
 
 def _pseudo(args: argparse.Namespace, evaluated: Proposer) -> dict:
     """The hand-checked unseen recipes (they ship in data/), scored by the models before and
-    after retraining on pseudo-data, and by the evaluated one ("model") where it is neither."""
+    after retraining on pseudo-data, and by the evaluated one ("model"; scored again only
+    where it is neither)."""
     from hybridplan.checked import pseudo_column, score_checked
 
     chosen = Path(args.model or DEFAULT_CHECKPOINT).resolve()
@@ -202,8 +210,8 @@ def _pseudo(args: argparse.Namespace, evaluated: Proposer) -> dict:
         if path not in loaded:
             loaded[path] = load_proposer(path)
     figures = pseudo_column(loaded[before], loaded[after])
-    if chosen not in paths:
-        figures["model"] = score_checked(evaluated)["success"]
+    own = {before: figures["before"], after: figures["after"]}
+    figures["model"] = own[chosen] if chosen in own else score_checked(evaluated)["success"]
     return figures
 
 
@@ -276,6 +284,15 @@ def _own_row(result: dict, ckpt: Checkpoint, options: TrainOptions, row: str | N
 def _checkpoint_row(result: dict, meta: dict) -> dict:
     row = {k: v for k, v in result.items() if k not in ("models", "foon", "pseudo")}
     return {**row, "train_seconds": round(float(meta.get("train_seconds", 0.0)), 1), "checkpoint": True}
+
+
+def _borrowed_row(result: dict, meta: dict) -> dict:
+    """The evaluated checkpoint as a Table I row, with the figures `_more_figures` gives a
+    model trained there, taken from what was measured on it already."""
+    row = {**_checkpoint_row(result, meta), "pseudo": result["pseudo"]["model"]}
+    if "foon" in result:
+        row["foon_held_out"] = result["foon"]["parts"][HELD_OUT]["success"]
+    return row
 
 
 def _command(args: argparse.Namespace) -> str:

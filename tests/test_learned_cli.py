@@ -72,3 +72,15 @@ def test_a_borrowed_checkpoint_row_carries_its_own_pseudo_and_held_out_figures()
     row = _borrowed_row(result, {"train_seconds": 60.0})
     assert row == {"unseen_ingredients": 0.97, "pseudo": 0.26, "foon_held_out": 0.07,
                    "train_seconds": 60.0, "checkpoint": True}
+
+
+def test_only_a_model_retrained_from_the_borrowed_one_stands_as_its_row_after():
+    from domains.errors import InvalidInputError
+    from hybridplan.commands.evaluate import _check_retrained_from
+    from learned.checkpoint import DEFAULT_CHECKPOINT, PSEUDO_CHECKPOINT
+
+    _check_retrained_from(PSEUDO_CHECKPOINT, DEFAULT_CHECKPOINT)  # the shipped pair, under the budget
+    with pytest.raises(InvalidInputError, match="not retrained from"):
+        _check_retrained_from(DEFAULT_CHECKPOINT, DEFAULT_CHECKPOINT)  # trained from scratch
+    with pytest.raises(InvalidInputError, match="not retrained from"):
+        _check_retrained_from(PSEUDO_CHECKPOINT, PSEUDO_CHECKPOINT)  # fine-tuned from another

@@ -17,7 +17,7 @@ from domains.errors import InvalidInputError
 from domains.foon.split import HELD_OUT
 from hybridplan.resolve import NameResolver
 from learned.checkpoint import DEFAULT_CHECKPOINT, PSEUDO_CHECKPOINT, Checkpoint, load_checkpoint
-from learned.dataset import DatasetOptions, build_dataset
+from learned.dataset import ROOT, DatasetOptions, build_dataset
 from learned.decode import Proposer, load_proposer
 from learned.evaluate import (
     CHECKPOINTS,
@@ -121,6 +121,8 @@ def run(args: argparse.Namespace) -> int:
     borrowed = args.all_models and args.models and ckpt.model.config.kind not in args.models
     if borrowed:
         _check_same_budget(ckpt.meta, options)
+        if args.pseudo_dir is not None:  # its row after retraining is then --after's
+            _check_retrained_from(args.after, args.model or DEFAULT_CHECKPOINT)
     recipes, roles, held_out = cooking_knowledge()
     data_options = DatasetOptions(**{k: v for k, v in ckpt.meta.get("dataset", {}).items()
                                      if k in DatasetOptions.__dataclass_fields__})
@@ -138,6 +140,11 @@ def run(args: argparse.Namespace) -> int:
     command = _command(args)
     if args.all_models:
         kept = {ckpt.model.config.kind: _borrowed_row(result, ckpt.meta)} if borrowed else {}
+        if borrowed and args.pseudo_dir is not None:
+            retrained = load_proposer(args.after)
+            kept[ckpt.model.config.kind]["after"] = {
+                **evaluate(retrained, dataset, score, ckpt.model.config.kind),
+                **_more_figures(foon, skipped)(retrained)}
         trained = args.models or [key for key, _ in ROWS]
         result["models"] = {**compare_models(options, dataset, score, models=trained,
                                              more=_more_figures(foon, skipped),
@@ -284,6 +291,22 @@ def _own_row(result: dict, ckpt: Checkpoint, options: TrainOptions, row: str | N
 def _checkpoint_row(result: dict, meta: dict) -> dict:
     row = {k: v for k, v in result.items() if k not in ("models", "foon", "pseudo")}
     return {**row, "train_seconds": round(float(meta.get("train_seconds", 0.0)), 1), "checkpoint": True}
+
+
+def _check_retrained_from(after: Path, before: Path) -> None:
+    """The --after checkpoint may stand as a borrowed row's model after retraining only if
+    it was fine-tuned from that row's checkpoint under the Pseudo budget (`PseudoBudget`)."""
+    from hybridplan.pseudo_samples import PseudoBudget
+
+    saved = load_checkpoint(after).meta.get("options", {})
+    budget = PseudoBudget()
+    init = saved.get("init", "None")  # a relative path was given from the repository's root
+    same_start = init != "None" and (ROOT / init).resolve() == Path(before).resolve()
+    same_budget = saved.get("epochs") == str(budget.epochs) and saved.get("replay") == str(budget.replay)
+    if not (same_start and same_budget):
+        raise InvalidInputError(f"--after {after} was not retrained from {before} under the Pseudo "
+                                f"budget ({budget.epochs} epochs, a replay of {budget.replay}); "
+                                "add its model to --models")
 
 
 def _borrowed_row(result: dict, meta: dict) -> dict:

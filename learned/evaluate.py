@@ -107,12 +107,12 @@ def compare_models(options: TrainOptions, dataset: Dataset, scorer: Scorer,
     results = {}
     for name in models:
         path = fit(replace(options, model=name, out=out_dir / f"{name}.pt"), dataset, table)
-        results[name] = _row(load_proposer(path), dataset, scorer, name, more)
+        results[name] = model_row(load_proposer(path), dataset, scorer, name, more)
         if retrain is not None:
             tuned = fit(replace(options, model=name, out=out_dir / f"{name}-retrained.pt",
                                 epochs=retrain.epochs, init=path, replay=retrain.replay),
                         retrain.dataset, table)
-            results[name]["after"] = _row(load_proposer(tuned), dataset, scorer, name, more)
+            results[name]["after"] = model_row(load_proposer(tuned), dataset, scorer, name, more)
     return results
 
 
@@ -126,8 +126,9 @@ class Retraining:
     replay: int
 
 
-def _row(proposer: Proposer, dataset: Dataset, scorer: Scorer, name: str,
-         more: Callable[[Proposer], dict] | None) -> dict:
+def model_row(proposer: Proposer, dataset: Dataset, scorer: Scorer, name: str,
+              more: Callable[[Proposer], dict] | None) -> dict:
+    """A Table I row: the model's figures on `dataset`, `more(proposer)`'s, and its training time."""
     row = {**evaluate(proposer, dataset, scorer, name), **(more(proposer) if more else {})}
     # the checkpoint's own count, which a resumed run adds up across its sessions
     row["train_seconds"] = round(float(proposer.meta["train_seconds"]), 1)

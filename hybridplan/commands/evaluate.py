@@ -28,6 +28,7 @@ from learned.evaluate import (
     evaluate,
     evaluate_draws,
     evaluate_foon,
+    model_row,
     records_ablation,
     save_results,
     size_ablation,
@@ -139,15 +140,13 @@ def run(args: argparse.Namespace) -> int:
     result["pseudo"] = _pseudo(args, proposer)
     command = _command(args)
     if args.all_models:
+        more = _more_figures(foon, skipped)
         kept = {ckpt.model.config.kind: _borrowed_row(result, ckpt.meta)} if borrowed else {}
         if borrowed and args.pseudo_dir is not None:
-            retrained = load_proposer(args.after)
-            kept[ckpt.model.config.kind]["after"] = {
-                **evaluate(retrained, dataset, score, ckpt.model.config.kind),
-                **_more_figures(foon, skipped)(retrained)}
+            kept[ckpt.model.config.kind]["after"] = model_row(load_proposer(args.after), dataset, score,
+                                                              ckpt.model.config.kind, more)
         trained = args.models or [key for key, _ in ROWS]
-        result["models"] = {**compare_models(options, dataset, score, models=trained,
-                                             more=_more_figures(foon, skipped),
+        result["models"] = {**compare_models(options, dataset, score, models=trained, more=more,
                                              retrain=_retraining(args.pseudo_dir, dataset)), **kept}
         save_results("table1", result["models"], command)
     for kind in args.ablation:

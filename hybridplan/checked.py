@@ -197,20 +197,31 @@ def _figures(pairs: Pairs) -> dict:
             "whole_plan_exact": result.whole_plan_exact}
 
 
+def trained_on(proposer: Proposer, samples: Sequence[Sample]) -> int:
+    """How many of the requests name a recipe the proposer was trained on: a model retrained
+    on the converter's readings of the checked texts (`python -m hybridplan.pseudo
+    --with-checked-texts`, the paper's setting) knows their titles; 0 for one without a record."""
+    known = getattr(proposer, "known", None)
+    return 0 if known is None else sum(s.recipe in known.trained for s in samples)
+
+
 def score_checked(proposer: Proposer, web_file: Path = WEB_FILE) -> dict:
     """The proposer on the hand-checked unseen recipes: `recipes` and `success` over the
     authored unseen texts and the web golds together, each set's own figures under `sets`
-    (with the six authored training recipes as a seen reference), and `skipped` saying why
-    a set was left out. Each request is proposed once, for its set and the pooled figures."""
+    (with `trained_on` for the unseen ones, and the six authored training recipes as a seen
+    reference), and `skipped` saying why a set was left out. Each request is proposed once,
+    for its set and the pooled figures."""
     authored = authored_samples()
     unseen = _proposed(proposer, authored)
     seen = [s for s in authored_samples(unseen_only=False) if s.recipe not in {a.recipe for a in authored}]
-    sets = {"authored_unseen": _figures(unseen), "authored_seen": score_set(proposer, seen)}
+    sets = {"authored_unseen": {**_figures(unseen), "trained_on": trained_on(proposer, authored)},
+            "authored_seen": score_set(proposer, seen)}
     skipped = {}
     web: Pairs = []
     if Path(web_file).is_file():
-        web = _proposed(proposer, web_samples(web_file))
-        sets["web"] = _figures(web)
+        requests = web_samples(web_file)
+        web = _proposed(proposer, requests)
+        sets["web"] = {**_figures(web), "trained_on": trained_on(proposer, requests)}
     else:
         skipped["web"] = f"{web_file} is absent: the web golds are asked by their titles, read from there"
     overall = _figures(unseen + web)
@@ -221,11 +232,16 @@ def score_checked(proposer: Proposer, web_file: Path = WEB_FILE) -> dict:
 def pseudo_column(before: Proposer, after: Proposer, web_file: Path = WEB_FILE) -> dict:
     """Table I's Pseudo column: {"recipes", "before", "after", "sets", "skipped"}, the
     success on the hand-checked unseen recipes of a model trained without pseudo-data
-    (`before`) and of one retrained on it (`after`), pooled and per set."""
+    (`before`) and of one retrained on it (`after`), pooled and per set, with how many of a
+    set's titles `after` was trained on (`trained_on_after`)."""
     first = score_checked(before, web_file)
     then = first if after is before else score_checked(after, web_file)
-    sets = {name: {"before": first["sets"][name]["success"], "after": figures["success"],
-                   "recipes": figures["recipes"]} for name, figures in then["sets"].items()}
+    sets = {}
+    for name, figures in then["sets"].items():
+        sets[name] = {"before": first["sets"][name]["success"], "after": figures["success"],
+                      "recipes": figures["recipes"]}
+        if "trained_on" in figures:
+            sets[name]["trained_on_after"] = figures["trained_on"]
     return {"recipes": then["recipes"], "before": first["success"], "after": then["success"],
             "sets": sets, "skipped": then["skipped"]}
 

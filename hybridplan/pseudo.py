@@ -9,7 +9,10 @@ The paper's procedure (section III-C), on `../shared/recipes-web/recipes.jsonl`:
    proposer is trained on. The rows of the hand-checked web set (`data/recipes-checked/`)
    are dropped, and so is a row whose title is as close to an evaluation title (the
    project's unseen recipes, the hand-checked rows): no evaluation recipe may leak into
-   training under another row.
+   training under another row. With `checked_texts` (the paper's setting, whose evaluation
+   sets are its pseudo-data re-labelled by hand) the hand-checked rows' own texts are
+   converted too; their hand-corrected gold files are never read, and every other row is
+   chosen as without it.
 2. **Convert** each kept row with a converter (`hybridplan.learning.learn_each`, the
    default `rules` backend), up to `attempts` outputs, and keep only structures the filter
    accepts (parsed, lifted, compiled, validated, sense-checked).
@@ -113,7 +116,8 @@ def threshold_counts(similarities: Sequence[float],
 @dataclass(frozen=True)
 class PseudoOptions:
     """`limit` converts only that many selected rows (a seeded draw); `attempts` bounds the
-    converter's outputs a row; `foon_dir` adds FOON-111's titles to the training titles."""
+    converter's outputs a row; `foon_dir` adds FOON-111's titles to the training titles;
+    `checked_texts` converts the texts of the hand-checked `excluded_rows` too."""
 
     threshold: float = THRESHOLD
     seed: int = 0
@@ -123,6 +127,7 @@ class PseudoOptions:
     foon_dir: Path | None = FOON_DIR
     web_file: Path = WEB_FILE
     excluded_rows: frozenset[int] = field(default_factory=frozenset)
+    checked_texts: bool = False
 
     def check(self) -> None:
         if not 0.0 < self.threshold <= 1.0:
@@ -154,9 +159,11 @@ def select_rows(rows: Sequence[RecipeText], options: PseudoOptions,
     near_eval = nearest_similarity(titles, held_out, resolver)
     choices = []
     for number, (text, train, held) in enumerate(zip(rows, near_train, near_eval, strict=True), start=1):
-        status = (CHECKED if number in options.excluded_rows else
+        is_checked = number in options.excluded_rows
+        status = (CHECKED if is_checked and not options.checked_texts else
                   SIMILAR if train >= options.threshold else
-                  NEAR_EVALUATION if held >= options.threshold else None)  # checked rows met first
+                  # a checked row is its own nearest evaluation title
+                  NEAR_EVALUATION if held >= options.threshold and not is_checked else None)
         choices.append(RowChoice(number, text, train, status))
     if options.limit is not None:
         taken = [c for c in choices if c.status is None]
@@ -263,6 +270,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--foon-dir", type=Path, default=FOON_DIR,
                         help="FOON-111, whose titles count as training titles (absent: project's only)")
     parser.add_argument("--out", type=Path, default=None, help=f"folder (default {default_folder()})")
+    parser.add_argument("--with-checked-texts", action="store_true",
+                        help="convert the hand-checked rows' texts too (the paper's setting; not their gold)")
     args = parser.parse_args(argv)
     import torch
 
@@ -273,7 +282,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         out = writable_folder(args.out or default_folder(), "--out")
         options = PseudoOptions(args.threshold, args.seed, args.attempts, args.limit, args.backend,
-                                args.foon_dir, args.web_file)
+                                args.foon_dir, args.web_file, checked_texts=args.with_checked_texts)
         manifest = generate(options, out)
     except HybridPlanError as error:
         print(f"hybridplan.pseudo: error: {error}", file=sys.stderr)

@@ -75,6 +75,23 @@ def test_the_selection_rule(web_file: Path) -> None:
     assert [c.status for c in stricter][1] == SIMILAR
 
 
+def test_the_paper_setting_converts_the_checked_texts_and_nothing_else_new(web_file: Path) -> None:
+    rows = read_web_rows(web_file)
+    strict = [c.status for c in select_rows(rows, options(web_file))]
+    paper = [c.status for c in select_rows(rows, options(web_file, checked_texts=True))]
+    assert paper == [SIMILAR, None, NEAR_EVALUATION, None, None]
+    assert paper[:3] + paper[4:] == strict[:3] + strict[4:]
+    far = [c.status for c in select_rows(rows, options(web_file, checked_texts=True, threshold=0.05))]
+    assert far[3] == SIMILAR  # a checked row still passes the training-title rule
+
+
+def test_the_manifest_says_the_checked_texts_were_converted(web_file: Path, tmp_path: Path) -> None:
+    manifest = generate(options(web_file, checked_texts=True), tmp_path, progress=False)
+    assert manifest["options"]["checked_texts"] is True
+    checked = next(r for r in manifest["rows"] if r["row"] == 4)
+    assert checked["status"] == "accepted" and (tmp_path / checked["file"]).is_file()
+
+
 def test_generate_writes_accepted_recipes_and_a_manifest_without_text(generated) -> None:
     out, manifest = generated
     by_row = {r["row"]: r for r in manifest["rows"]}

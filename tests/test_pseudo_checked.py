@@ -148,10 +148,11 @@ def test_the_shipped_model_is_scored_on_both_sets(tmp_path: Path) -> None:
     assert alone["recipes"] == 6 and "web" in alone["skipped"] and "web" not in alone["sets"]
     assert alone["sets"]["authored_seen"]["success"] >= 0.9
     assert 0.0 < alone["success"] < alone["sets"]["authored_seen"]["success"]
+    assert alone["sets"]["authored_unseen"]["trained_on"] == 0  # no unseen title was trained on
     if WEB_FILE.is_file():
         both = score_checked(proposer)
         assert both["recipes"] == 6 + len(GOLDS) and not both["skipped"]
-        assert both["sets"]["web"]["recipes"] == len(GOLDS)
+        assert both["sets"]["web"]["recipes"] == len(GOLDS) and both["sets"]["web"]["trained_on"] == 0
 
 
 def test_the_pseudo_column_scores_both_shipped_models(tmp_path: Path) -> None:

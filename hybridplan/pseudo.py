@@ -22,7 +22,7 @@ The paper's procedure (section III-C), on `../shared/recipes-web/recipes.jsonl`:
    per row its number, the SHA-256 of its title, its status and the reason. The manifest
    holds no title or text of a row.
 
-    python -m hybridplan.pseudo [--threshold 0.6] [--out DIR] [--limit N] [--seed 0]
+    python -m hybridplan.pseudo [--threshold 0.6] [--out DIR] [--limit N] [--seed 0] [--with-checked-texts]
 
 The samples for training are made from the folder by `hybridplan.pseudo_samples`.
 """

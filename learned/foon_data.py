@@ -106,16 +106,20 @@ def foon_recipe(subgraph: Subgraph, file: str, part: str, similarities: Similari
     ingredients = tuple(dict.fromkeys(i for i in recipe.ingredients if i.strip()))
     if not subgoals or not ingredients:
         raise InvalidInputError(f"recipe {recipe.name!r} gives no subgoal or no ingredient")
-    labels = recipe.reading.subgraph.labels() | {TABLE}
     return FoonRecipe(recipe.name, file, part, ingredients, subgoals, defined_names(recipe, ingredients),
-                      catalogue_roles(recipe, ingredients, labels, similarities))
+                      catalogue_roles(recipe, ingredients, reading_labels(recipe), similarities))
+
+
+def reading_labels(recipe: Recipe) -> set[str]:
+    """Every name `recipe`'s reading gives (its ingredients, products, vessels, tools and
+    places), and the table."""
+    return recipe.reading.subgraph.labels() | {TABLE}
 
 
 def defined_names(recipe: Recipe, ingredients: Sequence[str]) -> tuple[str, ...]:
-    """The names `recipe`'s reading defines beyond `ingredients` (its products, vessels,
-    tools and places, and the table): a request's candidates after its ingredients."""
-    labels = recipe.reading.subgraph.labels() | {TABLE}
-    return tuple(sorted(labels - set(ingredients)))
+    """The names `recipe`'s reading defines beyond `ingredients`: a request's candidates
+    after its ingredients."""
+    return tuple(sorted(reading_labels(recipe) - set(ingredients)))
 
 
 def catalogue_roles(recipe: Recipe, ingredients: Iterable[str], labels: set[str],

@@ -77,10 +77,46 @@ def test_a_borrowed_checkpoint_row_carries_its_own_pseudo_and_held_out_figures()
 def test_only_a_model_retrained_from_the_borrowed_one_stands_as_its_row_after():
     from domains.errors import InvalidInputError
     from hybridplan.commands.evaluate import _check_retrained_from
-    from learned.checkpoint import DEFAULT_CHECKPOINT, PSEUDO_CHECKPOINT
+    from learned.checkpoint import DEFAULT_CHECKPOINT, PSEUDO_CHECKPOINT, load_checkpoint
 
-    _check_retrained_from(PSEUDO_CHECKPOINT, DEFAULT_CHECKPOINT)  # the shipped pair, under the budget
+    def check(after, before):
+        _check_retrained_from(after, load_checkpoint(after).meta, before)
+
+    check(PSEUDO_CHECKPOINT, DEFAULT_CHECKPOINT)  # the shipped pair, under the budget
     with pytest.raises(InvalidInputError, match="not retrained from"):
-        _check_retrained_from(DEFAULT_CHECKPOINT, DEFAULT_CHECKPOINT)  # trained from scratch
+        check(DEFAULT_CHECKPOINT, DEFAULT_CHECKPOINT)  # trained from scratch
     with pytest.raises(InvalidInputError, match="not retrained from"):
-        _check_retrained_from(PSEUDO_CHECKPOINT, PSEUDO_CHECKPOINT)  # fine-tuned from another
+        check(PSEUDO_CHECKPOINT, PSEUDO_CHECKPOINT)  # fine-tuned from another
+
+
+def test_a_borrowed_row_after_retraining_is_the_after_checkpoints_own(monkeypatch, capsys, tmp_path):
+    """`--all-models --models rnn --pseudo-dir DIR`, evaluating the shipped model: Ours is
+    not trained, its row is the evaluated checkpoint's, and its row after retraining is
+    scored on --after, loaded once; the trained models get the retraining. The measuring
+    itself is faked (its own tests are in test_learned_evaluate.py): this is the wiring."""
+    import hybridplan.checked as checked
+    import hybridplan.commands.evaluate as command
+    from learned.checkpoint import PSEUDO_CHECKPOINT
+
+    loads = []
+    real_load = command.load_proposer
+    monkeypatch.setattr(command, "load_proposer", lambda path: loads.append(path) or real_load(path))
+    monkeypatch.setattr(command, "evaluate", lambda proposer, *a: {"unseen_ingredients": 0.97,
+                                                                    "unseen_recipes": 0.45})
+    monkeypatch.setattr(checked, "score_checked", lambda proposer: {"success": 0.3})
+    monkeypatch.setattr(checked, "pseudo_column", lambda before, after: {"before": 0.26, "after": 0.27})
+    monkeypatch.setattr(command, "_retraining", lambda folder, dataset: ("retraining", folder))
+    monkeypatch.setattr(command, "model_row", lambda proposer, *a: {"init": proposer.meta["options"]["init"]})
+    trained = {}
+    monkeypatch.setattr(command, "compare_models", lambda options, dataset, score, **kw: trained.update(kw)
+                        or {"rnn": {"unseen_ingredients": 0.9, "unseen_recipes": 0.4}})
+    saved = {}
+    monkeypatch.setattr(command, "save_results", lambda name, rows, cmd: saved.update({name: rows}))
+
+    assert main(["evaluate", "--all-models", "--models", "rnn", "--pseudo-dir", str(tmp_path), "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)["models"]
+    assert loads == [PSEUDO_CHECKPOINT]  # --before is the evaluated checkpoint: not loaded again
+    assert rows["ours"]["checkpoint"] and rows["ours"]["pseudo"] == 0.26  # the evaluated one is --before
+    assert rows["ours"]["after"] == {"init": "data/models/ours.pt"}  # scored on --after, retrained from it
+    assert trained["models"] == ["rnn"] and trained["retrain"] == ("retraining", tmp_path)
+    assert saved["table1"] == rows

@@ -118,12 +118,13 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidInputError(f"--draws {args.draws}: give 0 to 20 more test draws")
     ckpt = load_checkpoint(args.model or DEFAULT_CHECKPOINT)
     proposer = Proposer(ckpt)
+    before, after = _pseudo_pair(args, proposer)
     options = _train_options(ckpt.meta, args.epochs, args.train_size, args.resume)
     borrowed = args.all_models and args.models and ckpt.model.config.kind not in args.models
     if borrowed:
         _check_same_budget(ckpt.meta, options)
         if args.pseudo_dir is not None:  # its row after retraining is then --after's
-            _check_retrained_from(args.after, args.model or DEFAULT_CHECKPOINT)
+            _check_retrained_from(args.after, after.meta, args.model or DEFAULT_CHECKPOINT)
     recipes, roles, held_out = cooking_knowledge()
     data_options = DatasetOptions(**{k: v for k, v in ckpt.meta.get("dataset", {}).items()
                                      if k in DatasetOptions.__dataclass_fields__})
@@ -137,14 +138,14 @@ def run(args: argparse.Namespace) -> int:
     result = evaluate(proposer, dataset, score, ckpt.model.config.kind)
     if args.foon_dir is not None:
         result["foon"] = evaluate_foon(proposer, foon, skipped, score)
-    result["pseudo"] = _pseudo(args, proposer)
+    result["pseudo"] = _pseudo(proposer, before, after)
     command = _command(args)
     if args.all_models:
         more = _more_figures(foon, skipped)
         kept = {ckpt.model.config.kind: _borrowed_row(result, ckpt.meta)} if borrowed else {}
         if borrowed and args.pseudo_dir is not None:
-            kept[ckpt.model.config.kind]["after"] = model_row(load_proposer(args.after), dataset, score,
-                                                              ckpt.model.config.kind, more)
+            kept[ckpt.model.config.kind]["after"] = model_row(after, dataset, score, ckpt.model.config.kind,
+                                                              more)
         trained = args.models or [key for key, _ in ROWS]
         result["models"] = {**compare_models(options, dataset, score, models=trained, more=more,
                                              retrain=_retraining(args.pseudo_dir, dataset)), **kept}
@@ -203,21 +204,27 @@ def _retraining(folder: Path | None, dataset) -> Retraining | None:
     return Retraining(add_pseudo(dataset, folder, budget.per_recipe), budget.epochs, budget.replay)
 
 
-def _pseudo(args: argparse.Namespace, evaluated: Proposer) -> dict:
+def _pseudo_pair(args: argparse.Namespace, evaluated: Proposer) -> tuple[Proposer, Proposer]:
+    """The Pseudo figures' models before and after retraining (--before, --after), each
+    checkpoint loaded once: the evaluated one where it is either."""
+    loaded = {Path(args.model or DEFAULT_CHECKPOINT).resolve(): evaluated}
+    for path in (Path(args.before).resolve(), Path(args.after).resolve()):
+        if path not in loaded:
+            loaded[path] = load_proposer(path)
+    return loaded[Path(args.before).resolve()], loaded[Path(args.after).resolve()]
+
+
+def _pseudo(evaluated: Proposer, before: Proposer, after: Proposer) -> dict:
     """The hand-checked unseen recipes (they ship in data/), scored by the models before and
     after retraining on pseudo-data, and by the evaluated one ("model"; scored again only
     where it is neither)."""
     from hybridplan.checked import pseudo_column, score_checked
 
-    chosen = Path(args.model or DEFAULT_CHECKPOINT).resolve()
-    before, after = paths = [Path(p).resolve() for p in (args.before, args.after)]
-    loaded = {chosen: evaluated}  # each checkpoint is loaded once, and scored once
-    for path in paths:
-        if path not in loaded:
-            loaded[path] = load_proposer(path)
-    figures = pseudo_column(loaded[before], loaded[after])
-    own = {before: figures["before"], after: figures["after"]}
-    figures["model"] = own[chosen] if chosen in own else score_checked(evaluated)["success"]
+    figures = pseudo_column(before, after)
+    if evaluated is before or evaluated is after:
+        figures["model"] = figures["before" if evaluated is before else "after"]
+    else:
+        figures["model"] = score_checked(evaluated)["success"]
     return figures
 
 
@@ -292,12 +299,13 @@ def _checkpoint_row(result: dict, meta: dict) -> dict:
     return {**row, "train_seconds": round(float(meta.get("train_seconds", 0.0)), 1), "checkpoint": True}
 
 
-def _check_retrained_from(after: Path, before: Path) -> None:
-    """The --after checkpoint may stand as a borrowed row's model after retraining only if
-    it was fine-tuned from that row's checkpoint under the Pseudo budget (`PseudoBudget`)."""
+def _check_retrained_from(after: Path, after_meta: dict, before: Path) -> None:
+    """The --after checkpoint (at `after`, with `after_meta`) may stand as a borrowed row's
+    model after retraining only if it was fine-tuned from that row's checkpoint (`before`)
+    under the Pseudo budget (`PseudoBudget`)."""
     from hybridplan.pseudo_samples import PseudoBudget
 
-    saved = load_checkpoint(after).meta.get("options", {})
+    saved = after_meta.get("options", {})
     budget = PseudoBudget()
     init = saved.get("init", "None")  # a relative path was given from the repository's root
     same_start = init != "None" and (ROOT / init).resolve() == Path(before).resolve()

@@ -201,7 +201,7 @@ def trained_on(proposer: Proposer, samples: Sequence[Sample]) -> int:
     """How many of the requests name a recipe the proposer was trained on: a model retrained
     on the converter's readings of the checked texts (`python -m hybridplan.pseudo
     --with-checked-texts`, the paper's setting) knows their titles; 0 for one without a record."""
-    known = getattr(proposer, "known", None)
+    known = proposer.known
     return 0 if known is None else sum(s.recipe in known.trained for s in samples)
 
 

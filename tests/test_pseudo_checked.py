@@ -155,6 +155,23 @@ def test_the_shipped_model_is_scored_on_both_sets(tmp_path: Path) -> None:
         assert both["sets"]["web"]["recipes"] == len(GOLDS) and both["sets"]["web"]["trained_on"] == 0
 
 
+def test_trained_on_counts_the_titles_a_model_knows() -> None:
+    """A model retrained in the paper's setting knows the checked titles: each one its
+    record holds is counted, and a model without a record knows none."""
+    from hybridplan.checked import trained_on
+    from learned.checkpoint import DEFAULT_CHECKPOINT, load_checkpoint
+    from learned.decode import Proposer
+    from learned.known_recipes import KnownRecipes
+
+    proposer = Proposer(load_checkpoint(DEFAULT_CHECKPOINT))
+    samples = authored_samples()
+    assert trained_on(proposer, samples) == 0
+    proposer.known = KnownRecipes(proposer.known.trained | {samples[0].recipe}, proposer.known.authored)
+    assert trained_on(proposer, samples) == sum(s.recipe == samples[0].recipe for s in samples) > 0
+    proposer.known = None
+    assert trained_on(proposer, samples) == 0
+
+
 def test_the_pseudo_column_scores_both_shipped_models(tmp_path: Path) -> None:
     """Before (the shipped default, trained on the project's recipes) and after (retrained on
     pseudo-data) are both shipped, so the column needs no training; each set is scored by

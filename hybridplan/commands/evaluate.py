@@ -207,11 +207,12 @@ def _retraining(folder: Path | None, dataset) -> Retraining | None:
 def _pseudo_pair(args: argparse.Namespace, evaluated: Proposer) -> tuple[Proposer, Proposer]:
     """The Pseudo figures' models before and after retraining (--before, --after), each
     checkpoint loaded once: the evaluated one where it is either."""
+    before, after = Path(args.before).resolve(), Path(args.after).resolve()
     loaded = {Path(args.model or DEFAULT_CHECKPOINT).resolve(): evaluated}
-    for path in (Path(args.before).resolve(), Path(args.after).resolve()):
+    for path in (before, after):
         if path not in loaded:
             loaded[path] = load_proposer(path)
-    return loaded[Path(args.before).resolve()], loaded[Path(args.after).resolve()]
+    return loaded[before], loaded[after]
 
 
 def _pseudo(evaluated: Proposer, before: Proposer, after: Proposer) -> dict:

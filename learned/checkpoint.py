@@ -26,6 +26,7 @@ PSEUDO_CHECKPOINT = MODELS_DIR / "ours-pseudo.pt"
 
 # what the models of configs written before these fields existed had
 _LEGACY = {"step_positions": False, "gate_reads_query": False, "object_records": False}
+_FIELDS = ("config", "vocab", "encoder", "state_dict", "embeddings")
 
 
 def config_from_dict(stored: dict) -> ModelConfig:
@@ -59,16 +60,44 @@ def save_checkpoint(path: Path, ckpt: Checkpoint) -> Path:
 
 
 def load_checkpoint(path: Path) -> Checkpoint:
+    """The proposer saved at `path`; InvalidInputError, naming the file, for anything else."""
     path = Path(path)
     if not path.is_file():
         raise UnknownNameError(f"no checkpoint at {path}")
+    data = _read(path)
+    try:
+        model = build_model(config_from_dict(data["config"]))
+        model.load_state_dict({k: v.float() if v.is_floating_point() else v
+                               for k, v in data["state_dict"].items()})
+        vocab = Vocab.from_dict(data["vocab"])
+        embeddings = {k: v.float() for k, v in data["embeddings"].items()}
+    except (AttributeError, KeyError, TypeError, ValueError, RuntimeError) as error:
+        raise InvalidInputError(f"{path} is not a proposer checkpoint this version can load: "
+                                f"{_reason(error)}") from error
+    model.eval()
+    return Checkpoint(model, vocab, data["encoder"], embeddings, data.get("meta", {}))
+
+
+def _read(path: Path) -> dict:
+    """The stored dict, with every field a checkpoint must hold."""
     try:
         data = torch.load(path, map_location="cpu", weights_only=True)
-    except Exception as error:  # a file that is not a torch checkpoint
-        raise InvalidInputError(f"{path} is not a proposer checkpoint: {error}") from error
-    model = build_model(config_from_dict(data["config"]))
-    model.load_state_dict({k: v.float() if v.is_floating_point() else v
-                           for k, v in data["state_dict"].items()})
-    model.eval()
-    return Checkpoint(model, Vocab.from_dict(data["vocab"]), data["encoder"],
-                      {k: v.float() for k, v in data["embeddings"].items()}, data.get("meta", {}))
+    except Exception as error:  # torch raises many kinds for a file it cannot unpickle
+        raise InvalidInputError(f"{path} is not a proposer checkpoint: torch cannot read it "
+                                f"({_reason(error)})") from error
+    missing = [f for f in _FIELDS if not isinstance(data, dict) or f not in data]
+    if missing:
+        raise InvalidInputError(f"{path} is not a proposer checkpoint: it holds no {', '.join(missing)}")
+    return data
+
+
+def _reason(error: BaseException) -> str:
+    """An error's cause in one line: torch's messages run to paragraphs of advice."""
+    lines = [line.strip() for line in str(error).splitlines() if line.strip()]
+    for i, line in enumerate(lines[:-1]):
+        if line.endswith("WeightsUnpickler error:"):  # what a weights-only load could not read
+            return lines[i + 1]
+    if not lines:
+        return type(error).__name__
+    first = lines[0].split(". ")[0]
+    return f"{first} {lines[1]}" if first.endswith(":") and len(lines) > 1 else first

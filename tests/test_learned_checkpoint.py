@@ -38,3 +38,40 @@ def test_club_sandwich_uses_a_held_out_substitute(shipped):
     assert "gouda" in objects and "cheddar cheese" not in objects
     assert 15 <= len(best.subgoals) <= 40
     assert {g.object for g in best.subgoals} >= {"bread", "bacon", "lettuce"}
+
+
+def _written(path, data: bytes):
+    path.write_bytes(data)
+    return path
+
+
+def _saved(path, data):
+    import torch
+
+    torch.save(data, path)
+    return path
+
+
+def _shipped_data():
+    import torch
+
+    return torch.load(DEFAULT_CHECKPOINT, map_location="cpu", weights_only=True)
+
+
+@pytest.mark.parametrize("make, says", [
+    (lambda p: _written(p, b"not a checkpoint\n"), "torch cannot read it (Unsupported operand"),
+    (lambda p: _written(p, DEFAULT_CHECKPOINT.read_bytes()[:1000]), "failed reading zip archive"),
+    (lambda p: _saved(p, {"a": 1}), "it holds no config, vocab, encoder, state_dict, embeddings"),
+    (lambda p: _saved(p, [1, 2]), "it holds no config"),
+    (lambda p: _saved(p, {**_shipped_data(), "state_dict": {}}), "Missing key(s) in state_dict"),
+    (lambda p: _saved(p, {**_shipped_data(), "config": {"kind": "ours", "bogus": 1}}), "'bogus'"),
+])
+def test_a_file_that_is_not_a_checkpoint_is_named_in_one_line(tmp_path, make, says):
+    from domains.errors import InvalidInputError
+    from learned.checkpoint import load_checkpoint
+
+    path = make(tmp_path / "model.pt")
+    with pytest.raises(InvalidInputError) as caught:
+        load_checkpoint(path)
+    message = str(caught.value)
+    assert str(path) in message and says in message and "\n" not in message, message

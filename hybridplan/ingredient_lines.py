@@ -137,6 +137,29 @@ def parse_ingredient_line(text: str) -> IngredientLine:
     return IngredientLine(text, _grammar_name(name), quantity, unit, note)
 
 
+def describes_only(text: str) -> bool:
+    """Whether `text` only says how an ingredient is prepared, sized or served ("sifted",
+    "finely chopped", "to taste"), naming none: what follows a comma in "flour, sifted"."""
+    words = _grammar_name(text).split()
+    if not words:
+        return False
+    if TRAILING_QUALIFIERS.fullmatch(" ".join(words)):
+        return True
+    if words[0] in ("and", "or") or " ".join(words) in CATALOGUE:
+        return False
+    return all(w in ("and", "or") or w in PREPARATION_WORDS or w in SIZE_WORDS for w in words)
+
+
+def shopping_list_name(text: str) -> str | None:
+    """The ingredient an amount, a note or an aside dresses up ("2 cups flour, sifted",
+    "1/2 lb butter (softened)", "salt to taste"): its name, or None where `text` has none of
+    them (a plain name is left to the caller's normalising) or names nothing."""
+    line = parse_ingredient_line(text)
+    aside = re.search(r"[(\[,]", text) or TRAILING_QUALIFIERS.search(text.lower())
+    dressed = line.quantity is not None or aside
+    return line.name if dressed and line.name else None
+
+
 def _plain(text: str) -> str:
     """The line with fractions as ASCII, one kind of dash, and no bullets, prices or stars."""
     for char, ascii_fraction in UNICODE_FRACTIONS.items():

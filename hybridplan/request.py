@@ -1,9 +1,11 @@
 """A request as people type it, checked and brought to the catalogue's spelling.
 
 Its limits (beams, seconds) must be in range. Its names are refused when no spelling could
-make them sense (control characters, blank, too long) and otherwise normalised: lower
-case, single spaces, and a simple plural or singular where only that form is in the
-catalogue ("tomatoes" -> "tomato", "olive" -> "olives"). Two names that normalise to one
+make them sense (control characters, blank, too long) and otherwise normalised: a name
+dressed as on a shopping list is read for its ingredient ("2 cups flour, sifted" -> "flour",
+`hybridplan.ingredient_lines`), then lower case, single spaces, and a simple plural or
+singular where only that form is in the catalogue ("tomatoes" -> "tomato", "olive" ->
+"olives"). Two names that normalise to one
 ingredient are an error, as two identical names are: the request is ambiguous about how
 much was meant, and guessing would hide a typo. Torch-free, so the command line can check
 a request before loading any model.
@@ -19,6 +21,7 @@ from dataclasses import dataclass
 from domains.cooking.catalogue import CATALOGUE
 from domains.core import MAX_INGREDIENTS
 from domains.errors import InvalidInputError
+from hybridplan.ingredient_lines import describes_only, shopping_list_name
 
 # Error messages echo at most this many characters of a name, so a pasted paragraph
 # cannot flood the terminal.
@@ -89,16 +92,26 @@ def _number_forms(text: str) -> tuple[str, ...]:
 
 def split_commas(names: Sequence[str]) -> tuple[list[str], list[str]]:
     """Each name with commas split into its parts, and a notice for each one split:
-    `-i "bread, turkey, ham"` is three ingredients, not one."""
+    `-i "bread, turkey, ham"` is three ingredients, not one. A part that only describes the
+    one before it stays with it: "flour, sifted" is one ingredient."""
     parts: list[str] = []
     notices: list[str] = []
     for name in names:
-        pieces = [p.strip() for p in name.split(",")] if "," in name else [name]
-        kept = [p for p in pieces if p]
-        if len(pieces) > 1:
+        kept = _with_their_notes(name.split(",")) if "," in name else [name]
+        if len(kept) > 1:
             notices.append(f"{shown(name)} read as {len(kept)} ingredients: {', '.join(map(repr, kept))}")
         parts.extend(kept)
     return parts, notices
+
+
+def _with_their_notes(pieces: Sequence[str]) -> list[str]:
+    joined: list[str] = []
+    for piece in (p.strip() for p in pieces):
+        if joined and describes_only(piece):
+            joined[-1] = f"{joined[-1]}, {piece}"
+        elif piece:
+            joined.append(piece)
+    return joined
 
 
 @dataclass(frozen=True)
@@ -122,7 +135,8 @@ def normal_request(recipe: object, ingredients: object) -> NormalRequest:
     first_spelling: dict[str, str] = {}
     renamed: dict[str, str] = {}
     for given in ingredients:
-        name = normal_name(check_name(given, "ingredient"))
+        checked = check_name(given, "ingredient")
+        name = normal_name(shopping_list_name(checked) or checked)
         if name in first_spelling:
             earlier = first_spelling[name]
             spellings = f" (as {shown(earlier)} and {shown(given)})" if earlier != given else ""

@@ -230,6 +230,32 @@ def test_split_commas_drops_empty_parts():
     assert split_commas(["a,, b,", "c"]) == (["a", "b", "c"], ["'a,, b,' read as 2 ingredients: 'a', 'b'"])
 
 
+def test_a_shopping_list_line_is_planned_as_its_ingredient(capsys):
+    lines = ["2 slices of bread", "3 tbsp peanut butter, divided", "jelly (strawberry)", "1 banana",
+             "honey to taste"]
+    code, out, err = run(capsys, "plan", "peanut butter and jelly sandwich", *ingredients_args(lines),
+                         "--format", "json")
+    report = json.loads(out)
+    assert code == 0 and report["ingredients"] == PBJ and err == ""
+    assert report["resolved"]["normalised"] == dict(zip(lines, PBJ, strict=True))
+    assert "stand_ins" not in report["resolved"]
+
+
+def test_a_note_after_a_comma_stays_with_its_ingredient():
+    assert split_commas(["flour, sifted", "butter, softened and cubed, salt", "salt, pepper"]) == (
+        ["flour, sifted", "butter, softened and cubed", "salt", "salt", "pepper"],
+        ["'butter, softened and cubed, salt' read as 2 ingredients: 'butter, softened and cubed', 'salt'",
+         "'salt, pepper' read as 2 ingredients: 'salt', 'pepper'"])
+
+
+def test_a_name_that_is_only_a_name_is_not_read_as_a_line():
+    # "half and half" starts like an amount and "hot sauce" like a description: both are names.
+    request = normal_request("x", ["half and half", "hot sauce", "egg yolk", "2 eggs"])
+    assert request.ingredients == ("half and half", "hot sauce", "egg yolk", "egg")
+    with pytest.raises(InvalidInputError, match="'egg' is given twice"):
+        normal_request("x", ["2 eggs", "egg"])
+
+
 def test_the_request_is_checked_without_a_model():
     with pytest.raises(InvalidInputError, match="ingredients must be a list"):
         normal_request("club sandwich", "bread")

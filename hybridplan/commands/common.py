@@ -31,8 +31,9 @@ def add_request_options(p: argparse.ArgumentParser, recipe_optional: bool = Fals
                    help='a recipe name, e.g. "chocolate brownie"; unknown names use '
                         'the nearest known recipe')
     p.add_argument("--ingredient", "-i", action="append", default=[], metavar="NAME",
-                   help='an ingredient at hand (repeat; "bread, ham" is read as two). Names are '
-                        "matched ignoring case, extra spaces and a plural ending")
+                   help='an ingredient at hand (repeat; "bread, ham" is read as two, "flour, sifted" '
+                        'as one). Names are matched ignoring case, extra spaces and a plural ending; '
+                        'a shopping-list line ("2 cups flour, sifted") is read as its ingredient')
     p.add_argument("--beams", type=int, default=3,
                    help=f"candidate plans to search when the greedy proposal does not verify, 1 to "
                         f"{MAX_BEAMS} (default 3)")

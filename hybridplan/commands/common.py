@@ -9,6 +9,7 @@ from pathlib import Path
 
 from domains.errors import InvalidInputError
 from hybridplan.request import MAX_BEAMS, check_limits, normal_request, split_commas
+from hybridplan.shopping_list import read_shopping_list
 
 OPTION_NAMES = ("--beams", "--time-limit", "--planner-seconds")
 
@@ -34,6 +35,10 @@ def add_request_options(p: argparse.ArgumentParser, recipe_optional: bool = Fals
                    help='an ingredient at hand (repeat; "bread, ham" is read as two, "flour, sifted" '
                         'as one). Names are matched ignoring case, extra spaces and a plural ending; '
                         'a shopping-list line ("2 cups flour, sifted") is read as its ingredient')
+    p.add_argument("--ingredients-file", type=Path, metavar="LIST",
+                   help="more ingredients at hand, a shopping list: one a line, as people write "
+                        'them (headings such as "Dairy:", bullets, checkboxes and amounts are read '
+                        'past); "-" reads standard input')
     p.add_argument("--beams", type=int, default=3,
                    help=f"candidate plans to search when the greedy proposal does not verify, 1 to "
                         f"{MAX_BEAMS} (default 3)")
@@ -44,10 +49,11 @@ def add_request_options(p: argparse.ArgumentParser, recipe_optional: bool = Fals
 
 
 def checked_ingredients(args: argparse.Namespace, planner_seconds: float = 0.0) -> list[str]:
-    """The `-i` names with commas split (a notice on stderr for each), every name and
-    limit checked as plan_and_verify will check them."""
+    """The `-i` names, then the `--ingredients-file` list's, with commas split (a notice on
+    stderr for each), every name and limit checked as plan_and_verify will check them."""
     check_limits(args.beams, args.time_limit, planner_seconds, OPTION_NAMES)
-    parts, notices = split_commas(args.ingredient)
+    listed = read_shopping_list(args.ingredients_file) if args.ingredients_file is not None else []
+    parts, notices = split_commas([*args.ingredient, *listed])
     for notice in notices:
         print(f"notice: {notice}", file=sys.stderr)
     if args.recipe is not None or parts:

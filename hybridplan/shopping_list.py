@@ -1,0 +1,75 @@
+"""A shopping list as people write it, read into the ingredients of a request.
+
+`hybridplan plan --ingredients-file FILE` reads one; each line is an ingredient (or several,
+split by commas, as `-i` splits them). What only lays the list out is read past: blank
+lines, comments ("# for Sunday"), headings ("Dairy:", "## Produce"), bullets and checkboxes
+("- [x] milk", "☐ eggs"), and the counts lists write beside a name ("2x eggs", "eggs x 2",
+read as "2 eggs"). What is left of a line is given as `-i` gives it: the request reads its
+amount and notes (`hybridplan.request`, "1/2 lb butter (softened)" is butter).
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+from pathlib import Path
+
+from domains.errors import InvalidInputError
+
+MAX_LIST_BYTES = 100_000  # some thousand lines, past any list of at most 500 ingredients
+STDIN = Path("-")
+
+_BULLET = re.compile(r"^(?:[-*+•·▪◦‣~]|\d+[.)])\s+")
+_CHECKBOX = re.compile(r"^(?:\[[ xX✓✔]?\]|[☐☑☒✓✔])\s*")
+_COUNT_BEFORE = re.compile(r"^(\d+)\s*[x×]\s+", re.IGNORECASE)  # "2x eggs"
+_COUNT_AFTER = re.compile(r"^(.*\S)\s+[x×]\s*(\d+)$", re.IGNORECASE)  # "eggs x 2"
+
+
+def read_shopping_list(path: Path) -> list[str]:
+    """The ingredients the list at `path` ("-": standard input) gives, in order;
+    InvalidInputError naming the file where it cannot be read or gives none."""
+    items = [item for item in map(list_item, _read(path).splitlines()) if item]
+    if not items:
+        raise InvalidInputError(f"{_shown(path)}: no ingredient in it (only blank lines, headings "
+                                f"or comments)")
+    return items
+
+
+def list_item(line: str) -> str | None:
+    """What `line` of a shopping list gives, or None where it only lays the list out."""
+    text = line.strip()
+    if not text or text.startswith("#"):
+        return None
+    text = _CHECKBOX.sub("", _BULLET.sub("", text)).strip()
+    if not text or text.endswith(":"):
+        return None
+    text = _COUNT_BEFORE.sub(r"\1 ", text)
+    after = _COUNT_AFTER.match(text)
+    return f"{after.group(2)} {after.group(1)}" if after else text
+
+
+def _read(path: Path) -> str:
+    data = sys.stdin.buffer.read(MAX_LIST_BYTES + 1) if path == STDIN else _file_bytes(path)
+    if len(data) > MAX_LIST_BYTES:
+        raise InvalidInputError(f"{_shown(path)}: more than {MAX_LIST_BYTES} bytes; a shopping list "
+                                f"is one ingredient a line")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        raise InvalidInputError(f"{_shown(path)}: not UTF-8 text (byte {error.start})") from None
+
+
+def _file_bytes(path: Path) -> bytes:
+    if not path.exists():
+        raise InvalidInputError(f"{path}: no such file")
+    if not path.is_file():
+        raise InvalidInputError(f"{path}: not a file")
+    try:
+        with path.open("rb") as file:
+            return file.read(MAX_LIST_BYTES + 1)
+    except OSError as error:
+        raise InvalidInputError(f"{path}: cannot be read ({error.strerror})") from None
+
+
+def _shown(path: Path) -> str:
+    return "standard input" if path == STDIN else str(path)

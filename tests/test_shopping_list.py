@@ -1,0 +1,84 @@
+"""A shopping list as people write it plans as the same names given one by one."""
+
+from __future__ import annotations
+
+import io
+import json
+import sys
+
+import pytest
+
+from domains.errors import InvalidInputError
+from hybridplan.cli import main
+from hybridplan.shopping_list import MAX_LIST_BYTES, list_item, read_shopping_list
+
+PBJ = ["bread", "peanut butter", "jelly", "banana", "honey"]
+LIST = """# lunch for two
+Bakery:
+- [ ] 4 slices of bread
+
+## Spreads
+* 3 tbsp peanut butter, divided
+[x] jelly (strawberry)
+2x bananas
+☐ honey to taste
+"""
+
+
+@pytest.mark.parametrize("line, item", [
+    ("", None), ("   ", None), ("# for Sunday", None), ("## Produce", None), ("Dairy:", None),
+    ("- [ ]", None), ("milk", "milk"), ("- milk", "milk"), ("* milk", "milk"), ("• milk", "milk"),
+    ("1. milk", "milk"), ("- [x] milk", "milk"), ("[ ] milk", "milk"), ("☐ 2 eggs", "2 eggs"),
+    ("2x eggs", "2 eggs"), ("eggs x 2", "2 eggs"), ("eggs ×2", "2 eggs"),
+    ("1.5 cups flour", "1.5 cups flour"), ("salt, pepper", "salt, pepper"), ("- xanthan gum", "xanthan gum"),
+])
+def test_a_line_gives_its_item_and_layout_gives_none(line, item):
+    assert list_item(line) == item
+
+
+def plan_json(capsys, *argv: str) -> tuple[int, dict, str]:
+    code = main(["plan", "peanut butter and jelly sandwich", *argv, "--format", "json"])
+    out, err = capsys.readouterr()
+    return code, json.loads(out), err
+
+
+def test_a_list_file_plans_as_its_names_given_one_by_one(capsys, tmp_path):
+    listed = tmp_path / "list.txt"
+    listed.write_text(LIST)
+    code, from_list, err = plan_json(capsys, "--ingredients-file", str(listed))
+    assert code == 0 and err == ""
+    assert from_list["ingredients"] == PBJ
+    assert "stand_ins" not in from_list["resolved"]
+    _, by_name, _ = plan_json(capsys, *[arg for name in PBJ for arg in ("-i", name)])
+    assert from_list["steps"] == by_name["steps"] and from_list["status"] == by_name["status"]
+
+
+def test_a_list_on_standard_input_adds_to_the_names_given(capsys, monkeypatch):
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(b"jelly\n- banana\nhoney\n")))
+    code, report, _ = plan_json(capsys, "-i", "bread, peanut butter", "--ingredients-file", "-")
+    assert code == 0 and report["ingredients"] == PBJ
+
+
+@pytest.mark.parametrize("content, says", [
+    (None, "no such file"),
+    ("folder", "not a file"),
+    (b"# only a comment\n\nDairy:\n", "no ingredient in it"),
+    (b"milk\n\xff\xfe eggs\n", "not UTF-8 text (byte 5)"),
+    (b"milk\n" * (MAX_LIST_BYTES // 5 + 1), f"more than {MAX_LIST_BYTES} bytes"),
+])
+def test_a_list_that_cannot_be_read_is_named(tmp_path, content, says):
+    path = tmp_path / "list.txt"
+    if content == "folder":
+        path.mkdir()
+    elif content is not None:
+        path.write_bytes(content)
+    with pytest.raises(InvalidInputError) as caught:
+        read_shopping_list(path)
+    assert str(caught.value).startswith(str(path)) and says in str(caught.value)
+
+
+def test_a_bad_list_exits_2_with_one_line_before_any_model_loads(capsys, tmp_path):
+    absent = tmp_path / "absent.txt"
+    code = main(["plan", "club sandwich", "--ingredients-file", str(absent)])
+    _, err = capsys.readouterr()
+    assert code == 2 and err.splitlines() == [f"hybridplan plan: error: {absent}: no such file"]

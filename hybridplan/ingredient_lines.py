@@ -150,6 +150,7 @@ def describes_only(text: str) -> bool:
     return all(w in ("and", "or") or w in PREPARATION_WORDS or w in SIZE_WORDS for w in words)
 
 
+@lru_cache(maxsize=4096)  # every request's every name comes here, and names repeat
 def shopping_list_name(text: str) -> str | None:
     """The ingredient an amount, a note or an aside dresses up ("2 cups flour, sifted",
     "1/2 lb butter (softened)", "salt to taste"): its name, or None where `text` has none of

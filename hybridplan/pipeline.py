@@ -24,6 +24,8 @@ from domains.cooking.substitutions import ROLES, rename_ingredients
 from domains.core import Subgoal, Verdict
 from domains.errors import UnknownNameError
 from domains.pddl.compile import CompiledProblem, compile_recipe
+from domains.pddl.schemas import asked_affordances
+from domains.pddl.world import AffordanceLookup
 from domains.recipe import Recipe
 from hybridplan.report import FAILED, REPAIRED, VERIFIED, PlanReport, StepReport
 from hybridplan.request import check_limits, normal_request, shown
@@ -40,6 +42,8 @@ from verify.symbolic import validate
 if TYPE_CHECKING:  # learning imports the intake and the lifter: loaded only when a text is given
     from hybridplan.learning import Learned
 
+# (ingredient, {(affordance, the state it is granted in, None: any)}): a recipe file's own word
+Asks = frozenset[tuple[str, frozenset[tuple[str, str | None]]]]
 # An ingredient nothing in the recipe stands for, below this similarity to every missing
 # one, is an extra: it must end up in the finished dish.
 MIN_STAND_IN_SIMILARITY = 0.4
@@ -64,12 +68,39 @@ class FittedRecipe:
     extras: tuple[str, ...]  # given ingredients the recipe has no place for
     resolution: Resolution
     original: Recipe  # the recipe as known, before the fitting
+    own_asks: Asks = frozenset()  # what a recipe file does to its own ingredients (`_own_asks`)
 
     def affordances(self, name: str) -> frozenset[str] | None:
-        """What an ingredient affords; one outside the catalogue affords what its nearest
-        catalogue entry does."""
-        match = self.resolution.typed_by.get(name)
-        return affordances_of(match.name if match else name)
+        """What an ingredient affords in any state (`affordance_lookup`)."""
+        return affordance_lookup(self.typing, self.own_asks)(name)
+
+    @property
+    def typing(self) -> frozenset[tuple[str, str]]:
+        """(ingredient outside the catalogue, the catalogue entry it is typed as)."""
+        return frozenset((name, match.name) for name, match in self.resolution.typed_by.items() if match)
+
+
+def affordance_lookup(typing: frozenset[tuple[str, str]], own_asks: Asks) -> AffordanceLookup:
+    """What an ingredient affords in any state: its catalogue record's affordances (one
+    outside the catalogue, its nearest entry's), and what its own recipe does to it as it
+    starts. A recipe file from elsewhere may ask more of an ingredient than the catalogue
+    grants (FOON pours whole potatoes from the bag); where the ingredient is the recipe's
+    own, the recipe is the cook's word for it. A stand-in has its own record only."""
+    nearest = dict(typing)
+    asks = {x: frozenset(a for a, state in pairs if state is None) for x, pairs in own_asks}
+
+    def affords(name: str) -> frozenset[str] | None:
+        found = affordances_of(nearest.get(name, name))
+        return found if found is None or name not in asks else found | asks[name]
+
+    return affords
+
+
+def granted_when(own_asks: Asks) -> dict[str, frozenset[tuple[str, str]]]:
+    """What a recipe file grants its own ingredients in a state only, as it did them: the
+    lemon it sprinkled once sliced is sprinkled sliced, never whole (World.granted_when)."""
+    return {x: frozenset((a, state) for a, state in pairs if state is not None) for x, pairs in own_asks
+            if any(state is not None for _, state in pairs)}
 
 
 def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
@@ -107,7 +138,8 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
     if isinstance(recipe, Recipe):
         template, recipe = recipe, recipe.name
         ingredients = ingredients or template.ingredients
-    request = normal_request(recipe, ingredients)
+    request = normal_request(recipe, ingredients, CATALOGUE if template is None
+                             else {*CATALOGUE, *template.ingredients})
     recipe, ingredients = request.recipe, list(request.ingredients)
     check_limits(beams, time_limit, planner_seconds)
     kitchen = kitchen or DEFAULT_KITCHEN
@@ -124,9 +156,9 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
     fitted = _fitted(recipe, tuple(ingredients), resolver or default_resolver(), template)
     lap("resolve")
     normalised = {"normalised": request.renamed} if request.renamed else {}
-    origin = _origin(template)
-    report = dict(recipe=recipe, ingredients=tuple(ingredients),
-                  resolved={**normalised, **origin, **fitted.resolution.to_dict()}, timings=timings)
+    asks = {"recipe_asks": _asks_shown(fitted.own_asks)} if fitted.own_asks else {}
+    report = dict(recipe=recipe, ingredients=tuple(ingredients), timings=timings,
+                  resolved={**normalised, **_origin(template), **fitted.resolution.to_dict(), **asks})
     if not fitted.recipe.ingredients:
         return PlanReport(status=FAILED, steps=(), reason=_nothing_kept(fitted), **report)
     lost = [m for m in main_ingredients(fitted.original) if m in fitted.resolution.omitted]
@@ -241,17 +273,16 @@ def compiled_problem(fitted: FittedRecipe, kitchen: Kitchen, places: frozenset[s
     """compile_recipe of the fitted recipe in `kitchen` with the kitchen objects `places`,
     shared by the calls that ask for the same: a compiled problem keeps what validating
     it grounded, so a request seen before compiles and validates warm."""
-    typed_by = frozenset((name, match.name) for name, match in fitted.resolution.typed_by.items() if match)
-    return _compiled(fitted.recipe, kitchen, typed_by, places)
+    return _compiled(fitted.recipe, kitchen, fitted.typing, fitted.own_asks, places)
 
 
 @lru_cache(maxsize=32)
-def _compiled(recipe: Recipe, kitchen: Kitchen, typed_by: frozenset[tuple[str, str]],
+def _compiled(recipe: Recipe, kitchen: Kitchen, typing: frozenset[tuple[str, str]], own_asks: Asks,
               places: frozenset[str]) -> CompiledProblem:
-    """One compiled problem per key; `typed_by` maps an ingredient outside the catalogue to
-    the catalogue entry whose affordances it takes (FittedRecipe.affordances)."""
-    nearest = dict(typed_by)
-    return compile_recipe(recipe, kitchen, lambda name: affordances_of(nearest.get(name, name)), (), places)
+    """One compiled problem per key, its ingredients affording what `affordance_lookup` and
+    `granted_when` say."""
+    return compile_recipe(recipe, kitchen, affordance_lookup(typing, own_asks), (), places,
+                          granted_when(own_asks))
 
 
 @lru_cache(maxsize=64)
@@ -297,7 +328,27 @@ def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver,
                             not_stand_ins=_unlike_kinds(extras, omitted, resolver, typed_by),
                             unused=tuple(extras))
     fitted = omit_ingredients(rename_ingredients(template, renamed), omitted)
-    return FittedRecipe(fitted, template.name, tuple(extras), resolution, template)
+    return FittedRecipe(fitted, template.name, tuple(extras), resolution, template,
+                        _own_asks(known, [i for i in own if i not in renamed and i not in omitted], typed_by))
+
+
+def _own_asks(recipe: Recipe | None, kept: list[str], typed_by: dict[str, Match]) -> Asks:
+    """For a recipe from a file, what its own steps do to its own ingredients beyond their
+    catalogue records, and in which state (`asked_affordances`); nothing for the knowledge
+    base's recipes, which keep to the catalogue (as learned ones do: the filter judged them
+    on its terms)."""
+    if recipe is None:
+        return frozenset()
+    typing = frozenset((name, match.name) for name, match in typed_by.items() if match)
+    asked = asked_affordances(recipe.subgoals, set(kept), affordance_lookup(typing, frozenset()))
+    return frozenset(asked.items())
+
+
+def _asks_shown(own_asks: Asks) -> dict[str, list[str]]:
+    """A recipe file's own word on its ingredients, for the report: {"lemon": ["sprinklable
+    when cut"]}."""
+    return {x: sorted(a if state is None else f"{a} when {state}" for a, state in pairs)
+            for x, pairs in sorted(own_asks)}
 
 
 def _kind(name: str, typed_by: dict[str, Match]) -> str | None:

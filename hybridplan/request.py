@@ -121,10 +121,12 @@ class NormalRequest:
     renamed: dict[str, str]  # a given name -> its normal form, where the two differ
 
 
-def normal_request(recipe: object, ingredients: object) -> NormalRequest:
-    """The request with every name checked and normalised (the same bounds as
-    `learned.decode.check_request`, which checks what reaches the proposer directly);
-    InvalidInputError naming the first bad name, or the two that became one ingredient."""
+def normal_request(recipe: object, ingredients: object, known: Collection[str] = CATALOGUE) -> NormalRequest:
+    """The request with every name checked and normalised towards `known` (the catalogue,
+    and a recipe file's own names where one is planned: its "raisin" stays "raisin"), with
+    the same bounds as `learned.decode.check_request`, which checks what reaches the
+    proposer directly; InvalidInputError naming the first bad name, or the two that became
+    one ingredient."""
     recipe = check_name(recipe, "recipe name")
     if isinstance(ingredients, (str, bytes)) or not isinstance(ingredients, Sequence):
         raise InvalidInputError(f"ingredients must be a list of names, got {shown(ingredients)}")
@@ -135,8 +137,7 @@ def normal_request(recipe: object, ingredients: object) -> NormalRequest:
     first_spelling: dict[str, str] = {}
     renamed: dict[str, str] = {}
     for given in ingredients:
-        checked = check_name(given, "ingredient")
-        name = normal_name(shopping_list_name(checked) or checked)
+        name = _normal_ingredient(check_name(given, "ingredient"), known)
         if name in first_spelling:
             earlier = first_spelling[name]
             spellings = f" (as {shown(earlier)} and {shown(given)})" if earlier != given else ""
@@ -145,6 +146,13 @@ def normal_request(recipe: object, ingredients: object) -> NormalRequest:
         if name != given:
             renamed[given] = name
     return NormalRequest(" ".join(recipe.lower().split()), tuple(first_spelling), renamed)
+
+
+def _normal_ingredient(given: str, known: Collection[str]) -> str:
+    plain = " ".join(given.lower().split())
+    if plain in known:
+        return plain  # a known name is never read as a shopping-list line
+    return normal_name(shopping_list_name(given) or given, known)
 
 
 def check_limits(beams: object, time_limit: object, planner_seconds: object,

@@ -52,3 +52,52 @@ O\tpot\t0
 S\tcontains\t{lemon}
 //
 """
+
+# Potatoes poured whole from a bag into a pot (FOON pours what a cook tips out of a bag;
+# the catalogue pours no potato), then boiled: a recipe that asks more than the catalogue.
+POURED_POTATOES = """\
+O\tpotato\t1
+S\twhole
+S\tin\t[bag]
+O\tbag\t0
+S\tcontains\t{potato}
+O\tpot\t0
+S\tempty
+M\tpour\t<Assumed>
+O\tpotato\t1
+S\twhole
+S\tin\t[pot]
+O\tbag\t0
+S\tempty
+O\tpot\t0
+S\tcontains\t{potato}
+//
+O\tpot\t1
+S\tcontains\t{potato}
+O\tstove\t0
+S\toff
+M\tpick-and-place\t<Assumed>
+O\tpot\t1
+S\ton\t[stove]
+S\tcontains\t{potato}
+//
+O\tstove\t1
+S\toff
+M\tturn on\t<Assumed>
+O\tstove\t1
+S\ton
+//
+O\tpotato\t1
+S\twhole
+S\tin\t[pot]
+O\tpot\t0
+S\ton\t[stove]
+S\tcontains\t{potato}
+O\tstove\t0
+S\ton
+M\tboil\t<Assumed>
+O\tpotato\t1
+S\tboiled
+S\tin\t[pot]
+//
+"""

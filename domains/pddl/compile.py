@@ -8,7 +8,7 @@ FOON uses, the initial kitchen state and the finished dish as the goal.
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from unified_planning.model import InstantaneousAction, Object, Problem, ProblemKind
@@ -167,14 +167,16 @@ def pddl_name(name: str) -> str:
 
 
 def compile_recipe(recipe: Recipe, kitchen: Kitchen, affordances: AffordanceLookup | None = None,
-                   extra_items: Iterable[str] = (), extra_places: Iterable[str] = ()) -> CompiledProblem:
-    """The planning problem of `recipe` in `kitchen`. Raises UnsupportedMotionError for a
-    motion no skill covers, CompileError when the recipe leaves nothing to achieve."""
+                   extra_items: Iterable[str] = (), extra_places: Iterable[str] = (),
+                   granted_when: Mapping[str, frozenset[tuple[str, str]]] | None = None) -> CompiledProblem:
+    """The planning problem of `recipe` in `kitchen` (`build_world` says what the rest
+    are). Raises UnsupportedMotionError for a motion no skill covers, CompileError when
+    the recipe leaves nothing to achieve."""
     if not recipe.subgraph.units:
         raise CompileError(f"recipe {recipe.name!r} has no steps left")
     for index, unit in enumerate(recipe.subgraph.units):
         unit_skills(unit, f"{recipe.name}, unit {index + 1}")
-    world = build_world(recipe.reading, kitchen, affordances, extra_items, extra_places)
+    world = build_world(recipe.reading, kitchen, affordances, extra_items, extra_places, granted_when)
     return compile_world(world)
 
 
@@ -201,7 +203,9 @@ def compile_world(world: World) -> CompiledProblem:
 def _facts(world: World, objects: dict[str, Object]) -> Facts:
     products = {objects[p]: tuple(objects[c] for c in sorted(cs) if c in objects)
                 for p, cs in sorted(world.products.items())}
-    return Facts(products, tuple(objects[name] for name in sorted(world.heat_sources)))
+    granted = tuple((objects[x], affordance, state) for x, pairs in sorted(world.granted_when.items())
+                    for affordance, state in sorted(pairs))
+    return Facts(products, tuple(objects[name] for name in sorted(world.heat_sources)), granted)
 
 
 def _objects(world: World, v: Vocabulary, reserved: set[str]) -> tuple[dict[str, Object], dict[str, str]]:

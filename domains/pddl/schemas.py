@@ -38,6 +38,7 @@ cheapest to expand), and heating, mixing and closing reach the foods in a vessel
 
 from __future__ import annotations
 
+from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass
 
 from unified_planning.model import Fluent, InstantaneousAction, Object, Variable
@@ -52,6 +53,7 @@ from unified_planning.shortcuts import (
     UserType,
 )
 
+from domains.core import Subgoal
 from domains.skills import MOVING_SKILLS, TOOL_SKILLS
 
 PRIMARY_ORDER = ("switch", "open", "pour", "scoop", "sprinkle", "pick-and-place", "spread",
@@ -108,6 +110,7 @@ class Facts:
 
     products: dict[Object, tuple[Object, ...]]
     heat_sources: tuple[Object, ...]
+    granted_when: tuple[tuple[Object, str, str], ...] = ()  # (item, affordance, state): World's
 
 
 def make_vocabulary() -> Vocabulary:
@@ -176,7 +179,7 @@ def make_action(skills: tuple[str, ...], v: Vocabulary, facts: Facts) -> Instant
             action.add_precondition(v.equipped[skill]())
         if skill in AFFORDANCE_OF:
             action.add_precondition(Or(v.product(x), v.affords[AFFORDANCE_OF[skill]](x),
-                                       *_pours_anyway(skill, x, v)))
+                                       *_pours_anyway(skill, x, v), *_granted_when(skill, x, v, facts)))
     _add_effects(action, skills, primary, x, t, r, v)
     return action
 
@@ -241,6 +244,39 @@ def _creatable(x, t, v: Vocabulary, facts: Facts):
             continue  # a mixture is made where its parts lie, never poured into being
         cases.append(And(Equals(x, product), Not(v.exists(product)), *ready))
     return Or(*cases) if cases else FALSE()
+
+
+def asked_affordances(plan: Sequence[Subgoal], items: Collection[str],
+                      affords: Callable[[str], frozenset[str] | None]
+                      ) -> dict[str, frozenset[tuple[str, str | None]]]:
+    """What `plan` does to each of `items` that neither its affordances (`affords`; None:
+    unrestricted) nor its state grants by the rules of `_pours_anyway`, each with the state
+    the item was last brought to before (None: as it started). FOON pours whole potatoes
+    (pourable, None) and sprinkles the lemon it sliced (sprinklable, cut), which the
+    catalogue grants neither; pouring the butter it melted asks nothing more."""
+    asked: dict[str, set[tuple[str, str | None]]] = {}
+    states: dict[str, list[str]] = {}  # an item's states in the order it gained them
+    for subgoal in plan:
+        x = subgoal.object
+        granted = affords(x) if x in items else None
+        had = states.get(x, [])
+        for skill in subgoal.actions:
+            need = AFFORDANCE_OF.get(skill)
+            if granted is None or need is None or need in granted:
+                continue
+            melted = skill in ("pour", "scoop") and "cooked" in had
+            if not melted and not (skill == "pour" and "crackable" in granted):
+                asked.setdefault(x, set()).add((need, had[-1] if had else None))
+        states.setdefault(x, []).extend(SKILL_STATE[a] for a in subgoal.actions
+                                        if a in SKILL_STATE and SKILL_STATE[a] not in had)
+    return {x: frozenset(needs) for x, needs in asked.items()}
+
+
+def _granted_when(skill: str, x, v: Vocabulary, facts: Facts) -> tuple:
+    """The items the recipe grants the skill's affordance in a state, each in that state."""
+    need = AFFORDANCE_OF[skill]
+    return tuple(And(Equals(x, item), v.has(x, v.states[state]))
+                 for item, affordance, state in facts.granted_when if affordance == need)
 
 
 def _pours_anyway(skill: str, x, v: Vocabulary) -> tuple:

@@ -61,6 +61,9 @@ class World:
     goal_locations: Mapping[str, Place]
     goal_states: frozenset[tuple[str, str]]
     aliases: Mapping[str, str] = field(default_factory=dict)  # label -> first instance
+    # item -> (affordance, state): what its recipe grants it once in that state (a lemon sliced
+    # is sprinkled); `hybridplan.pipeline` reads them off a recipe file's own steps
+    granted_when: Mapping[str, frozenset[tuple[str, str]]] = field(default_factory=dict)
 
     def resolve(self, label: str) -> str | None:
         """The instance a label names, or None when the world has no such thing."""
@@ -74,9 +77,11 @@ AffordanceLookup = Callable[[str], frozenset[str] | None]
 
 def build_world(reading: Reading, kitchen: Kitchen,
                 affordances: AffordanceLookup | None = None,
-                extra_items: Iterable[str] = (), extra_places: Iterable[str] = ()) -> World:
+                extra_items: Iterable[str] = (), extra_places: Iterable[str] = (),
+                granted_when: Mapping[str, frozenset[tuple[str, str]]] | None = None) -> World:
     """The world of a recipe's `reading` in `kitchen`. `affordances(name)` gives an
-    ingredient's affordances (None: unknown, unrestricted); `extra_items` are ingredients
+    ingredient's affordances (None: unknown, unrestricted), `granted_when` those it has in a
+    state only (World.granted_when); `extra_items` are ingredients
     at hand that the recipe does not name (they start on the table and must end in the
     finished dish); `extra_places` are kitchen objects to include though the recipe does
     not use them (a proposal may)."""
@@ -135,6 +140,8 @@ def build_world(reading: Reading, kitchen: Kitchen,
         | {place(where, label) for label, where in _cut_places(reading)},
         tools={n: tool_skills(n) for n in kinds if tool_skills(n)},
         affordances=_affordance_table(kinds, products, affordances),
+        granted_when={x: pairs for x, pairs in (granted_when or {}).items()
+                      if kinds.get(x) == ITEM and x not in products},
         goal_locations=goal_locations,
         goal_states=goal_states,
         aliases={label: inst for (label, owner), inst in instances.items() if owner is None},

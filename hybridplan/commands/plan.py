@@ -1,8 +1,8 @@
 """`hybridplan plan RECIPE --ingredient NAME ...`: propose, validate, repair and report one plan.
 
 `hybridplan plan --recipe-file FILE [-i NAME ...]` plans a recipe the knowledge base lacks:
-a FOON file that `hybridplan learn` wrote, or a recipe as text, learned first (see `learn`);
-without `-i`, with the recipe's own ingredients.
+a FOON file (one of FOON-111's, anyone's, or one `hybridplan learn` wrote), or a recipe as
+text, learned first (see `learn`); without `-i`, with the recipe's own ingredients.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ def register(p: argparse.ArgumentParser) -> None:
     p.description = __doc__
     add_request_options(p, recipe_optional=True)
     p.add_argument("--recipe-file", type=Path, metavar="FILE",
-                   help="plan the recipe in FILE (a learned FOON file, or a recipe as text) "
+                   help="plan the recipe in FILE (a FOON file, or a recipe as text) "
                         "instead of a known one")
     add_converter_options(p)
     p.add_argument("--format", choices=("text", "md", "json"), default="text",
@@ -77,12 +77,15 @@ def _is_learned(recipe: object) -> bool:
 def _recipe_from_file(args: argparse.Namespace):
     """The Recipe in `--recipe-file`: read when `learn` wrote it, else learned from its text
     now (the Learned result itself when the filter accepted no conversion)."""
+    from hybridplan.foon_file import is_foon_file, read_foon_file
     from hybridplan.intake import read_recipe_texts
     from hybridplan.learning import LearnOptions, is_recipe_file, learn_recipe, read_learned, with_header
 
     path = args.recipe_file
     if is_recipe_file(path):
         return read_learned(path)
+    if is_foon_file(path):
+        return read_foon_file(path)
     texts = read_recipe_texts(path, url=args.url)
     if len(texts) != 1:
         raise InvalidInputError(f"--recipe-file {path}: holds {len(texts)} recipes; plan one at a "

@@ -316,7 +316,10 @@ def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver,
     typed_by = {i: resolver.nearest(i, list(CATALOGUE)) for i in unknown} | _recorded_typing(known, unknown,
                                                                                           resolver)
     open_slots = [m for m in missing if m not in renamed]
-    for extra, match in _same_kind_pairs(extras, open_slots, resolver, typed_by).items():
+    # a recipe file's own names outside the catalogue are of their nearest entry's kind too
+    kinds_by = typed_by | {m: resolver.nearest(m, list(CATALOGUE)) for m in open_slots
+                           if m not in CATALOGUE and m not in typed_by}
+    for extra, match in _same_kind_pairs(extras, open_slots, resolver, kinds_by).items():
         # A recipe matched by title has no ingredient list of the request's to keep to:
         # every given ingredient takes the place of the most similar missing one of its kind.
         if match.similarity >= MIN_STAND_IN_SIMILARITY or title_match is not None:
@@ -325,7 +328,7 @@ def fit_recipe(name: str, ingredients: list[str], resolver: NameResolver,
     omitted = tuple(m for m in missing if m not in renamed)
     resolution = Resolution(recipe=title_match, stand_ins={new: old for old, new in renamed.items()},
                             omitted=omitted, typed_by=typed_by,
-                            not_stand_ins=_unlike_kinds(extras, omitted, resolver, typed_by),
+                            not_stand_ins=_unlike_kinds(extras, omitted, resolver, kinds_by),
                             unused=tuple(extras))
     fitted = omit_ingredients(rename_ingredients(template, renamed), omitted)
     return FittedRecipe(fitted, template.name, tuple(extras), resolution, template,

@@ -7,6 +7,7 @@ import json
 
 import pytest
 
+from domains.cooking.catalogue import CATALOGUE
 from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.core import Subgoal
 from domains.pddl.compile import compile_recipe
@@ -107,3 +108,11 @@ def test_a_recipe_files_own_spelling_is_kept(foon_file):
     recipe = read_foon_file(foon_file("raisins.txt", CUT_AND_SPRINKLED_LEMON.replace("lemon", "raisin")))
     report = plan_and_verify(recipe)
     assert report.ingredients == ("raisin",) and "omitted" not in report.resolved
+
+
+def test_a_recipe_files_own_unknown_ingredient_takes_a_stand_in_of_its_kind(foon_file):
+    text = POURED_POTATOES.replace("potato", "fingerling potato")
+    recipe = read_foon_file(foon_file("fingerlings.txt", text))
+    assert "fingerling potato" not in CATALOGUE and CATALOGUE["potato"].kind == "vegetable"
+    fitted = _fitted(recipe, ["potato"])
+    assert fitted.resolution.stand_ins == {"potato": "fingerling potato"}

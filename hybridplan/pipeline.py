@@ -23,9 +23,10 @@ from domains.cooking.recipes import load_recipes
 from domains.cooking.substitutions import ROLES, rename_ingredients
 from domains.core import Subgoal, Verdict
 from domains.errors import UnknownNameError
+from domains.kinds import ITEM
 from domains.pddl.compile import CompiledProblem, compile_recipe
 from domains.pddl.schemas import asked_affordances
-from domains.pddl.world import AffordanceLookup
+from domains.pddl.world import AffordanceLookup, World
 from domains.recipe import Recipe
 from hybridplan.report import FAILED, REPAIRED, VERIFIED, PlanReport, StepReport
 from hybridplan.request import check_limits, normal_request, shown
@@ -126,7 +127,7 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
     A recipe the knowledge base lacks is planned from a `Recipe` (one `hybridplan learn`
     wrote, read with `read_learned`) or from `recipe_text` (a recipe as text, learned
     first with `converter`, by default the rule-based one); without `ingredients`
-    it is planned with its own."""
+    it is planned with its own, and has at hand all the food its file lays out."""
     template: Recipe | None = None
     if recipe_text is not None:
         from hybridplan.learning import learn_text
@@ -135,6 +136,8 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
         if learned.recipe is None:
             return unlearned_report(learned, ingredients)
         recipe = learned.recipe
+    # planned with its own ingredients, a recipe file has at hand all it starts with
+    all_at_hand = isinstance(recipe, Recipe) and not ingredients
     if isinstance(recipe, Recipe):
         template, recipe = recipe, recipe.name
         ingredients = ingredients or template.ingredients
@@ -182,7 +185,8 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
     checks = MotionRequest(motion, snapshots, kitchen, deadline, verbose)
 
     def sense_in(problem: CompiledProblem, plan: Sequence[Subgoal]) -> SenseReport:
-        return check_sense(problem.world, plan, allowed, fitted.recipe.subgoals)
+        at_hand = _starting_items(problem.world) if all_at_hand else set()
+        return check_sense(problem.world, plan, allowed | at_hand, fitted.recipe.subgoals)
 
     # Greedy first: most requests verify on the greedy proposal, which costs a third of a
     # beam search; the beams are searched only when it does not verify.
@@ -345,6 +349,13 @@ def _own_asks(recipe: Recipe | None, kept: list[str], typed_by: dict[str, Match]
     typing = frozenset((name, match.name) for name, match in typed_by.items() if match)
     asked = asked_affordances(recipe.subgoals, set(kept), affordance_lookup(typing, frozenset()))
     return frozenset(asked.items())
+
+
+def _starting_items(world: World) -> set[str]:
+    """The food a recipe's world holds from the start: its ingredients, and what its
+    reading does not count among them though the file lays it out (FOON's egg shell,
+    napkin)."""
+    return {x for x, kind in world.kinds.items() if kind == ITEM and x not in world.products}
 
 
 def _asks_shown(own_asks: Asks) -> dict[str, list[str]]:

@@ -101,3 +101,26 @@ S\tboiled
 S\tin\t[pot]
 //
 """
+
+# Bread on a plate, and a napkin laid beside it: the file lays the napkin out, though its
+# reading counts no napkin among the ingredients.
+BREAD_AND_NAPKIN = """\
+O\tbread\t1
+S\tsliced
+S\tin\t[bag]
+O\tplate\t0
+S\tempty
+M\tpick-and-place\t<Assumed>
+O\tbread\t1
+S\tsliced
+S\ton\t[plate]
+//
+O\tnapkin\t1
+S\ton\t[table]
+O\tplate\t0
+S\tcontains\t{bread}
+M\tpick-and-place\t<Assumed>
+O\tnapkin\t1
+S\ton\t[plate]
+//
+"""

@@ -12,7 +12,7 @@ from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.core import Subgoal
 from domains.pddl.compile import compile_recipe
 from domains.pddl.schemas import asked_affordances
-from foon_samples import CUT_AND_SPRINKLED_LEMON, POURED_POTATOES
+from foon_samples import BREAD_AND_NAPKIN, CUT_AND_SPRINKLED_LEMON, POURED_POTATOES
 from hybridplan.cli import main
 from hybridplan.foon_file import is_foon_file, read_foon_file
 from hybridplan.pipeline import (
@@ -116,3 +116,11 @@ def test_a_recipe_files_own_unknown_ingredient_takes_a_stand_in_of_its_kind(foon
     assert "fingerling potato" not in CATALOGUE and CATALOGUE["potato"].kind == "vegetable"
     fitted = _fitted(recipe, ["potato"])
     assert fitted.resolution.stand_ins == {"potato": "fingerling potato"}
+
+
+def test_planned_with_its_own_ingredients_a_file_has_all_it_lays_out(foon_file):
+    recipe = read_foon_file(foon_file("bread_and_napkin.txt", BREAD_AND_NAPKIN))
+    assert recipe.ingredients == ("bread",)
+    assert plan_and_verify(recipe).status in (VERIFIED, REPAIRED)
+    given = plan_and_verify(recipe, ["bread"])  # a request that names its food only
+    assert given.status == "failed" and "'napkin' is neither in the request" in given.reason

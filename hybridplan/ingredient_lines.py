@@ -155,6 +155,9 @@ def shopping_list_name(text: str) -> str | None:
     """The ingredient an amount, a note or an aside dresses up ("2 cups flour, sifted",
     "1/2 lb butter (softened)", "salt to taste"): its name, or None where `text` has none of
     them (a plain name is left to the caller's normalising) or names nothing."""
+    after_comma = _take_parentheses(text.partition(",")[2])[0]  # asides say nothing of names
+    if after_comma and not all(describes_only(p) for p in after_comma.split(",") if p.strip()):
+        return None  # "salt, pepper" is two names, not salt noted "pepper"
     line = parse_ingredient_line(text)
     aside = re.search(r"[(\[,]", text) or TRAILING_QUALIFIERS.search(text.lower())
     dressed = line.quantity is not None or aside

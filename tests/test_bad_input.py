@@ -250,8 +250,10 @@ def test_a_note_after_a_comma_stays_with_its_ingredient():
 
 def test_a_name_that_is_only_a_name_is_not_read_as_a_line():
     # "half and half" starts like an amount and "hot sauce" like a description: both are names.
-    request = normal_request("x", ["half and half", "hot sauce", "egg yolk", "2 eggs"])
-    assert request.ingredients == ("half and half", "hot sauce", "egg yolk", "egg")
+    request = normal_request("x", ["half and half", "hot sauce", "egg yolk", "2 eggs", "salt, pepper",
+                                   "1 onion, chopped (about 1 cup)"])
+    # "salt, pepper" names two things: read as salt noted "pepper", the pepper would be lost
+    assert request.ingredients == ("half and half", "hot sauce", "egg yolk", "egg", "salt, pepper", "onion")
     with pytest.raises(InvalidInputError, match="'egg' is given twice"):
         normal_request("x", ["2 eggs", "egg"])
 

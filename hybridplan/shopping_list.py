@@ -2,10 +2,11 @@
 
 `hybridplan plan --ingredients-file FILE` reads one; each line is an ingredient (or several,
 split by commas, as `-i` splits them). What only lays the list out is read past: blank
-lines, comments ("# for Sunday"), headings ("Dairy:", "## Produce"), bullets and checkboxes
-("- [x] milk", "☐ eggs"), and the counts lists write beside a name ("2x eggs", "eggs x 2",
-read as "2 eggs"). What is left of a line is given as `-i` gives it: the request reads its
-amount and notes (`hybridplan.request`, "1/2 lb butter (softened)" is butter).
+lines, comments ("# for Sunday"), headings ("Dairy:", "## Produce", a shop's aisle on its
+own: "Bakery"), bullets and checkboxes ("- [x] milk", "☐ eggs"), and the counts lists
+write beside a name ("2x eggs", "eggs x 2", read as "2 eggs"). What is left of a line is
+given as `-i` gives it: the request reads its amount and notes (`hybridplan.request`,
+"1/2 lb butter (softened)" is butter).
 """
 
 from __future__ import annotations
@@ -17,6 +18,15 @@ from pathlib import Path
 from domains.errors import InvalidInputError
 
 MAX_LIST_BYTES = 100_000  # some thousand lines, past any list of at most 500 ingredients
+# A shop's aisles, which lists use as headings without a colon ("Produce", "DAIRY"): read
+# as an ingredient, "dairy" would find a stand-in by its likeness to milk. Words that are
+# also an ingredient ("fish", "fruit") are left out: they stay what the list says.
+AISLES = frozenset({
+    "produce", "fruit and vegetables", "fruits and vegetables", "fruit and veg", "dairy",
+    "dairy and eggs", "bakery", "bread and bakery", "meat and fish", "meat and seafood", "deli",
+    "frozen", "frozen foods", "pantry", "dry goods", "canned goods", "baking", "baking aisle",
+    "herbs and spices", "condiments", "snacks", "beverages", "drinks", "household", "misc",
+    "miscellaneous"})
 STDIN = Path("-")
 
 _BULLET = re.compile(r"^(?:[-*+•·▪◦‣~]|\d+[.)])\s+")
@@ -41,7 +51,7 @@ def list_item(line: str) -> str | None:
     if not text or text.startswith("#"):
         return None
     text = _CHECKBOX.sub("", _BULLET.sub("", text)).strip()
-    if not text or text.endswith(":"):
+    if not text or text.endswith(":") or " ".join(text.lower().split()) in AISLES:
         return None
     text = _COUNT_BEFORE.sub(r"\1 ", text)
     after = _COUNT_AFTER.match(text)

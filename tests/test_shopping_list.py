@@ -27,6 +27,7 @@ Bakery:
 
 @pytest.mark.parametrize("line, item", [
     ("", None), ("   ", None), ("# for Sunday", None), ("## Produce", None), ("Dairy:", None),
+    ("DAIRY", None), ("Produce", None), ("- Canned goods", None), ("fish", "fish"), ("- fruit", "fruit"),
     ("- [ ]", None), ("milk", "milk"), ("- milk", "milk"), ("* milk", "milk"), ("• milk", "milk"),
     ("1. milk", "milk"), ("- [x] milk", "milk"), ("[ ] milk", "milk"), ("☐ 2 eggs", "2 eggs"),
     ("2x eggs", "2 eggs"), ("eggs x 2", "2 eggs"), ("eggs ×2", "2 eggs"),

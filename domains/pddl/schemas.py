@@ -63,6 +63,9 @@ SKILL_STATE = {"cut": "cut", "heat": "cooked", "mix": "mixed"}
 AFFORDANCE_OF = {"pour": "pourable", "sprinkle": "sprinklable", "cut": "cuttable",
                  "spread": "spreadable", "scoop": "scoopable"}
 AFFORDANCES = tuple(sorted({*AFFORDANCE_OF.values(), "crackable"}))
+# skill -> (affordances, states) that take it without its own affordance: a cracked egg
+# pours, and a heated solid (melted butter or chocolate) pours and scoops
+ANYWAY = {"pour": (("crackable",), ("cooked",)), "scoop": ((), ("cooked",))}
 
 
 @dataclass(frozen=True)
@@ -250,7 +253,7 @@ def asked_affordances(plan: Sequence[Subgoal], items: Collection[str],
                       affords: Callable[[str], frozenset[str] | None]
                       ) -> dict[str, frozenset[tuple[str, str | None]]]:
     """What `plan` does to each of `items` that neither its affordances (`affords`; None:
-    unrestricted) nor its state grants by the rules of `_pours_anyway`, each with the state
+    unrestricted) nor its state grants (ANYWAY), each with the state
     the item was last brought to before (None: as it started). FOON pours whole potatoes
     (pourable, None) and sprinkles the lemon it sliced (sprinklable, cut), which the
     catalogue grants neither; pouring the butter it melted asks nothing more."""
@@ -264,8 +267,8 @@ def asked_affordances(plan: Sequence[Subgoal], items: Collection[str],
             need = AFFORDANCE_OF.get(skill)
             if granted is None or need is None or need in granted:
                 continue
-            melted = skill in ("pour", "scoop") and "cooked" in had
-            if not melted and not (skill == "pour" and "crackable" in granted):
+            affords_anyway, states_anyway = ANYWAY.get(skill, ((), ()))
+            if not granted & set(affords_anyway) and not set(had) & set(states_anyway):
                 asked.setdefault(x, set()).add((need, had[-1] if had else None))
         states.setdefault(x, []).extend(SKILL_STATE[a] for a in subgoal.actions
                                         if a in SKILL_STATE and SKILL_STATE[a] not in had)
@@ -280,13 +283,9 @@ def _granted_when(skill: str, x, v: Vocabulary, facts: Facts) -> tuple:
 
 
 def _pours_anyway(skill: str, x, v: Vocabulary) -> tuple:
-    """What pours without being a pourable: a cracked egg, and a heated solid (melted
-    butter or chocolate), which scoops too."""
-    if skill == "pour":
-        return v.affords["crackable"](x), v.has(x, v.states["cooked"])
-    if skill == "scoop":
-        return (v.has(x, v.states["cooked"]),)
-    return ()
+    """What takes the skill without its affordance (ANYWAY)."""
+    affords, states = ANYWAY.get(skill, ((), ()))
+    return (*(v.affords[a](x) for a in affords), *(v.has(x, v.states[s]) for s in states))
 
 
 def _hot(t, v: Vocabulary, facts: Facts):

@@ -9,7 +9,7 @@ repair the best when none is valid -> motion check -> PlanReport.
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache, partial
 from pathlib import Path
@@ -77,8 +77,12 @@ class FittedRecipe:
 
     @property
     def typing(self) -> frozenset[tuple[str, str]]:
-        """(ingredient outside the catalogue, the catalogue entry it is typed as)."""
-        return frozenset((name, match.name) for name, match in self.resolution.typed_by.items() if match)
+        return _typing(self.resolution.typed_by)
+
+
+def _typing(typed_by: Mapping[str, Match | None]) -> frozenset[tuple[str, str]]:
+    """(ingredient outside the catalogue, the catalogue entry it is typed as)."""
+    return frozenset((name, match.name) for name, match in typed_by.items() if match)
 
 
 def affordance_lookup(typing: frozenset[tuple[str, str]], own_asks: Asks) -> AffordanceLookup:
@@ -346,8 +350,7 @@ def _own_asks(recipe: Recipe | None, kept: list[str], typed_by: dict[str, Match]
     on its terms)."""
     if recipe is None:
         return frozenset()
-    typing = frozenset((name, match.name) for name, match in typed_by.items() if match)
-    asked = asked_affordances(recipe.subgoals, set(kept), affordance_lookup(typing, frozenset()))
+    asked = asked_affordances(recipe.subgoals, set(kept), affordance_lookup(_typing(typed_by), frozenset()))
     return frozenset(asked.items())
 
 

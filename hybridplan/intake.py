@@ -101,23 +101,29 @@ def parse_recipe_text(text: str, source: str = "<text>") -> RecipeText:
 
 
 def _read_text(path: Path) -> str:
+    text = read_text_file(path, MAX_FILE_BYTES, "a recipe file")
+    if not text.strip():
+        raise InvalidInputError(f"{path}: empty file, no recipe in it")
+    return text
+
+
+def read_text_file(path: Path, max_bytes: int, what: str) -> str:
+    """The UTF-8 text of the file at `path`; InvalidInputError naming it where it is
+    missing, no file, over `max_bytes` (`what` names what such a file is), not UTF-8 or
+    unreadable."""
     if not path.exists():
         raise InvalidInputError(f"{path}: no such file")
     if not path.is_file():
         raise InvalidInputError(f"{path}: not a file")
     size = path.stat().st_size
-    if size > MAX_FILE_BYTES:
-        raise InvalidInputError(f"{path}: {size} bytes, more than the {MAX_FILE_BYTES} a recipe file "
-                                f"may have")
+    if size > max_bytes:
+        raise InvalidInputError(f"{path}: {size} bytes, more than the {max_bytes} {what} may have")
     try:
-        text = path.read_text(encoding="utf-8-sig")
+        return path.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError as error:
         raise InvalidInputError(f"{path}: not UTF-8 text (byte {error.start})") from None
     except OSError as error:
         raise InvalidInputError(f"{path}: cannot be read ({error.strerror})") from None
-    if not text.strip():
-        raise InvalidInputError(f"{path}: empty file, no recipe in it")
-    return text
 
 
 def _form(path: Path, text: str) -> str:

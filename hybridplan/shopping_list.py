@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 from domains.errors import InvalidInputError
+from hybridplan.intake import read_text_file
 
 MAX_LIST_BYTES = 100_000  # some thousand lines, past any list of at most 500 ingredients
 # A shop's aisles, which lists use as headings without a colon ("Produce", "DAIRY"): read
@@ -59,26 +60,16 @@ def list_item(line: str) -> str | None:
 
 
 def _read(path: Path) -> str:
-    data = sys.stdin.buffer.read(MAX_LIST_BYTES + 1) if path == STDIN else _file_bytes(path)
+    if path != STDIN:
+        return read_text_file(path, MAX_LIST_BYTES, "a shopping list")
+    data = sys.stdin.buffer.read(MAX_LIST_BYTES + 1)
     if len(data) > MAX_LIST_BYTES:
-        raise InvalidInputError(f"{_shown(path)}: more than {MAX_LIST_BYTES} bytes; a shopping list "
-                                f"is one ingredient a line")
+        raise InvalidInputError(f"standard input: more than the {MAX_LIST_BYTES} bytes a shopping list "
+                                "may have")
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as error:
-        raise InvalidInputError(f"{_shown(path)}: not UTF-8 text (byte {error.start})") from None
-
-
-def _file_bytes(path: Path) -> bytes:
-    if not path.exists():
-        raise InvalidInputError(f"{path}: no such file")
-    if not path.is_file():
-        raise InvalidInputError(f"{path}: not a file")
-    try:
-        with path.open("rb") as file:
-            return file.read(MAX_LIST_BYTES + 1)
-    except OSError as error:
-        raise InvalidInputError(f"{path}: cannot be read ({error.strerror})") from None
+        raise InvalidInputError(f"standard input: not UTF-8 text (byte {error.start})") from None
 
 
 def _shown(path: Path) -> str:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import json
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -60,12 +61,18 @@ def test_a_list_on_standard_input_adds_to_the_names_given(capsys, monkeypatch):
     assert code == 0 and report["ingredients"] == PBJ
 
 
+def test_standard_input_is_bounded_too(monkeypatch):
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(b"milk\n" * (MAX_LIST_BYTES // 5 + 1))))
+    with pytest.raises(InvalidInputError, match=f"standard input: more than the {MAX_LIST_BYTES} bytes"):
+        read_shopping_list(Path("-"))
+
+
 @pytest.mark.parametrize("content, says", [
     (None, "no such file"),
     ("folder", "not a file"),
     (b"# only a comment\n\nDairy:\n", "no ingredient in it"),
     (b"milk\n\xff\xfe eggs\n", "not UTF-8 text (byte 5)"),
-    (b"milk\n" * (MAX_LIST_BYTES // 5 + 1), f"more than {MAX_LIST_BYTES} bytes"),
+    (b"milk\n" * (MAX_LIST_BYTES // 5 + 1), f"more than the {MAX_LIST_BYTES} a shopping list may have"),
 ])
 def test_a_list_that_cannot_be_read_is_named(tmp_path, content, says):
     path = tmp_path / "list.txt"

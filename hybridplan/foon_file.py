@@ -31,11 +31,17 @@ def is_foon_file(path: Path) -> bool:
     return first.startswith("//") or (tag in FOON_TAGS and first[len(tag):len(tag) + 1] in ("\t", " "))
 
 
-def read_foon_file(path: Path) -> Recipe:
-    """The recipe in the FOON file at `path`, compiled once so that a file that cannot
-    be planned is refused here with its reason (FoonFormatError, CompileError,
-    UnsupportedMotionError, each naming it)."""
+def foon_file_recipe(path: Path) -> Recipe:
+    """The recipe in the FOON file at `path`, named after its dish; FoonFormatError naming
+    the file where it does not read."""
     subgraph = read_subgraph(path)
-    recipe = Recipe(foon_recipe_name(subgraph.name), subgraph, UNSEEN)
+    return Recipe(foon_recipe_name(subgraph.name), subgraph, UNSEEN)
+
+
+def read_foon_file(path: Path) -> Recipe:
+    """`foon_file_recipe`, compiled once so that a file that cannot be planned is refused
+    here with its reason (FoonFormatError, CompileError, UnsupportedMotionError, each
+    naming it)."""
+    recipe = foon_file_recipe(path)
     compile_recipe(recipe, DEFAULT_KITCHEN)
     return recipe

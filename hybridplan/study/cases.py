@@ -29,9 +29,8 @@ from pathlib import Path
 from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.core import Subgoal
 from domains.errors import HybridPlanError
-from domains.foon.format import read_subgraph
 from domains.pddl.compile import CompiledProblem, compile_recipe
-from domains.recipe import UNSEEN, Recipe
+from domains.recipe import Recipe
 from hybridplan.meals import Meal
 from hybridplan.report import FAILED, REPAIRED, VERIFIED, PlanReport
 from verify.repair import RepairOptions, repair_plan
@@ -160,10 +159,9 @@ class FoonCase(StudyCase):
 
     @cached_property
     def recipe(self) -> Recipe:
-        from learned.foon_data import foon_recipe_name
+        from hybridplan.foon_file import foon_file_recipe
 
-        graph = read_subgraph(Path(self.spec.recipe))
-        return Recipe(foon_recipe_name(graph.name), graph, UNSEEN)
+        return foon_file_recipe(Path(self.spec.recipe))
 
     @property
     def gold(self) -> tuple[Subgoal, ...]:

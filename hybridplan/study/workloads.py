@@ -19,7 +19,6 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from domains.cooking.kitchen import DEFAULT_KITCHEN
 from domains.cooking.recipes import get_recipe, load_recipes
 from domains.cooking.substitutions import HELD_OUT, ROLES
 from domains.errors import HybridPlanError, InvalidInputError
@@ -75,9 +74,7 @@ def variant_cases(recipe: Recipe, seeds: int) -> list[CaseSpec]:
 def foon_cases(folder: Path) -> list[CaseSpec]:
     """One case per subgraph in `folder`/subgraphs that compiles; none, with a message on
     stderr, when the folder is absent."""
-    from domains.foon.format import read_subgraph
-    from domains.pddl.compile import compile_recipe
-    from learned.foon_data import foon_recipe_name
+    from hybridplan.foon_file import read_foon_file
 
     paths = sorted((folder / "subgraphs").glob("*.txt"))
     if not paths:
@@ -87,8 +84,7 @@ def foon_cases(folder: Path) -> list[CaseSpec]:
     cases = []
     for path in paths:
         try:
-            graph = read_subgraph(path)
-            compile_recipe(Recipe(foon_recipe_name(graph.name), graph), DEFAULT_KITCHEN)
+            read_foon_file(path)
         except HybridPlanError:
             continue  # the foon check reports why; a study compares planners on what compiles
         cases.append(CaseSpec(FOON, path.stem, 0, str(path)))

@@ -8,11 +8,11 @@ from dataclasses import dataclass, field
 import torch
 
 from learned.embedding_cache import EmbeddingCache
-from learned.encoders import TextEncoder
+from learned.encoders import NAME_ENCODER, TextEncoder
 
 # Below this cosine similarity a recipe title resembles nothing we know.
 MIN_RECIPE_SIMILARITY = 0.45
-RESOLVER_ENCODER = "minilm-mean"
+RESOLVER_ENCODER = NAME_ENCODER
 
 
 @dataclass(frozen=True)

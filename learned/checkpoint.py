@@ -59,6 +59,14 @@ def save_checkpoint(path: Path, ckpt: Checkpoint) -> Path:
     return Path(path)
 
 
+def set_meta(path: Path, key: str, value: object) -> Path:
+    """Rewrite the checkpoint at `path` with `meta[key] = value`, its weights as stored."""
+    data = _read(Path(path))
+    data["meta"] = {**data.get("meta", {}), key: value}
+    atomic_save(data, Path(path))
+    return Path(path)
+
+
 def load_checkpoint(path: Path) -> Checkpoint:
     """The proposer saved at `path`; InvalidInputError, naming the file, for anything else."""
     path = Path(path)

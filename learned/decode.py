@@ -22,8 +22,10 @@ from learned.batch import Inputs, make_inputs
 from learned.checkpoint import DEFAULT_CHECKPOINT, Checkpoint, load_checkpoint
 from learned.compiled_decode import CompiledSteps, best_extensions, compile_decoder
 from learned.embedding_cache import EmbeddingCache
+from learned.encoders import NAME_ENCODER
 from learned.fast_decode import FastContext, FastDecoder
 from learned.known_recipes import KnownRecipes
+from learned.line_memory import LineMemory, Step, compose, unlike_titles
 from learned.model import Proposal, StepLogits
 
 
@@ -90,7 +92,12 @@ class Proposer:
         self.meta = ckpt.meta
         # what it trained on; None for a checkpoint from before the record: names as given
         self.known = KnownRecipes.from_dict(ckpt.meta["recipes"]) if "recipes" in ckpt.meta else None
+        # what its training did to each object, for titles unlike all it knows; None: decoder only
+        self.memory = LineMemory.from_dict(ckpt.meta["lines"]) if "lines" in ckpt.meta else None
         self.cache = cache or EmbeddingCache(ckpt.encoder)
+        # the memory's names and titles compare mean-pooled, as the name resolver's do (a
+        # given cache serves both)
+        self.names = cache or EmbeddingCache(NAME_ENCODER)
         for name, vec in ckpt.embeddings.items():
             self.cache.vectors.setdefault(name, vec)
         sets = torch.zeros(len(self.vocab.action_sets), len(self.vocab.skills))
@@ -240,7 +247,21 @@ class Proposer:
                    max_steps: int = 60, defined: Sequence[str] = ()) -> list[Candidate]:
         """`propose` for a request its caller has checked (`check_request`)."""
         inputs = self.inputs([recipe_name], [list(ingredients)], [list(defined)])
-        return self.greedy(inputs, max_steps) if beams == 1 else self.beam(inputs, beams, max_steps)
+        decoded = self.greedy(inputs, max_steps) if beams == 1 else self.beam(inputs, beams, max_steps)
+        recalled = self.recalled([recipe_name], [ingredients], [defined])[0]
+        return _distinct([Candidate(compose(c.subgoals, recalled), c.score) for c in decoded])
+
+    def recalled(self, recipes: Sequence[str], ingredients: Sequence[Sequence[str]],
+                 defined: Sequence[Sequence[str]]) -> list[dict[str, list[Step]]]:
+        """Per request, the line memory's lines for its own objects (ingredients, defined
+        names) where its title is unlike every trained title; {} elsewhere, and always for a
+        model without a memory (learned/line_memory.py)."""
+        if self.memory is None or self.known is None:
+            return [{} for _ in recipes]
+        unlike = unlike_titles(recipes, self.known.trained, self.names.embed)
+        memory, fixed, embed = self.memory, self.vocab.fixed, self.names.embed
+        return [memory.recall(sorted({*own, *made}), {*own, *made, *fixed}, embed) if far else {}
+                for far, own, made in zip(unlike, ingredients, defined, strict=True)]
 
 
 class EagerSteps:
@@ -268,6 +289,17 @@ class EagerSteps:
         self.state = self.state.select(rows)
         self.prev = self.proposer._feed(self.ctx, a, o, r, g)
         self.state = self.fast.record(self.state, o, self.prev)
+
+
+def _distinct(candidates: list[Candidate]) -> list[Candidate]:
+    """The first of candidates whose plans the line memory made the same."""
+    seen: set[tuple[Subgoal, ...]] = set()
+    kept = []
+    for c in candidates:
+        if c.subgoals not in seen:
+            seen.add(c.subgoals)
+            kept.append(c)
+    return kept
 
 
 def load_proposer(path: Path | None = None, compiled: bool = True) -> Proposer:

@@ -21,6 +21,9 @@ import torch
 from domains.errors import InvalidInputError, UnknownNameError
 
 POOLINGS = ("cls", "mean")
+# names compare best mean-pooled, the pooling MiniLM was trained for (the name resolver's and
+# the line memory's); the proposer reads recipes with the paper's CLS vectors
+NAME_ENCODER = "minilm-mean"
 
 
 class TextEncoder(Protocol):

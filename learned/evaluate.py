@@ -19,6 +19,7 @@ from domains.foon.split import DEVELOP, HELD_OUT
 from learned.dataset import FOON_TEST, ROOT, Dataset, Sample
 from learned.decode import Proposer, load_proposer
 from learned.foon_data import FoonRecipe, Skipped
+from learned.line_memory import compose
 from learned.train import TrainOptions, embedding_table, fit
 
 RESULTS_DIR = ROOT / "data" / "results"
@@ -30,13 +31,15 @@ Scorer = Callable[[Iterable[tuple[Plan, Plan]]], object]
 
 def generate(proposer: Proposer, samples: Sequence[Sample], batch: int = 64,
              max_steps: int = 80) -> list[tuple[Subgoal, ...]]:
-    """Greedy plans for many samples, a batch at a time."""
+    """Greedy plans for many samples, a batch at a time, with the line memory's lines where
+    the proposer recalls any (`Proposer.recalled`)."""
     plans: list[tuple[Subgoal, ...]] = []
     for start in range(0, len(samples), batch):
         chunk = samples[start:start + batch]
-        inputs = proposer.inputs([s.recipe for s in chunk], [s.ingredients for s in chunk],
-                                 [s.defined for s in chunk])
-        plans.extend(c.subgoals for c in proposer.greedy(inputs, max_steps))
+        requests = [s.recipe for s in chunk], [s.ingredients for s in chunk], [s.defined for s in chunk]
+        decoded = proposer.greedy(proposer.inputs(*requests), max_steps)
+        recalled = proposer.recalled(*requests)
+        plans.extend(compose(c.subgoals, lines) for c, lines in zip(decoded, recalled, strict=True))
     return plans
 
 

@@ -37,6 +37,7 @@ from learned.dataset import (
 )
 from learned.embedding_cache import EmbeddingCache, atomic_save
 from learned.known_recipes import KnownRecipes, known_recipes
+from learned.line_memory import LineMemory, line_memory
 from learned.model import ModelConfig
 
 
@@ -187,10 +188,12 @@ def fit(options: TrainOptions, dataset: Dataset, table: dict[str, torch.Tensor])
     model.eval()
     meta = {"options": {k: str(v) for k, v in asdict(options).items()}, "history": history,
             "train_samples": len(train), "dataset": asdict(dataset.options), "train_seconds": seconds}
-    if init_meta is not None:
-        meta["init"] = init_meta
+    if init_meta is not None:  # its line memory is merged into this one's, not kept twice
+        meta["init"] = {k: v for k, v in init_meta.items() if k != "lines"}
     init_known = KnownRecipes.from_dict(init_meta["recipes"]) if "recipes" in (init_meta or {}) else None
     meta["recipes"] = known_recipes(train, init_known).to_dict()
+    init_lines = LineMemory.from_dict(init_meta["lines"]) if "lines" in (init_meta or {}) else None
+    meta["lines"] = line_memory(train, init_lines).to_dict()
     return save_checkpoint(options.out, Checkpoint(model, dataset.vocab, options.encoder, table, meta))
 
 

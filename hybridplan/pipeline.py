@@ -180,7 +180,8 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
     own = {"defined": defined_names(template, template.ingredients)} if template is not None else {}
     proposer = proposer or default_proposer()
     asked_as = proposer.planned_as([recipe])[0]
-    # a recipe the model never trained on: the shape of a known one; asked once, by that name
+    # a recipe the model never trained on: the shape of a known one (the proposer asks it so),
+    # with the line memory's lines where its title is unlike all it knows
     if asked_as != recipe:
         report["resolved"]["proposed_as"] = asked_as
     propose = proposer.candidates
@@ -195,7 +196,7 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
     # Greedy first: most requests verify on the greedy proposal, which costs a third of a
     # beam search; the beams are searched only when it does not verify.
     for width in dict.fromkeys((1, beams)):
-        candidates = propose(asked_as, list(ingredients), beams=width, **own)
+        candidates = propose(recipe, list(ingredients), beams=width, **own)
         lap("propose")
         if time.perf_counter() > deadline:
             return PlanReport(status=FAILED, steps=(), reason=_out_of_time(time_limit, "proposing"),

@@ -258,6 +258,8 @@ def test_the_report_says_which_known_recipe_an_unknown_one_was_proposed_as():
     proposer = AskedAs("tomato soup", plan)
     asked = plan_and_verify(RECIPE, ingredients, proposer=proposer)
     assert asked.resolved["proposed_as"] == "tomato soup" and asked.status == "verified"
-    assert proposer.asked == "tomato soup"  # proposed by the name it is asked as
+    # proposed by its own name: the proposer asks it as the known one, and recalls its line
+    # memory's lines by the request's own title (learned/line_memory.py)
+    assert proposer.asked == RECIPE
     plain = plan_and_verify(RECIPE, ingredients, proposer=ScriptedProposer(plan))
     assert "proposed_as" not in plain.resolved

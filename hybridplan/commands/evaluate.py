@@ -52,6 +52,9 @@ def register(p: argparse.ArgumentParser) -> None:
                    help="the Pseudo figures' model retrained on pseudo-data "
                         f"(default the shipped {PSEUDO_CHECKPOINT.name})")
     p.add_argument("--json", action="store_true", help="print JSON only")
+    p.add_argument("--no-line-memory", action="store_true",
+                   help="score --model, --before and --after by their decoders alone, without the lines "
+                        "they recall for titles unlike all they trained on (learned/line_memory.py)")
     p.add_argument("--foon-dir", type=Path, default=None, help="also evaluate on the FOON subgraphs here")
     p.add_argument("--all-models", action="store_true", help="train and evaluate RNN, Trnsf, Mem and Ours")
     p.add_argument("--pseudo-dir", type=Path, default=None, metavar="DIR",
@@ -119,6 +122,9 @@ def run(args: argparse.Namespace) -> int:
     ckpt = load_checkpoint(args.model or DEFAULT_CHECKPOINT)
     proposer = Proposer(ckpt)
     before, after = _pseudo_pair(args, proposer)
+    if args.no_line_memory:
+        for loaded in (proposer, before, after):
+            loaded.memory = None
     options = _train_options(ckpt.meta, args.epochs, args.train_size, args.resume)
     borrowed = args.all_models and args.models and ckpt.model.config.kind not in args.models
     if borrowed:
@@ -136,6 +142,7 @@ def run(args: argparse.Namespace) -> int:
                      else ([], []))
     dataset = build_dataset(recipes, roles, held_out, data_options, foon)
     result = evaluate(proposer, dataset, score, ckpt.model.config.kind)
+    result["line_memory"] = proposer.memory is not None  # false: the decoder alone
     if args.foon_dir is not None:
         result["foon"] = evaluate_foon(proposer, foon, skipped, score)
     result["pseudo"] = _pseudo(proposer, before, after)

@@ -19,6 +19,7 @@ from learned.dataset import DatasetOptions, build_dataset
 from learned.decode import Proposer, load_proposer
 from learned.embedding_cache import EmbeddingCache
 from learned.fast_decode import FastDecoder, gru_from_gates
+from learned.line_memory import line_memory
 from learned.model import ModelConfig, StepLogits
 from learned.train import TrainOptions, embedding_table, fit
 from test_learned_dataset import HashEncoder, small_dataset, synthetic_kb
@@ -384,3 +385,8 @@ def test_a_checkpoint_written_before_a_config_field_loads_as_its_model_was(tmp_p
     torch.save(stored, tmp_path / "old.pt")
     config = load_proposer(tmp_path / "old.pt").model.config
     assert not any(getattr(config, f) for f in fields)
+
+
+def test_training_records_the_line_memory_of_its_training_split(tiny):
+    data, proposer = tiny
+    assert proposer.memory == line_memory(data.splits["train"]) and proposer.memory.lines

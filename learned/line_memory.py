@@ -104,7 +104,7 @@ def line_memory(train: Iterable[Sample], init: LineMemory | None = None) -> Line
         for name, line in _lines(sample.subgoals).items():
             seen.add((sample.recipe, name, line))
     counts: dict[str, Counter[Line]] = {}
-    for _, name, line in seen:
+    for _, name, line in sorted(seen):  # sorted: the same memory, ties and all, in every process
         counts.setdefault(name, Counter())[line] += 1
     memory = LineMemory({name: dict(c) for name, c in counts.items()})
     return memory if init is None else init.merged(memory)
@@ -165,7 +165,8 @@ def _fitted(line: Line, name: str, have: set[str]) -> Line:
 
 def _agreed(votes: Mapping[Line, int]) -> list[Step]:
     """The line the votes agree on a step at a time: each next step (or the end) is the one
-    most of the lines that agree so far take; ties go to the first line voted."""
+    most of the lines that agree so far take; a tie goes to the line first in the memory's
+    (sorted) order."""
     line: list[Step] = []
     while True:
         step_votes: Counter[Step | None] = Counter()

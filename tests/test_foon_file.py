@@ -124,3 +124,12 @@ def test_planned_with_its_own_ingredients_a_file_has_all_it_lays_out(foon_file):
     assert plan_and_verify(recipe).status in (VERIFIED, REPAIRED)
     given = plan_and_verify(recipe, ["bread"])  # a request that names its food only
     assert given.status == "failed" and "'napkin' is neither in the request" in given.reason
+
+
+def test_a_file_titled_unlike_every_trained_recipe_says_what_the_line_memory_gave(foon_file):
+    recipe = read_foon_file(foon_file("0003-grandmas_sunday_supper.txt", POURED_POTATOES))
+    report = plan_and_verify(recipe)
+    assert report.status in (VERIFIED, REPAIRED)
+    assert "potato" in report.resolved["recalled"]  # a potato's line, from the recipes trained on
+    known = plan_and_verify("tomato soup", ["tomato", "onion", "salt", "water"])
+    assert "recalled" not in known.resolved

@@ -19,7 +19,7 @@ from learned.dataset import DatasetOptions, build_dataset
 from learned.decode import Proposer, load_proposer
 from learned.embedding_cache import EmbeddingCache
 from learned.fast_decode import FastDecoder, gru_from_gates
-from learned.line_memory import line_memory
+from learned.line_memory import line_memory, remember
 from learned.model import ModelConfig, StepLogits
 from learned.train import TrainOptions, embedding_table, fit
 from test_learned_dataset import HashEncoder, small_dataset, synthetic_kb
@@ -390,3 +390,18 @@ def test_a_checkpoint_written_before_a_config_field_loads_as_its_model_was(tmp_p
 def test_training_records_the_line_memory_of_its_training_split(tiny):
     data, proposer = tiny
     assert proposer.memory == line_memory(data.splits["train"]) and proposer.memory.lines
+
+
+def test_remember_gives_a_checkpoint_from_before_the_memory_the_one_training_records(tmp_path):
+    data = small_dataset(4)
+    path = fit(TrainOptions(epochs=1, batch_size=8, hidden=32, progress=False, encoder="hash",
+                            out=tmp_path / "m.pt"), data, embedding_table(data, "hash", _cache()))
+    stored = torch.load(path, weights_only=True)
+    recorded = stored["meta"].pop("lines")
+    torch.save(stored, tmp_path / "old.pt")
+    assert remember(tmp_path / "old.pt", data).to_dict() == recorded
+    assert torch.load(tmp_path / "old.pt", weights_only=True)["meta"]["lines"] == recorded
+    del stored["meta"]["recipes"]
+    torch.save(stored, tmp_path / "older.pt")
+    with pytest.raises(InvalidInputError, match="older.pt: no record of the recipes"):
+        remember(tmp_path / "older.pt", data)

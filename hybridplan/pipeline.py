@@ -184,9 +184,6 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
     # with the line memory's lines where its title is unlike all it knows
     if asked_as != recipe:
         report["resolved"]["proposed_as"] = asked_as
-    recalled = _recalled(proposer, recipe, ingredients, own.get("defined", ()))
-    if recalled:
-        report["resolved"]["recalled"] = recalled
     propose = proposer.candidates
     judged_plans: dict[tuple[Subgoal, ...], Verdict] = {}
     allowed = {*ingredients, *kitchen.names()}
@@ -201,6 +198,8 @@ def plan_and_verify(recipe: str | Recipe, ingredients: Sequence[str] = (), *,
     for width in dict.fromkeys((1, beams)):
         candidates = propose(recipe, list(ingredients), beams=width, **own)
         lap("propose")
+        if recalled := sorted({name for c in candidates for name in c.recalled}):
+            report["resolved"]["recalled"] = recalled
         if time.perf_counter() > deadline:
             return PlanReport(status=FAILED, steps=(), reason=_out_of_time(time_limit, "proposing"),
                               candidates=len(candidates), **report)
@@ -257,15 +256,6 @@ def unlearned_report(learned: Learned, ingredients: Sequence[str]) -> PlanReport
     return PlanReport(recipe=learned.title, ingredients=tuple(ingredients), status=FAILED, steps=(),
                       reason=f"the recipe could not be learned: {learned.reason}",
                       resolved={"learned": learned.summary()})
-
-
-def _recalled(proposer: Proposer, recipe: str, ingredients: Sequence[str],
-              defined: Sequence[str]) -> list[str]:
-    """The objects whose lines the proposer's line memory gives (learned/line_memory.py); none
-    for a proposer without one."""
-    if not hasattr(proposer, "recalled"):
-        return []
-    return sorted(proposer.recalled([recipe], [list(ingredients)], [list(defined)])[0])
 
 
 def _recorded_typing(recipe: Recipe | None, unknown: list[str], resolver: NameResolver) -> dict[str, Match]:

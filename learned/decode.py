@@ -33,6 +33,7 @@ from learned.model import Proposal, StepLogits
 class Candidate:
     subgoals: tuple[Subgoal, ...]
     score: float  # total log-probability
+    recalled: tuple[str, ...] = ()  # the objects whose lines the line memory gave, sorted
 
 
 def check_request(recipe_name: object, ingredients: object, beams: object = 1,
@@ -249,7 +250,8 @@ class Proposer:
         inputs = self.inputs([recipe_name], [list(ingredients)], [list(defined)])
         decoded = self.greedy(inputs, max_steps) if beams == 1 else self.beam(inputs, beams, max_steps)
         recalled = self.recalled([recipe_name], [ingredients], [defined])[0]
-        return _distinct([Candidate(compose(c.subgoals, recalled), c.score) for c in decoded])
+        objects = tuple(sorted(recalled))
+        return _distinct([Candidate(compose(c.subgoals, recalled), c.score, objects) for c in decoded])
 
     def recalled(self, recipes: Sequence[str], ingredients: Sequence[Sequence[str]],
                  defined: Sequence[Sequence[str]]) -> list[dict[str, list[Step]]]:

@@ -81,7 +81,7 @@ def test_a_step_on_its_own_object_follows_the_name():
 def test_a_fine_tune_keeps_its_first_memory_without_counting_a_replayed_recipe_twice():
     tuned = line_memory(TRAIN[:2] + [_sample("milkshake", _sg("pour", "milk", "in", "blender"))], init=MEMORY)
     assert tuned.lines["onion"] == MEMORY.lines["onion"]
-    assert (((("pour",), "in", "blender"),)) in tuned.lines["milk"]
+    assert ((("pour",), "in", "blender"),) in tuned.lines["milk"]
 
 
 def test_only_titles_unlike_every_trained_one_are_unlike():
@@ -128,6 +128,7 @@ def test_the_shipped_model_recalls_lines_for_a_title_unlike_all_it_knows(shipped
     for sg in shipped.candidates(title, ingredients)[0].subgoals:
         lines.setdefault(sg.object, []).append((sg.actions, sg.relation, sg.target))
     assert {name: lines[name] for name in recalled} == recalled
+    assert shipped.candidates(title, ingredients)[0].recalled == tuple(sorted(recalled))
 
 
 def test_a_trained_title_is_never_unlike_and_needs_no_embedding():

@@ -133,3 +133,16 @@ def test_a_file_titled_unlike_every_trained_recipe_says_what_the_line_memory_gav
     assert "potato" in report.resolved["recalled"]  # a potato's line, from the recipes trained on
     known = plan_and_verify("tomato soup", ["tomato", "onion", "salt", "water"])
     assert "recalled" not in known.resolved
+
+
+def test_a_plan_never_switches_off_an_appliance_it_found_idle(foon_dir):
+    """The whipped cream's proposal once kept "switch blender off" for a blender the recipe
+    never names: such an appliance starts off, so the step changed nothing a cook would see."""
+    recipe = read_foon_file(foon_dir / "subgraphs" / "0001-whipped_cream.txt")
+    report = plan_and_verify(recipe)
+    assert report.ok
+    named, on = recipe.reading.subgraph.labels(), set()
+    for step in (s.subgoal for s in report.steps):
+        if step["actions"] == ["switch"]:
+            assert step["relation"] == "on" or step["object"] in on | named, step
+            (on.add if step["relation"] == "on" else on.discard)(step["object"])

@@ -446,6 +446,23 @@ def test_a_stove_named_only_as_a_place_is_the_kitchens_appliance():
     assert verdict(*boil).valid
 
 
+def test_an_appliance_the_recipe_never_names_starts_off():
+    """A toaster only a proposal brings in is idle: switching it off changes nothing, so a
+    plan that does so fails at that step; switching it on first makes the step real."""
+    boil = [unit(["pot; empty", "*egg; whole"], "pick-and-place", ["pot; contains {egg}", "*egg; in [pot]"]),
+            unit(["pot; contains {egg}; on [stove]", "egg; in [pot]"], "boil", ["egg; boiled; in [pot]"])]
+    quiet_environment()
+    recipe = Recipe("snippet", parse_subgraph("".join(boil), name="snippet"))
+    compiled = compile_recipe(recipe, DEFAULT_KITCHEN, extra_places=("toaster",))
+    assert "toaster" in compiled.world.kinds and "toaster" not in compiled.world.powered
+    off, on = (Subgoal(("switch",), "toaster", setting, "toaster") for setting in ("off", "on"))
+    gold = list(recipe.subgoals)
+    assert validate(compiled, gold).valid
+    broken = validate(compiled, [off, *gold])
+    assert not broken.valid and broken.failing_step == 0
+    assert validate(compiled, [on, off, *gold]).valid
+
+
 def test_a_kettle_that_holds_its_water_is_an_appliance():
     kettle = [unit(["*kettle; empty", "*water; in [jug]"], "pour",
                    ["*kettle; contains {water}", "*water; in [kettle]"]),

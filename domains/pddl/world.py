@@ -15,7 +15,7 @@ from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 
 from domains.cooking.kitchen import Kitchen
-from domains.foon.model import FunctionalUnit
+from domains.foon.model import FunctionalUnit, ObjectNode
 from domains.foon.reading import Place, Reading
 from domains.foon.rules import unit_subgoals
 from domains.kinds import (
@@ -123,6 +123,7 @@ def build_world(reading: Reading, kitchen: Kitchen,
         kinds.setdefault(target, CONTAINER)
     first = reading.first_nodes
     appliances = {n for n, k in kinds.items() if k == APPLIANCE}
+    named = set(first) | _place_labels(reading)
     return World(
         name=subgraph.name,
         kinds=kinds,
@@ -130,8 +131,7 @@ def build_world(reading: Reading, kitchen: Kitchen,
         locations=locations,
         states=frozenset((label, s) for label, node in first.items() if label not in products
                          for s in canonical_states(node)),
-        powered=frozenset(a for a in appliances
-                          if label_of(a) not in first or not says_off(first[label_of(a)])),
+        powered=frozenset(a for a in appliances if _starts_on(label_of(a), first, named)),
         closed=frozenset(place(label, label) for label, node in first.items()
                          if kinds.get(place(label, label)) == CONTAINER
                          and set(node.state_names()) & LID_CLOSED),
@@ -201,6 +201,16 @@ def _place_kind(label: str, kitchen: Kitchen) -> str:
     if label in kitchen and kitchen.get(label).kind != TOOL:
         return kitchen.get(label).kind
     return CONTAINER
+
+
+def _starts_on(appliance: str, first: Mapping[str, ObjectNode], named: set[str]) -> bool:
+    """An appliance starts on unless its first node says off. FOON heats on a stove it names
+    only as a place and never switches on, so such a stove is on. One the recipe never names
+    (a kitchen object only a proposal brings in) is off, as a kitchen's idle toaster is: a
+    plan that switches it off has changed nothing a cook would see."""
+    if appliance in first:
+        return not says_off(first[appliance])
+    return appliance in named
 
 
 def _place_labels(reading: Reading) -> set[str]:

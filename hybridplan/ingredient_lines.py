@@ -10,9 +10,12 @@ short chain of English facts about such lines, applied in order:
   word (clove, can, slice, pinch); a size may stand between the number and a count word
   ("1 (14 ounce) can", "1 14-ounce can");
 - what describes rather than names the ingredient goes to the note: parentheses, the text
-  after the first comma, a size ("large"), leading preparation words ("finely chopped")
-  unless the phrase is itself a catalogue product ("ground beef", "crushed tomatoes"),
-  and trailing qualifiers ("to taste", "for garnish", "optional", "divided");
+  after the first comma, a size ("large", "lg."), a fat share ("2% milk"), leading
+  preparation words ("finely chopped", "canned") unless the phrase is itself a catalogue
+  product ("ground beef", "crushed tomatoes"), and trailing qualifiers ("to taste", "for
+  garnish", "optional", "divided");
+- after a comma, an amount alone ("eggs, dozen", "cheddar, 8oz bag") is how much of the
+  thing before it (`describes_only`);
 - "juice of 1 lemon" and "zest from 1 lime" are the lemon's juice and the lime's zest;
 - "A or B N" shares its head noun (cherry or grape tomatoes) and stays whole; otherwise
   an alternative after "or" is a note ("brioche bread or croissants").
@@ -66,14 +69,14 @@ UNIT_ALIASES = {
 COUNT_UNITS = frozenset(
     "clove can slice pinch dash stick head bunch piece sprig stalk rib handful drop package "
     "packet envelope jar bag bottle box carton container tub sheet fillet ear leaf strip cube item "
-    "scoop knob splash sachet loaf wedge serving pod block bar link cob square".split())
+    "scoop knob splash sachet loaf wedge serving pod block bar link cob square dozen".split())
 # Containers a size can precede: "1 (14 ounce) can", "2 12-ounce bottles".
 SIZED_UNITS = frozenset("can jar package packet bag bottle box carton container tub envelope "
                         "block bar stick piece".split())
 # Counted parts that cooks also write after the name: "2 garlic cloves".
 TRAILING_UNITS = frozenset({"clove", "sprig", "stalk", "rib"})
 SIZE_WORDS = frozenset("large medium small big extra-large jumbo heaping heaped level "
-                       "generous scant whole thick thin".split())
+                       "generous scant whole thick thin lg lrg med sm".split())  # "3 lg. onions"
 # Words that say how the ingredient is prepared or what state it is in, not what it is.
 PREPARATION_WORDS = frozenset(
     "chopped minced diced sliced grated shredded crushed ground melted softened beaten peeled "
@@ -81,7 +84,12 @@ PREPARATION_WORDS = frozenset(
     "sifted packed divided finely coarsely roughly thinly thickly freshly lightly firmly "
     "fresh dried shaved crumbled cracked squeezed zested juiced pitted seeded cored deveined "
     "boiled uncooked cold warm hot chilled frozen thawed room-temperature very well loosely "
-    "about approximately steamed pureed raw boneless skinless".split())
+    "about approximately steamed pureed raw boneless skinless undrained unpeeled canned "
+    "jarred bottled salted unsalted".split())
+# Words that say which form or grade of a thing is meant, read as notes only after a comma
+# ("sugar, granulated", "salt, kosher"): before a name they may name a product of their own
+# ("granulated garlic" is no bulb).
+FORM_WORDS = frozenset("granulated powdered kosher coarse fine organic ripe plain regular".split())
 TRAILING_QUALIFIERS = re.compile(
     r"\s*\b(to taste|for (?:garnish|garnishing|serving|dusting|topping|decoration|frying|"
     r"greasing|brushing|drizzling|the \w+|\w+ing)\b.*|as needed|if needed|optional|divided|"
@@ -140,14 +148,39 @@ def parse_ingredient_line(text: str) -> IngredientLine:
 def describes_only(text: str) -> bool:
     """Whether `text` only says how an ingredient is prepared, sized or served ("sifted",
     "finely chopped", "to taste"), naming none: what follows a comma in "flour, sifted"."""
-    words = _grammar_name(text).split()
+    bare, asides = _take_parentheses(text)
+    if asides and not bare.strip(" ,;"):
+        return True  # "potatoes, (russet or yukon gold)": an aside alone
+    words = _grammar_name(re.sub(r"\d+(?:\.\d+)?\s*%", " ", text)).split()  # "whole or 2%": fat
     if not words:
         return False
     if TRAILING_QUALIFIERS.fullmatch(" ".join(words)):
         return True
     if words[0] in ("and", "or") or " ".join(words) in CATALOGUE:
         return False
-    return all(w in ("and", "or") or w in PREPARATION_WORDS or w in SIZE_WORDS for w in words)
+    if _only_an_amount(text):
+        return True  # "eggs, dozen", "cheddar, 8oz bag": how much of the thing before it
+    return all(w in ("and", "or") or w in PREPARATION_WORDS or w in SIZE_WORDS or w in FORM_WORDS
+               for w in words)
+
+
+def is_unit(word: str) -> bool:
+    """Whether `word` names a kitchen measure or a count word ("kg", "cups", "head")."""
+    return _unit_of(word.strip(".")) is not None
+
+
+def starts_with_amount(text: str) -> bool:
+    return _quantity(_plain(text))[0] is not None
+
+
+def _only_an_amount(text: str) -> bool:
+    """Whether `text` is an amount with nothing it is of: "2 lbs", "8oz bag", "dozen", "x2"."""
+    words = _plain(text).lower().split()
+    if len(words) == 1 and (words[0] in WORD_NUMBERS and words[0] not in ("a", "an")
+                            or re.fullmatch(r"[x×]\d+", words[0])):
+        return True
+    line = parse_ingredient_line(text)
+    return line.quantity is not None and (not line.name or bool(_count_unit(line.name)))
 
 
 @lru_cache(maxsize=4096)  # every request's every name comes here, and names repeat
@@ -155,11 +188,11 @@ def shopping_list_name(text: str) -> str | None:
     """The ingredient an amount, a note or an aside dresses up ("2 cups flour, sifted",
     "1/2 lb butter (softened)", "salt to taste"): its name, or None where `text` has none of
     them (a plain name is left to the caller's normalising) or names nothing."""
-    after_comma = _take_parentheses(text.partition(",")[2])[0]  # asides say nothing of names
+    after_comma = _take_parentheses(text)[0].partition(",")[2]  # asides say nothing of names
     if after_comma and not all(describes_only(p) for p in after_comma.split(",") if p.strip()):
         return None  # "salt, pepper" is two names, not salt noted "pepper"
     line = parse_ingredient_line(text)
-    aside = re.search(r"[(\[,]", text) or TRAILING_QUALIFIERS.search(text.lower())
+    aside = re.search(r"[(\[,%]", text) or TRAILING_QUALIFIERS.search(text.lower())  # "milk 2%"
     dressed = line.quantity is not None or aside
     return line.name if dressed and line.name else None
 
@@ -172,6 +205,7 @@ def _plain(text: str) -> str:
     text = text.replace("⁄", "/").replace("–", "-").replace("—", "-").replace("‑", "-")
     text = text.replace("(s)", "s").replace("”", '"').replace("“", '"').replace("’", "'")
     text = re.sub(r"\(\s*\$[\d.]+\s*\)|\$[\d.]+", " ", text)  # a price is not an ingredient
+    text = re.sub(r"(?<![\w(])(\d+(?:\.\d+)?\s*%)(?![\w)])", r"(\1)", text)  # "2% milk": a fat, no amount
     text = re.sub(r"^[\s\-*•·~▢☐]+", "", text).replace("*", " ")
     text = re.sub(r"^(?:about|approximately|approx\.?|around|roughly)\s+", "", text, flags=re.I)
     text = re.sub(r"(\d)([a-zA-Z]{1,5}\b)", r"\1 \2", text)  # "100g" is 100 g
@@ -206,7 +240,7 @@ def _amount_and_unit(text: str) -> tuple[float | None, str | None, str, str | No
         if _count_unit(word) in SIZED_UNITS:
             size, text = sized.group("size"), after
     words = text.split(" ")
-    sizes = [w for w in words[:2] if w.lower() in SIZE_WORDS]
+    sizes = [w for w in words[:2] if w.lower().rstrip(".") in SIZE_WORDS]
     if sizes and len(words) > len(sizes) and _unit(" ".join(words[len(sizes):]))[0]:
         # "2 large heads of broccoli": the size describes the unit's things.
         size = ", ".join(filter(None, (size, " ".join(sizes))))

@@ -14,6 +14,7 @@ a request before loading any model.
 from __future__ import annotations
 
 import math
+import re
 import unicodedata
 from collections.abc import Collection, Sequence
 from dataclasses import dataclass
@@ -21,7 +22,7 @@ from dataclasses import dataclass
 from domains.cooking.catalogue import CATALOGUE
 from domains.core import MAX_INGREDIENTS
 from domains.errors import InvalidInputError
-from hybridplan.ingredient_lines import describes_only, shopping_list_name
+from hybridplan.ingredient_lines import describes_only, parse_ingredient_line, shopping_list_name
 
 # Error messages echo at most this many characters of a name, so a pasted paragraph
 # cannot flood the terminal.
@@ -32,6 +33,7 @@ MAX_NAME_LENGTH = 100
 # --beams 1000 ran for minutes.
 MAX_BEAMS = 16
 LIMIT_NAMES = ("beams", "time_limit", "planner_seconds")  # as plan_and_verify calls them
+_AND = re.compile(r"\s+and\s+|\s*[&+/]\s*", re.IGNORECASE)  # "salt and pepper", "salt/pepper"
 
 
 def shown(name: object) -> str:
@@ -90,18 +92,33 @@ def _number_forms(text: str) -> tuple[str, ...]:
     return tuple(forms)
 
 
-def split_commas(names: Sequence[str]) -> tuple[list[str], list[str]]:
-    """Each name with commas split into its parts, and a notice for each one split:
-    `-i "bread, turkey, ham"` is three ingredients, not one. A part that only describes the
-    one before it stays with it: "flour, sifted" is one ingredient."""
+def split_names(names: Sequence[str]) -> tuple[list[str], list[str]]:
+    """Each name split into the ingredients it lists, and a notice for each one split:
+    `-i "bread, turkey, ham"` is three ingredients, not one, and "salt & pepper" two. A part
+    after a comma that only describes the one before it stays with it ("flour, sifted" is one
+    ingredient), as do commas in parentheses. A name "and" joins is split only where both
+    halves are catalogue names and the whole is not ("half and half" stays whole)."""
     parts: list[str] = []
     notices: list[str] = []
     for name in names:
-        kept = _with_their_notes(name.split(",")) if "," in name else [name]
+        pieces = _with_their_notes(_outer_commas(name)) if "," in name else [name]
+        kept = [part for piece in pieces for part in _pair(piece)]
         if len(kept) > 1:
             notices.append(f"{shown(name)} read as {len(kept)} ingredients: {', '.join(map(repr, kept))}")
         parts.extend(kept)
     return parts, notices
+
+
+def _outer_commas(name: str) -> list[str]:
+    """`name` split at its commas outside parentheses: "corn (canned, or fresh)" is one
+    aside. A parenthesis never closed says nothing of where asides end: every comma splits."""
+    pieces, depth, start = [], 0, 0
+    for i, char in enumerate(name):
+        depth += (char in "([") - (char in ")]" and depth > 0)
+        if char == "," and depth == 0:
+            pieces.append(name[start:i])
+            start = i + 1
+    return [*pieces, name[start:]] if depth == 0 else name.split(",")
 
 
 def _with_their_notes(pieces: Sequence[str]) -> list[str]:
@@ -112,6 +129,15 @@ def _with_their_notes(pieces: Sequence[str]) -> list[str]:
         elif piece:
             joined.append(piece)
     return joined
+
+
+def _pair(piece: str) -> list[str]:
+    """"salt and pepper" as its two ingredients; any other piece as itself."""
+    halves = [h.strip() for h in _AND.split(piece, maxsplit=1)]
+    if len(halves) != 2 or not all(halves) or _normal_ingredient(piece, CATALOGUE) in CATALOGUE:
+        return [piece]
+    known = all(_normal_ingredient(half, CATALOGUE) in CATALOGUE for half in halves)
+    return halves if known else [piece]
 
 
 @dataclass(frozen=True)
@@ -152,7 +178,13 @@ def _normal_ingredient(given: str, known: Collection[str]) -> str:
     plain = " ".join(given.lower().split())
     if plain in known:
         return plain  # a known name is never read as a shopping-list line
-    return normal_name(shopping_list_name(given) or given, known)
+    name = normal_name(shopping_list_name(given) or given, known)
+    if name not in known and "," not in given:  # "salt, pepper" names two: neither is all it says
+        # "shredded cheddar cheese" is cheddar cheese where only that is known: the words
+        # the line reader sets aside describe it
+        read = normal_name(parse_ingredient_line(given).name, known)
+        return read if read in known else name
+    return name
 
 
 def check_limits(beams: object, time_limit: object, planner_seconds: object,

@@ -17,7 +17,7 @@ from domains.errors import InvalidInputError
 from domains.pddl.compile import compile_recipe
 from hybridplan.cli import main
 from hybridplan.motion import check_motion, silenced_stderr
-from hybridplan.request import MAX_BEAMS, MAX_ECHO, normal_name, normal_request, shown, split_commas
+from hybridplan.request import MAX_BEAMS, MAX_ECHO, normal_name, normal_request, shown, split_names
 from hybridplan.suite import REPORT_MODE, write_atomic
 
 PBJ = ["bread", "peanut butter", "jelly", "banana", "honey"]
@@ -226,8 +226,8 @@ def test_a_comma_separated_ingredient_is_split_with_a_notice(capsys):
                                 "'bread', 'peanut butter', 'jelly'"]
 
 
-def test_split_commas_drops_empty_parts():
-    assert split_commas(["a,, b,", "c"]) == (["a", "b", "c"], ["'a,, b,' read as 2 ingredients: 'a', 'b'"])
+def test_split_names_drops_empty_parts():
+    assert split_names(["a,, b,", "c"]) == (["a", "b", "c"], ["'a,, b,' read as 2 ingredients: 'a', 'b'"])
 
 
 def test_a_shopping_list_line_is_planned_as_its_ingredient(capsys):
@@ -242,10 +242,34 @@ def test_a_shopping_list_line_is_planned_as_its_ingredient(capsys):
 
 
 def test_a_note_after_a_comma_stays_with_its_ingredient():
-    assert split_commas(["flour, sifted", "butter, softened and cubed, salt", "salt, pepper"]) == (
+    assert split_names(["flour, sifted", "butter, softened and cubed, salt", "salt, pepper"]) == (
         ["flour, sifted", "butter, softened and cubed", "salt", "salt", "pepper"],
         ["'butter, softened and cubed, salt' read as 2 ingredients: 'butter, softened and cubed', 'salt'",
          "'salt, pepper' read as 2 ingredients: 'salt', 'pepper'"])
+
+
+def test_a_list_of_two_joined_by_and_is_split_only_into_known_names():
+    names, notices = split_names(["salt & pepper", "bread and butter", "half and half", "salt + pepper",
+                                  "oil and vinegar", "butter/margarine"])
+    assert names == ["salt", "pepper", "bread", "butter", "half and half", "salt", "pepper",
+                     "oil and vinegar", "butter", "margarine"]
+    assert len(notices) == 4
+
+
+def test_an_aside_or_an_amount_after_a_comma_stays_with_its_ingredient():
+    names = ["corn (canned, or fresh)", "eggs, dozen", "cheddar, 8oz bag", "potatoes, (russet, or gold)",
+             "ground beef, 300 g", "milk, whole or 2%"]
+    assert split_names(names) == (names, [])
+    # a parenthesis never closed says nothing of where the aside ends
+    assert split_names(["leek (green parts, onion"])[0] == ["leek (green parts", "onion"]
+
+
+def test_a_plain_name_with_its_descriptions_is_the_catalogue_name_they_describe():
+    request = normal_request("x", ["Shredded cheddar cheese", "2% milk", "3 lg. onions", "ground beef",
+                                   "1 (14.5 oz) can diced tomatoes, undrained", "yellow onions"])
+    # "ground beef" is the catalogue's own; "yellow onion" is none, and the resolver types it
+    assert request.ingredients == ("cheddar cheese", "milk", "onion", "ground beef", "tomato",
+                                   "yellow onions")
 
 
 def test_a_name_that_is_only_a_name_is_not_read_as_a_line():

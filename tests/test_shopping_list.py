@@ -11,6 +11,7 @@ import pytest
 
 from domains.errors import InvalidInputError
 from hybridplan.cli import main
+from hybridplan.request import normal_request, split_names
 from hybridplan.shopping_list import MAX_LIST_BYTES, list_item, read_shopping_list
 
 PBJ = ["bread", "peanut butter", "jelly", "banana", "honey"]
@@ -33,6 +34,13 @@ Bakery:
     ("1. milk", "milk"), ("- [x] milk", "milk"), ("[ ] milk", "milk"), ("☐ 2 eggs", "2 eggs"),
     ("2x eggs", "2 eggs"), ("eggs x 2", "2 eggs"), ("eggs ×2", "2 eggs"),
     ("1.5 cups flour", "1.5 cups flour"), ("salt, pepper", "salt, pepper"), ("- xanthan gum", "xanthan gum"),
+    ("GROCERIES (week 51)", None), ("Shopping list", None), ("garlic - 1 head", "garlic, 1 head"),
+    ("AP flour 2 kg", "2 kg AP flour"), ("eggs: 12", "12 eggs"), ("tomatoes 4", "4 tomatoes"),
+    ("milk 2%", "milk 2%"), ("vitamin b12", "vitamin b12"), ("2 cups flour", "2 cups flour"),
+    ("pepper jack 8 slices", "8 slices pepper jack"), ("bread - 1 loaf", "bread, 1 loaf"),
+    ("=============", None), ("TOTAL: $23.50", None), ("Notes: get the good butter", None),
+    ("Butter — unsalted, 1 lb", "Butter, unsalted, 1 lb"), ("Flour 5lb bag", "5lb bag Flour"),
+    ("Salt - kosher", "Salt - kosher"), ("Walnuts - chopped - 1 cup", "Walnuts, chopped, 1 cup"),
 ])
 def test_a_line_gives_its_item_and_layout_gives_none(line, item):
     assert list_item(line) == item
@@ -90,3 +98,32 @@ def test_a_bad_list_exits_2_with_one_line_before_any_model_loads(capsys, tmp_pat
     code = main(["plan", "club sandwich", "--ingredients-file", str(absent)])
     _, err = capsys.readouterr()
     assert code == 2 and err.splitlines() == [f"hybridplan plan: error: {absent}: no such file"]
+
+
+MESSY_LIST = """GROCERIES (week 51)
+===================
+Produce
+  * 3 lg. onions
+  * garlic - 1 head
+  * Tomatoes x4
+  * limes (2)
+Dairy
+  [ ] Shredded cheddar cheese, 8oz bag
+  milk 2%
+eggs, dozen
+Pantry
+  salt & pepper
+  1 cup rice (white, or brown)
+  Butter — unsalted, 1 lb
+Notes: the good butter
+"""
+
+
+def test_a_list_written_as_people_write_it_gives_its_catalogue_names(tmp_path):
+    listed = tmp_path / "list.txt"
+    listed.write_text(MESSY_LIST)
+    names, notices = split_names(read_shopping_list(listed))
+    assert normal_request("x", names).ingredients == (
+        "onion", "garlic", "tomato", "lime", "cheddar cheese", "milk", "egg", "salt", "pepper", "rice",
+        "butter")
+    assert notices == ["'salt & pepper' read as 2 ingredients: 'salt', 'pepper'"]

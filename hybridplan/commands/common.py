@@ -8,7 +8,7 @@ import tempfile
 from pathlib import Path
 
 from domains.errors import InvalidInputError
-from hybridplan.request import MAX_BEAMS, check_limits, normal_request, split_commas
+from hybridplan.request import MAX_BEAMS, check_limits, normal_request, split_names
 from hybridplan.shopping_list import read_shopping_list
 
 OPTION_NAMES = ("--beams", "--time-limit", "--planner-seconds")
@@ -53,7 +53,7 @@ def checked_ingredients(args: argparse.Namespace, planner_seconds: float = 0.0) 
     stderr for each), every name and limit checked as plan_and_verify will check them."""
     check_limits(args.beams, args.time_limit, planner_seconds, OPTION_NAMES)
     listed = read_shopping_list(args.ingredients_file) if args.ingredients_file is not None else []
-    parts, notices = split_commas([*args.ingredient, *listed])
+    parts, notices = split_names([*args.ingredient, *listed])
     for notice in notices:
         print(f"notice: {notice}", file=sys.stderr)
     if args.recipe is not None or parts:

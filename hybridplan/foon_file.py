@@ -23,7 +23,7 @@ def is_foon_file(path: Path) -> bool:
     """Whether `path` reads as FOON: its first line that is no comment or blank is an
     object, state or motion line, or a unit's end."""
     try:
-        with path.open(encoding="utf-8", errors="replace") as handle:
+        with path.open(encoding="utf-8-sig", errors="replace") as handle:
             first = next((line.strip() for line in handle if line.strip() and not line.startswith("#")), "")
     except OSError:
         return False

@@ -102,6 +102,24 @@ def test_a_foon_file_plans_and_says_what_it_asked(capsys, foon_file):
     assert steps.index((["cut"], "lemon")) < steps.index((["sprinkle"], "lemon"))
 
 
+def test_a_foon_file_as_editors_save_it_plans_as_written(capsys, foon_file):
+    """A byte-order mark and tabs turned into spaces are how Windows editors and web pages
+    hand a FOON file over: it plans as the tabbed file does, and says what it read past."""
+    _, tabbed = plan_json(capsys, foon_file("0001-sprinkled_lemon.txt", CUT_AND_SPRINKLED_LEMON))
+    marked = foon_file("0002-sprinkled_lemon.txt", "\ufeff" + CUT_AND_SPRINKLED_LEMON.replace("\t", "    "))
+    assert is_foon_file(marked)
+    err, spaced = plan_json(capsys, marked)
+    assert spaced["steps"] == tabbed["steps"] and spaced["status"] == tabbed["status"]
+    assert err.splitlines() == [f"notice: {marked}:1: fields separated by spaces, not tabs: read as tabs "
+                                "here and after"]
+
+
+def plan_json(capsys, path) -> tuple[str, dict]:
+    assert main(["plan", "--recipe-file", str(path), "--format", "json"]) == 0
+    out, err = capsys.readouterr()
+    return err, json.loads(out)
+
+
 def test_a_recipe_files_own_spelling_is_kept(foon_file):
     assert normal_request("x", ["raisin"]).ingredients == ("raisins",)  # the catalogue's
     assert normal_request("x", ["raisin"], {"raisin"}).ingredients == ("raisin",)

@@ -113,6 +113,16 @@ def test_missing_final_unit_end_and_lenient_slips():
         parse_subgraph(no_outputs, strict=True)
 
 
+def test_fields_parted_by_spaces_read_as_tabs_and_say_so_once():
+    spaced = parse_subgraph("O    cup    0\nS    contains    {milk}\nM  pour  <Assumed>\nO  cup  1\n")
+    tabbed = parse_subgraph("O\tcup\t0\nS\tcontains\t{milk}\nM\tpour\t<Assumed>\nO\tcup\t1\n")
+    assert spaced.units == tabbed.units
+    assert spaced.warnings == (
+        "<string>:1: fields separated by spaces, not tabs: read as tabs here and after",)
+    with pytest.raises(FoonFormatError, match="fields separated by spaces"):
+        parse_subgraph("O    cup    0\nM\tpour\nO\tcup\t1\n", strict=True)
+
+
 def test_state_argument_inside_the_name_field():
     sub = parse_subgraph("O\tpan\t0\nS\tunder [lid]\nM\tlift\nO\tpan\t1\n")
     assert sub.units[0].inputs[0].states == (State("under", "lid"),)

@@ -27,6 +27,7 @@ from domains.foon.model import FunctionalUnit, ObjectNode, State, Subgraph
 
 UNIT_END = "//"
 _TAG = re.compile(r"([OSM])(\d*)")
+_SPACED_FIELDS = re.compile(r" {2,}")  # a tab an editor or a web page turned into spaces
 _ARG = re.compile(r"\[([^\[\]{}]*)\]|\{([^\[\]{}]*)\}")
 _TRAILING_ARG = re.compile(r"^(.*?)\s*((?:\[[^\[\]]*\]|\{[^{}]*\})+)$")
 
@@ -79,6 +80,7 @@ class _Reader:
         self.comments: list[str] = []
         self.unit = _UnitDraft()
         self.warnings: list[str] = []
+        self.spaced = False  # a line's fields were parted by spaces: said once per text
 
     def fail(self, message: str, line: int | None = None) -> FoonFormatError:
         return FoonFormatError(self.source, self.line if line is None else line, message)
@@ -101,6 +103,11 @@ class _Reader:
             if stripped != UNIT_END:
                 raise self.fail(f"unexpected text after '//': {stripped!r}")
             self.close_unit()
+        elif "\t" not in text and _SPACED_FIELDS.search(text):
+            if not self.spaced:
+                self.tolerate("fields separated by spaces, not tabs: read as tabs here and after")
+                self.spaced = True
+            self.tagged(_SPACED_FIELDS.split(text.strip()))
         else:
             self.tagged(text.split("\t"))
 
@@ -281,7 +288,7 @@ def read_subgraph(path: Path | str, *, strict: bool = False) -> Subgraph:
     except OSError as exc:
         raise InvalidInputError(f"cannot read FOON file {str(path)!r}: {exc.strerror}") from exc
     try:
-        text = data.decode("utf-8")
+        text = data.decode("utf-8-sig")  # a byte-order mark, as Windows editors write, is no text
     except UnicodeDecodeError as exc:
         line = data[:exc.start].count(b"\n") + 1
         raise FoonFormatError(str(path), line, "not UTF-8 text") from exc

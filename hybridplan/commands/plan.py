@@ -8,6 +8,7 @@ text, learned first (see `learn`); without `-i`, with the recipe's own ingredien
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from domains.errors import InvalidInputError
@@ -85,7 +86,10 @@ def _recipe_from_file(args: argparse.Namespace):
     if is_recipe_file(path):
         return read_learned(path)
     if is_foon_file(path):
-        return read_foon_file(path)
+        recipe = read_foon_file(path)
+        for warning in recipe.subgraph.warnings:  # what the reader repaired or skipped
+            print(f"notice: {warning}", file=sys.stderr)
+        return recipe
     texts = read_recipe_texts(path, url=args.url)
     if len(texts) != 1:
         raise InvalidInputError(f"--recipe-file {path}: holds {len(texts)} recipes; plan one at a "

@@ -40,7 +40,8 @@ Bakery:
     ("pepper jack 8 slices", "8 slices pepper jack"), ("bread - 1 loaf", "bread, 1 loaf"),
     ("=============", None), ("TOTAL: $23.50", None), ("Notes: get the good butter", None),
     ("Butter — unsalted, 1 lb", "Butter, unsalted, 1 lb"), ("Flour 5lb bag", "5lb bag Flour"),
-    ("Salt - kosher", "Salt - kosher"), ("Walnuts - chopped - 1 cup", "Walnuts, chopped, 1 cup"),
+    ("Salt - kosher", "Salt, kosher"), ("Salt - Morton", "Salt - Morton"),
+    ("Walnuts - chopped - 1 cup", "Walnuts, chopped, 1 cup"),
 ])
 def test_a_line_gives_its_item_and_layout_gives_none(line, item):
     assert list_item(line) == item

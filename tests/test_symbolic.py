@@ -90,6 +90,17 @@ def test_a_lid_opens_on_a_container_or_an_appliance_never_on_food():
     assert verdict.failing_step == 1 and any("item(banana)" in c for c in verdict.unsatisfied)
 
 
+def test_a_blender_blends_only_when_it_is_on():
+    recipe = get_recipe("strawberry smoothie")
+    compiled = compile_recipe(recipe, DEFAULT_KITCHEN)
+    gold = list(recipe.subgoals)
+    switch_on = next(i for i, s in enumerate(gold) if s.actions == ("switch",) and s.relation == "on")
+    assert validate(compiled, gold).valid
+    verdict = validate(compiled, gold[:switch_on] + gold[switch_on + 1:])  # never switched on
+    assert verdict.failing_step == switch_on and gold[verdict.failing_step + 1].actions == ("mix",)
+    assert any("powered(blender)" in c for c in verdict.unsatisfied)
+
+
 @pytest.mark.slow
 @pytest.mark.foon
 def test_every_compiled_foon_gold_sequence_is_valid(foon_dir):

@@ -205,7 +205,8 @@ def _facts(world: World, objects: dict[str, Object]) -> Facts:
                 for p, cs in sorted(world.products.items())}
     granted = tuple((objects[x], affordance, state) for x, pairs in sorted(world.granted_when.items())
                     for affordance, state in sorted(pairs))
-    return Facts(products, tuple(objects[name] for name in sorted(world.heat_sources)), granted)
+    machines = tuple(objects[name] for name, kind in sorted(world.kinds.items()) if kind == APPLIANCE)
+    return Facts(products, tuple(objects[name] for name in sorted(world.heat_sources)), granted, machines)
 
 
 def _objects(world: World, v: Vocabulary, reserved: set[str]) -> tuple[dict[str, Object], dict[str, str]]:

@@ -16,6 +16,7 @@ The physics the schemas enforce:
   source (or in the switched-on source itself, as bread in a toaster);
 - a product (batter) comes into being only once all its components exist, and, for the
   skills that do not move things (mix, cut, heat), only where its components lie;
+- nothing is mixed in an appliance that is off (a blender blends only when on);
 - an appliance is switched on only when off, and off only when on; only a container or an
   appliance with a lid (a grill) is opened or closed, never food.
 
@@ -114,6 +115,7 @@ class Facts:
     products: dict[Object, tuple[Object, ...]]
     heat_sources: tuple[Object, ...]
     granted_when: tuple[tuple[Object, str, str], ...] = ()  # (item, affordance, state): World's
+    machines: tuple[Object, ...] = ()  # the appliances: what mixes in one needs it on
 
 
 def make_vocabulary() -> Vocabulary:
@@ -214,7 +216,9 @@ def _precondition(skill: str, x, t, r, v: Vocabulary, facts: Facts):
     if skill == "cut":
         return Or(And(v.exists(x), _lies_on_work_surface(x, v)), _creatable(x, t, v, facts))
     if skill == "mix":
-        return Or(And(v.exists(x), _lies_somewhere(x, v)), _creatable(x, t, v, facts))
+        # a blender blends only when it is on
+        running = [Implies(Equals(t, machine), v.powered(machine)) for machine in facts.machines]
+        return And(Or(And(v.exists(x), _lies_somewhere(x, v)), _creatable(x, t, v, facts)), *running)
     if skill == "heat":
         return And(Or(And(v.exists(x), v.at(x, t)), _creatable(x, t, v, facts)),
                    _hot(t, v, facts))

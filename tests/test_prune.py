@@ -39,6 +39,23 @@ def test_a_spent_ingredients_errand_after_the_dish_is_made_is_dropped_whole():
     assert validate(compiled, pruned).valid and _judge(pruned).ok
 
 
+def test_an_idle_appliance_and_a_food_where_no_food_of_its_kind_goes_are_dropped():
+    recipe = get_recipe(RECIPE)
+    compiled = compile_recipe(recipe, DEFAULT_KITCHEN, extra_places=("oven", "toaster"))
+
+    def judge(plan):
+        return check_sense(compiled.world, plan, {*recipe.ingredients, *DEFAULT_KITCHEN.names()},
+                           recipe.subgoals)
+
+    gold = list(recipe.subgoals)
+    surplus = {3: Subgoal(("switch",), "oven", "on", "oven"), 4: Subgoal(("switch",), "oven", "off", "oven"),
+               5: Subgoal(("pick-and-place",), "onion", "in", "toaster")}  # then set on the board
+    plan = gold[:3] + list(surplus.values()) + gold[3:]
+    assert validate(compiled, plan).valid and not judge(plan).ok
+    pruned, edits = prune_senseless(compiled, plan, judge)
+    assert list(pruned) == gold and [e.subgoal for e in edits] == list(surplus.values())
+
+
 def test_a_sound_plan_is_left_as_it_is():
     recipe, compiled = _problem()
     assert prune_senseless(compiled, recipe.subgoals, _judge) == (recipe.subgoals, ())

@@ -22,6 +22,7 @@ from verify.sense import (
     REPEATED_PRODUCT,
     UNKNOWN_OBJECT,
     USED_AFTER_CONSUMED,
+    WRONG_FOOD,
     WRONG_KIND,
     Finding,
     SenseReport,
@@ -246,6 +247,37 @@ def test_a_thing_of_the_wrong_kind_is_named(inserted, says):
     plan.insert(11, step(inserted))  # after the mixture is made, before the pan goes on
     finding = only(sense("omelette", plan))
     assert (finding.step, finding.kind) == (11, WRONG_KIND) and says in finding.message
+
+
+@pytest.mark.parametrize(("name", "index", "inserted", "says"), [
+    ("blt sandwich", 6, "pick-and-place, tomato, in, toaster", "a toaster toasts bread, not 'tomato'"),
+    ("omelette", 4, "pick-and-place, ham, on, vegetable oil",
+     "'vegetable oil' is a liquid: nothing lies on it"),
+    ("omelette", 4, "pick-and-place, vegetable oil, on, cutting board",
+     "'vegetable oil' is a liquid, not carried by hand onto 'cutting board'"),
+])
+def test_what_no_food_of_its_kind_undergoes_is_named(name, index, inserted, says):
+    plan = gold(name)
+    plan.insert(index, step(inserted))
+    finding = only(sense(name, plan))
+    assert (finding.step, finding.kind) == (index, WRONG_FOOD) and says in finding.message
+
+
+def test_an_appliance_switched_on_and_off_with_nothing_in_it_was_switched_on_for_nothing():
+    plan = gold("omelette")
+    plan[11:11] = [step("switch, oven, on, oven"), step("switch, oven, off, oven")]
+    finding = only(sense("omelette", plan))
+    assert (finding.step, finding.kind) == (11, NO_OP)
+    assert "'oven' is switched off at step 12 with nothing worked in or on it" in finding.message
+    # the stove the recipe itself switches on and works on is no such thing, nor is an
+    # oven that bakes between its switches
+    assert sense("omelette", gold("omelette")).ok and sense("banana bread", gold("banana bread")).ok
+    recipe, problem = compiled("blt sandwich")
+    plan = gold("blt sandwich")
+    assert check_sense(problem.world, plan, allowed_for(recipe)).ok  # no recipe to refer to
+    plan[7:9] = [plan[8], plan[7]]  # the toaster on only once the bread has been toasted
+    finding = only(check_sense(problem.world, plan, allowed_for(recipe)))
+    assert (finding.step, finding.kind) == (8, NO_OP)
 
 
 # ----------------------------------------------------------------------------- the report

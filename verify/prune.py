@@ -15,13 +15,14 @@ from collections.abc import Callable, Sequence
 from domains.core import Subgoal
 from domains.pddl.compile import CompiledProblem
 from verify.repair import Edit
-from verify.sense import NO_OP, REPEATED_PRODUCT, USED_AFTER_CONSUMED, SenseReport
+from verify.sense import NO_OP, REPEATED_PRODUCT, USED_AFTER_CONSUMED, WRONG_FOOD, SenseReport
 from verify.symbolic import validate
 
 # The findings a dropped step can answer: a step that acts on what is gone, repeats what is
-# made, or changes nothing. A finding of another kind (a name the request does not know, a
-# pan set on food) is not the plan's surplus but its error, and stays for the caller.
-PRUNABLE = frozenset({USED_AFTER_CONSUMED, REPEATED_PRODUCT, NO_OP})
+# made, changes nothing, or does to a food what no food of its kind undergoes (butter in the
+# toaster). A finding of another kind (a name the request does not know, a pan set on food)
+# is not the plan's surplus but its error, and stays for the caller.
+PRUNABLE = frozenset({USED_AFTER_CONSUMED, REPEATED_PRODUCT, NO_OP, WRONG_FOOD})
 
 
 def prune_senseless(compiled: CompiledProblem, plan: Sequence[Subgoal],

@@ -17,7 +17,16 @@ of subgoals, listing per step what a cook would object to:
 - UNKNOWN_OBJECT, a name that neither the request, the kitchen nor the recipe's products
   and equipment account for: an omitted ingredient, say;
 - WRONG_KIND: a vessel, tool or appliance poured, cut, mixed, heated or put onto food,
-  food switched or opened, cookware put into a bowl.
+  food switched or opened, cookware put into a bowl;
+- WRONG_FOOD, what no food of its kind undergoes: a toaster toasts bread, not butter,
+  nothing lies on a liquid (cheese sprinkled onto the oil), and a liquid is not carried by
+  hand onto a board or a plate. (Chicken laid on the cornstarch is dredged in it: what is
+  granular may carry a thing.)
+
+An appliance switched on and off again with nothing heated, mixed or worked in or on it in
+between was switched on for nothing: its switching on is a NO_OP, named once the switching
+off shows it. (A thing carried away and brought back with nothing done to it is no such
+thing: meat set aside to rest goes back to the pan.)
 
 The recipe's own sequence (`gold`) is the cook's reference for what the dish repeats: a
 step the recipe takes n times is no no-op the first n times the plan takes it (a recipe
@@ -26,7 +35,7 @@ recipe itself adds again after its product is made (flour worked into a dough in
 may be added again as often.
 
 Each step gets at most one finding, the first that applies in the order unknown, wrong
-kind, consumed, repeated, no-op: a gone or unknown thing has no place to compare. The
+kind, wrong food, consumed, repeated, no-op: a gone or unknown thing has no place to compare. The
 validator (`verify.symbolic`) decides whether a plan can run, this whether it makes sense.
 """
 
@@ -36,7 +45,7 @@ from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
-from domains.cooking.catalogue import CATALOGUE
+from domains.cooking.catalogue import CATALOGUE, Ingredient
 from domains.core import Subgoal
 from domains.kinds import APPLIANCE, CONTAINER, ITEM, TOOL, is_cookware, is_tableware, label_of
 from domains.pddl.world import World
@@ -47,7 +56,10 @@ REPEATED_PRODUCT = "repeated product"
 USED_AFTER_CONSUMED = "used after consumed"
 UNKNOWN_OBJECT = "unknown object"
 WRONG_KIND = "wrong kind"
-FINDING_KINDS = (NO_OP, REPEATED_PRODUCT, USED_AFTER_CONSUMED, UNKNOWN_OBJECT, WRONG_KIND)
+WRONG_FOOD = "wrong food"
+FINDING_KINDS = (NO_OP, REPEATED_PRODUCT, USED_AFTER_CONSUMED, UNKNOWN_OBJECT, WRONG_KIND, WRONG_FOOD)
+# How far `_rests_on` follows where a thing lies (butter in the pan, the pan on the stove).
+MAX_STACK = 4
 
 # Skills that only food undergoes: nobody pours a bowl or heats a knife.
 FOOD_SKILLS = frozenset({"pour", "scoop", "sprinkle", "cut", "spread", "mix", "heat"})
@@ -98,6 +110,9 @@ class _Kitchen:
     arrived: dict[str, int] = field(default_factory=dict)      # place -> step last added to
     moved: dict[str, int] = field(default_factory=dict)        # thing -> step last moved
     heated: dict[str, int] = field(default_factory=dict)       # thing -> step last heated
+    switched_on: dict[str, int] = field(default_factory=dict)  # appliance -> step it went on
+    worked: dict[str, int] = field(default_factory=dict)       # appliance -> step last used
+    idle_allowed: Counter[str] = field(default_factory=Counter)  # idle switch-ons the recipe makes
 
 
 def check_sense(world: World, plan: Sequence[Subgoal], allowed: Iterable[str],
@@ -112,19 +127,24 @@ def check_sense(world: World, plan: Sequence[Subgoal], allowed: Iterable[str],
     kitchen = _Kitchen({thing: place for thing, (_, place) in world.locations.items()},
                        set(world.powered), set(world.closed),
                        {thing for thing, state in world.states if state == "cooked"},
-                       Counter(gold_steps), _refills(world, gold_steps))
-    findings = []
+                       Counter(gold_steps), _refills(world, gold_steps),
+                       idle_allowed=_idle_switches(world, gold, names))
+    findings: dict[int, Finding] = {}
     for index, subgoal in enumerate(plan):
         step = _resolved(world, subgoal)
         found = _unknown(world, names, subgoal, step) or _wrong_kind(world, subgoal, step)
         if found is None:
-            found = _gone(kitchen, subgoal, step) or _repeated(kitchen, step) \
-                or _no_op(kitchen, subgoal, step)
+            found = _wrong_food(kitchen, world, subgoal, step) or _gone(kitchen, subgoal, step) \
+                or _repeated(kitchen, step) or _no_op(kitchen, subgoal, step)
+            idle = _idle_since(kitchen, step)
+            if idle is not None and idle not in findings:
+                findings[idle] = Finding(idle, NO_OP, f"step {idle} {plan[idle]}: {plan[idle].object!r} is "
+                                         f"switched off at step {index} with nothing worked in or on it")
             _apply(kitchen, world, index, step)
         if found is not None:
             kind, message = found
-            findings.append(Finding(index, kind, f"step {index} {subgoal}: {message}"))
-    return SenseReport(tuple(findings))
+            findings[index] = Finding(index, kind, f"step {index} {subgoal}: {message}")
+    return SenseReport(tuple(findings[i] for i in sorted(findings)))
 
 
 def _resolved(world: World, subgoal: Subgoal) -> Step:
@@ -183,6 +203,74 @@ def _wrong_kind(world: World, subgoal: Subgoal, step: Step) -> Found:
     if kx == CONTAINER and kt == CONTAINER and is_cookware(x) and is_tableware(t):
         return WRONG_KIND, f"cookware does not go {subgoal.relation} {subgoal.target!r}"
     return None
+
+
+def _wrong_food(kitchen: _Kitchen, world: World, subgoal: Subgoal, step: Step) -> Found:
+    """A catalogue food put in or heated in a toaster that is no bread, anything laid on a
+    liquid, a liquid carried by hand onto a surface; where the recipe takes the step, it stands."""
+    if kitchen.repeats[step] > 0:
+        return None
+    _, x, relation, t = step
+    food, base = _food(world, x), _food(world, t)
+    if food is not None and label_of(t).split()[-1:] == ["toaster"] and food.kind != "bread":
+        return WRONG_FOOD, f"a toaster toasts bread, not {subgoal.object!r}"
+    if relation == "on" and base is not None and "liquid" in base.affordances:
+        return WRONG_FOOD, f"{subgoal.target!r} is a liquid: nothing lies on it"
+    if "pick-and-place" in step[0] and relation == "on" and food is not None \
+            and "liquid" in food.affordances and world.kinds.get(t) != ITEM:
+        return WRONG_FOOD, f"{subgoal.object!r} is a liquid, not carried by hand onto {subgoal.target!r}"
+    return None
+
+
+def _food(world: World, name: str) -> Ingredient | None:
+    """The catalogue's entry for an ingredient of the world (None for a product, a typed
+    name, a vessel)."""
+    if world.kinds.get(name) != ITEM or name in world.products:
+        return None
+    return CATALOGUE.get(label_of(name))
+
+
+def _idle_switches(world: World, gold: Sequence[Subgoal] | None, names: set[str]) -> Counter[str]:
+    """How often the recipe itself switches each appliance on and off with nothing worked in
+    or on it between (FOON turns the faucet on and off to wash what it names nowhere)."""
+    if not gold:
+        return Counter()
+    idle = (f for f in check_sense(world, gold, names).findings if f.kind == NO_OP)
+    return Counter(_resolved(world, gold[f.step])[1] for f in idle if "switch" in gold[f.step].actions)
+
+
+def _idle_since(kitchen: _Kitchen, step: Step) -> int | None:
+    """The step that switched on the appliance `step` switches off, where nothing was worked
+    in or on it since, beyond the times the recipe itself does so; None otherwise."""
+    actions, x, relation, _ = step
+    if "switch" not in actions or relation != "off" or x not in kitchen.switched_on:
+        return None
+    on = kitchen.switched_on[x]
+    if kitchen.worked.get(x, -1) > on:
+        return None
+    if kitchen.idle_allowed[x] > 0:
+        kitchen.idle_allowed[x] -= 1
+        return None
+    return on
+
+
+def _mark_worked(kitchen: _Kitchen, world: World, index: int, places: Iterable[str]) -> None:
+    """Each appliance among `places` (where a step's thing came from and went), or whose part
+    one is (the food processor's bowl), was worked at step `index`."""
+    for place in places:
+        if world.kinds.get(place) == APPLIANCE:
+            kitchen.worked[place] = index
+        for appliance in kitchen.switched_on:
+            if label_of(place).startswith(label_of(appliance) + " "):
+                kitchen.worked[appliance] = index
+
+
+def _rests_on(kitchen: _Kitchen, place: str) -> list[str]:
+    """`place` and what it lies in or on, in turn: the pan, then the stove."""
+    chain = [place]
+    while len(chain) < MAX_STACK and (below := kitchen.where.get(chain[-1])) and below not in chain:
+        chain.append(below)
+    return chain
 
 
 def _gone(kitchen: _Kitchen, subgoal: Subgoal, step: Step) -> Found:
@@ -249,7 +337,11 @@ def _apply(kitchen: _Kitchen, world: World, index: int, step: Step) -> None:
     kitchen.repeats[step] -= 1
     if "switch" in actions:
         (kitchen.powered.add if relation == "on" else kitchen.powered.discard)(x)
+        if relation == "on":
+            kitchen.switched_on[x] = index
         return
+    came_from = kitchen.where.get(x, t)
+    _mark_worked(kitchen, world, index, [*_rests_on(kitchen, came_from), *_rests_on(kitchen, t)])
     if "open" in actions:
         (kitchen.closed.add if relation == "closed" else kitchen.closed.discard)(x)
         return

@@ -146,6 +146,15 @@ def test_the_tea_heats_its_saucepan_on_the_stove_and_its_wait_is_a_wait():
     assert len(recipe.reading.waits) == 1 and "'let cool' is a wait" in recipe.reading.waits[0]
 
 
+def test_a_blender_stays_on_while_it_blends_and_goes_off_before_the_pouring():
+    steps = parse_steps("place | banana | in | blender\npour | milk | in | blender\n"
+                        "turn on | blender | on | blender\nblend | banana, milk | in | blender => smoothie\n"
+                        "pour | smoothie | in | glass\n")
+    _, gold = lifted_and_checked("smoothie", ["banana", "milk"], steps)
+    assert [str(s) for s in gold[2:]] == ["(switch, blender, on, blender)", "(mix, smoothie, in, blender)",
+                                          "(switch, blender, off, blender)", "(pour, smoothie, in, glass)"]
+
+
 def test_ingredients_start_in_their_catalogue_package_in_their_form():
     recipe = lift_recipe(*TEA[:2], parse_steps(TEA[2]))
     first = recipe.reading.first_nodes

@@ -42,6 +42,7 @@ from domains.kinds import (
     APPLIANCE_WORDS,
     CONTAINER,
     HEAT_SOURCE_FOR_CATEGORY,
+    ITEM,
     SKILL_TOOL_CATEGORIES,
     TABLE,
     TOOL,
@@ -318,10 +319,25 @@ class _Lifter:
 
     def add(self, inputs: Iterable[ObjectNode], motion: str, outputs: Iterable[ObjectNode]) -> None:
         unit = FunctionalUnit(tuple(inputs), motion, tuple(outputs), ASSUMED)
-        for node in (*unit.inputs, *unit.outputs):
-            if self.state.kind(node.label) == APPLIANCE:
-                self.mentioned[node.label] = len(self.units)
+        for label in self.in_use(unit):
+            self.mentioned[label] = len(self.units)
         self.units.append(unit)
+
+    def in_use(self, unit: FunctionalUnit) -> set[str]:
+        """The appliances `unit` uses: one a working unit names or works food in or under
+        (the smoothie blended in the blender, the milk stirred in the pot on the stove), one
+        a move puts something in or on (the pan into the oven). Pouring the smoothie out of
+        the blender is no use of the blender."""
+        reading = read_motion(unit.motion)
+        if reading is not None and set(reading.skills) <= MOVING_SKILLS:
+            places = {node.location[1] for node in unit.outputs if node.moves and node.location}
+        else:
+            nodes = (*unit.inputs, *unit.outputs)
+            vessels = {node.location[1] for node in nodes
+                       if node.location and self.state.kind(node.label) == ITEM}
+            under = {lies[1] for vessel in vessels if (lies := self.state.lies(vessel))}
+            places = {node.label for node in nodes} | vessels | under
+        return {label for label in places if self.state.kind(label) == APPLIANCE}
 
     def tool(self, verb: str, skills: Iterable[str], food: str | None) -> list[ObjectNode]:
         """The kitchen tool the verb works with, if its skills need one: the one the verb

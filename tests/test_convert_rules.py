@@ -567,3 +567,55 @@ def test_serving_what_lies_in_its_package_ends():
     assert StepLine("serve", ("salt",), "on", "plate") in steps
     moved = [s for s in steps if s.objects == ("bread",)]
     assert moved == [StepLine("move", ("bread",), "on", "serving plate")]  # served already
+
+
+# ----------------------------------------------------------------------------- a cook's reading
+
+
+def test_a_verb_right_after_until_is_the_state_awaited():
+    clauses = split_clauses(("Pour in the eggs and stir gently until just set.",
+                             "Cook until set, then serve."))
+    assert [c.verb for c in clauses] == ["pour", "stir", "cook", "serve"]
+    assert clauses[1].tail == ("until", "just", "set")
+
+
+def test_stirring_until_set_in_a_pan_on_the_lit_stove_cooks_it():
+    steps = lines(task(["egg", "milk", "butter"], "Whisk the eggs and milk in a mixing bowl.",
+                       "Melt the butter in a frying pan.",
+                       "Pour in the eggs and stir gently until just set."))
+    stir = next(i for i, s in enumerate(steps) if s.verb == "stir" and s.target == "frying pan")
+    assert steps[stir + 1].verb == "cook" and steps[stir + 1].objects == (steps[stir].product,)
+    # stirred until smooth in a cold bowl, nothing is cooked
+    cold = lines(task(["egg", "milk"], "Whisk the eggs and milk in a mixing bowl until smooth."))
+    assert "cook" not in verbs(cold)
+
+
+def test_a_mixture_named_after_it_went_into_another_is_that_one():
+    steps = lines(task(["egg", "ham"], "Beat the eggs in a mixing bowl.", "Add the ham and mix.",
+                       "Heat a frying pan.", "Pour the egg mixture into the pan and cook until set."))
+    poured = [s for s in steps if s.verb == "pour" and s.target == "frying pan"]
+    assert poured and poured[0].objects == (next(s.product for s in steps if s.verb == "mix"),)
+
+
+def test_what_is_served_after_seasoning_is_the_dish_not_the_seasoning():
+    steps = lines(task(["egg", "salt", "pepper"], "Beat the eggs in a mixing bowl.",
+                       "Cook the eggs in a frying pan.", "Season with salt and pepper and serve on a plate."))
+    served = [s for s in steps if s.target == "plate"]
+    assert served and not {"salt", "pepper"} & set(served[0].objects)
+
+
+def test_everything_put_in_the_bowl_is_all_there_is_and_a_liquid_is_poured():
+    steps = lines(task(["tomato", "cucumber", "olive oil"], "Chop the tomatoes and cucumber.",
+                       "Put everything in a salad bowl."))
+    into_bowl = {o: s.verb for s in steps if s.target == "salad bowl" for o in s.objects}
+    assert into_bowl == {"tomato": "put", "cucumber": "put", "olive oil": "pour"}
+    rest = lines(task(["tomato", "cucumber", "olive oil"], "Chop the tomatoes and put them in a salad bowl.",
+                      "Add everything else."))
+    assert {o for s in rest if s.target == "salad bowl" for o in s.objects} >= {"cucumber", "olive oil"}
+
+
+def test_a_bake_that_names_nothing_bakes_what_was_just_worked():
+    steps = lines(task(["bread", "butter", "garlic"], "Preheat the oven to 200 C.",
+                       "Mix the butter and garlic in a small bowl.", "Spread the garlic butter on the bread.",
+                       "Bake for 8 minutes until golden."))
+    assert [(s.verb, s.objects) for s in steps if s.verb == "bake"] == [("bake", ("bread",))]

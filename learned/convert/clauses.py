@@ -114,11 +114,12 @@ def _verb_at(words: list[str], i: int, loose: bool = False, tail: bool = False
     """(verb, words it spans, words it carries as objects) for a verb starting at `i`;
     `loose`: any word before it will do (after an opening place); `tail`: the words
     before it since the last verb say when to stop ("until the butter begins to melt"),
-    where a verb after "to" is the state awaited, not a step."""
+    where a verb after "to" or right after "until" is the state awaited, not a step
+    ("until just set")."""
     before = words[i - 1] if i > 0 else ""
     if i > 0 and not loose and before not in _BEFORE_VERB and not before.endswith("ly"):
         return None
-    if tail and before == "to":
+    if tail and before in _AWAITING:
         return None
     for phrase, meaning in _PHRASES:
         if tuple(words[i:i + len(phrase)]) == phrase:
@@ -142,6 +143,10 @@ def _verb_at(words: list[str], i: int, loose: bool = False, tail: bool = False
                 break
     verb = verb_of(words[i])
     return (verb, 1, ()) if verb is not None else None
+
+
+# Words after which a tail's verb names the state awaited: "begins to melt", "until set".
+_AWAITING = frozenset({"to", "until", "just", "almost", "barely", "nearly"})
 
 
 def _in_tail(words: list[str]) -> bool:

@@ -82,6 +82,9 @@ DEFAULT_VESSEL = {"mix": ("mixing bowl", "large bowl", "small bowl"),
                   "bake": ("baking pan", "baking dish"), "melt": ("saucepan", "frying pan"),
                   "microwave": ("mixing bowl", "small bowl")}
 # The kind of vessel each heating verb works in (a key of DEFAULT_VESSEL).
+# What a stirring waits for that only heat brings about ("stir until set", "until thick").
+DONE_WORDS = frozenset("set cooked thickened thick golden browned bubbly done tender melted "
+                       "heated warm hot boiling simmering reduced crisp crispy opaque wilted".split())
 HEAT_DEFAULT = {"fry": "fry", "saute": "fry", "sear": "fry", "toast": "fry", "cook": "fry",
                 "scramble": "fry", "stir-fry": "fry", "brown": "fry", "heat": "fry",
                 "warm": "melt", "boil": "boil", "simmer": "boil", "poach": "boil",
@@ -97,7 +100,7 @@ _PREPS = frozenset(_TARGET_PREPS) | {"with", "from", "off", "using", "by", "with
 _ON_PREPS = frozenset({"on", "onto", "over", "atop"})  # a thing laid on food, not in its vessel
 _PARTICLES = frozenset({"in", "together", "up", "out", "off", "down"})
 _PRONOUNS = frozenset({"it", "them", "this", "these", "that", "everything", "mixture"})
-_REST_WORDS = frozenset({"remaining", "rest", "other", "everything", "all"})
+_REST_WORDS = frozenset({"remaining", "rest", "other", "else", "all"})  # "everything else"
 _DANGLING = frozenset({"and", "with", "or", "of", "in", "on", "for", "a", "the", "to", "de", "&"})
 _INDEFINITE = frozenset({"a", "an", "another", "second", "separate", "clean", "new"})
 
@@ -191,6 +194,7 @@ class _Writer:
         self.clause_index = 0
         self.main_vessel: str | None = None  # where unnamed ingredients go (second reading)
         self.clause_direct: list[str] = []  # what the clause at hand names as its objects
+        self.moving = False  # the clause at hand moves things (its "everything" is all there is)
         self.laid_on = False  # the clause's food target follows "on", "onto", "over"
         self.injected: set[str] = set()  # ingredients added unnamed (`inject`)
         # what an ingredient's line notes is done before its first use (`prepare`), unless
@@ -357,8 +361,8 @@ class _Writer:
             return [self.in_use(place[0], plain)]
         if found is not None:
             name, how_well = found
-            if direct and how_well >= EXACT and name in self.scene.merged:
-                return []
+            if direct and how_well >= EXACT and name in self.scene.merged and name in self.ingredients:
+                return []  # a product named after it went into another is that one: "the egg mixture"
             return [self.scene.live(name)]
         if set(plain) & _PRONOUNS or (content and set(content) <= PRODUCT_WORDS | self.dish_words()):
             return self.recent(content)
@@ -490,6 +494,10 @@ class _Writer:
             return made[:1] or fresh or None
         if words & _REST_WORDS:
             return unused or live[:1] or None
+        if "everything" in words and self.moving:
+            # "put everything in a salad bowl": all there is now that no product took in
+            placed = [t for t in self.scene.where if t not in self.kitchen and self.scene.live(t) == t]
+            return list(dict.fromkeys(placed + unused)) or []
         return []  # "whisk the ingredients together": what the vessel holds
 
     def dry_share(self, product: str) -> float:
@@ -561,6 +569,9 @@ class _Writer:
             elif verb in ("place", "put", "transfer", "return", "top", "layer", "set") and \
                     thing in self.products and category(self.vessel_of(thing) or "") != "board":
                 written = "pour" if category(self.vessel_of(thing) or "") in ("bowl", "pot") else verb
+            elif verb in ("place", "put", "transfer", "return", "set") and self.pours(thing) \
+                    and target in self.kitchen and category(target) not in APPLIANCES:
+                written = "pour"  # "put everything in the bowl": the oil among it is poured
             written = self.fit(written, thing)
             if batch and written != batch_verb:
                 self.flush_move(batch_verb, batch, target, relation)
@@ -600,6 +611,11 @@ class _Writer:
         if thing in self.products or thing in self.kitchen:
             return None
         return entry_of(thing, self.typed.get(thing))
+
+    def pours(self, thing: str) -> bool:
+        """Whether `thing` is a liquid ingredient (oil, milk): no cook carries it by hand."""
+        entry = self.entry(thing)
+        return entry is not None and "liquid" in entry.affordances
 
     def allows(self, verb: str, thing: str) -> bool:
         """Whether `thing` affords every skill of `verb` (the kitchen's typing of it)."""
@@ -671,8 +687,8 @@ class _Writer:
         verb = clause.verb
         reading = read_motion(verb)
         skills = reading.skills if reading is not None else ()
-        pieces = self.segments(clause.words, skills == ("mix",) or verb == "add"
-                               or bool(skills) and set(skills) <= MOVING_SKILLS)
+        self.moving = bool(skills) and set(skills) <= MOVING_SKILLS  # "put everything in"
+        pieces = self.segments(clause.words, skills == ("mix",) or verb == "add" or self.moving)
         direct = self.phrases(pieces[0][1], direct=True)
         self.clause_direct = direct
         with_names = [n for prep, ws in pieces if prep == "with"
@@ -693,6 +709,7 @@ class _Writer:
         elif skills == ("mix",):
             self.mix(verb, direct + [w for w in with_names if w not in direct], target,
                      onto_food, clause)
+            self.cook_until_done(clause)
         elif skills == ("cut",) and verb != "divide":
             self.cut(verb, direct)
         elif verb in ("serve", "divide") or (verb in ("remove", "set", "transfer") and
@@ -737,6 +754,12 @@ class _Writer:
             if target in ("stove", "oven"):
                 self.to_heat(vessels[0])
             return
+        held_in = {self.vessel_of(t) for t in things}
+        if target in ("stove", "oven") and things and len(held_in) == 1:
+            vessel = held_in.pop()
+            if vessel is not None and category(vessel) not in APPLIANCES:
+                self.to_heat(vessel)  # "pour the water into a pot, set it on the stove": the pot
+                return
         if onto_food is not None and verb in _ON_FOOD_VERBS:
             self.move(verb if verb != "top" else "place", things, onto_food, "on")
             return
@@ -771,6 +794,20 @@ class _Writer:
         board before anything is laid on it."""
         if category(self.place_of(food) or "") in HEATED_INSIDE:
             self.move("place", [food], self.default_vessel("cut"))
+
+    def dish_with(self, thing: str) -> str:
+        """What is served of `thing`: the dish its vessel holds where `thing` went in loose
+        after it, or what it seasons there ("season with salt and serve": the salt goes out
+        in the eggs, not alone)."""
+        vessel = self.place_of(thing)
+        if thing in self.scene.made_of or vessel not in self.kitchen:
+            return thing
+        held = [c for c in self.scene.contents.get(vessel, []) if c != thing]
+        made = [c for c in held if c in self.scene.made_of]
+        seasoned = [c for c in held if not is_seasoning(c, self.typed.get(c))]
+        if made:
+            return made[-1]
+        return seasoned[0] if seasoned and is_seasoning(thing, self.typed.get(thing)) else thing
 
     def bottom(self, thing: str) -> str:
         """What carries `thing`: the food at the bottom of the stack it lies in (the
@@ -949,6 +986,9 @@ class _Writer:
             vessel = self.default_vessel(kind)
             if not things and source is not None:
                 things = [t for t in self.scene.contents.get(source, []) if t not in self.kitchen]
+        if not things and not self.to_cook(vessel):
+            # "spread it on the bread; bake until golden": what was just worked is baked
+            things = [t for t in self.things([]) if t not in self.kitchen]
         if category(vessel) in HEATED_ON_STOVE:
             self.to_heat(vessel)
         self.move("add", [t for t in things if self.place_of(t) != vessel], vessel)
@@ -960,6 +1000,15 @@ class _Writer:
             self.emit(verb, held, relation_to(vessel), vessel)
             self.last = held
         self.vessel = vessel
+
+    def cook_until_done(self, clause: Clause) -> None:
+        """"Stir until just set" in a pan on the lit stove cooks what was stirred: the
+        doneness the stirring waits for is the heat's doing."""
+        if not set(clause.tail) & DONE_WORDS or not self.last:
+            return
+        vessel = self.vessel_of(self.last[-1])
+        if vessel is not None and self.place_of(vessel) in self.scene.powered:
+            self.heat("cook", [self.last[-1]], vessel)
 
     def to_cook(self, vessel: str) -> list[str]:
         """What a heating that names nothing cooks in `vessel`: what it holds that no line
@@ -975,7 +1024,7 @@ class _Writer:
 
     def serve(self, named: list[str], with_names: list[str], target: str | None) -> None:
         named_things = self.things([n for n in named if n not in with_names])
-        things = list(dict.fromkeys(map(self.bottom, named_things)))
+        things = list(dict.fromkeys(self.dish_with(self.bottom(t)) for t in named_things))
         place = target if target is not None and category(target) in ("plate", "bowl", "cup") \
             else None
         for thing in things:

@@ -272,6 +272,10 @@ def test_an_appliance_switched_on_and_off_with_nothing_in_it_was_switched_on_for
     # the stove the recipe itself switches on and works on is no such thing, nor is an
     # oven that bakes between its switches
     assert sense("omelette", gold("omelette")).ok and sense("banana bread", gold("banana bread")).ok
+    plan = gold("omelette")
+    plan.insert(11, step("switch, oven, on, oven"))  # and never off again
+    finding = only(sense("omelette", plan))
+    assert (finding.step, finding.kind) == (11, NO_OP) and "left on at the end" in finding.message
     recipe, problem = compiled("blt sandwich")
     plan = gold("blt sandwich")
     assert check_sense(problem.world, plan, allowed_for(recipe)).ok  # no recipe to refer to

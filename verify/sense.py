@@ -23,10 +23,10 @@ of subgoals, listing per step what a cook would object to:
   hand onto a board or a plate. (Chicken laid on the cornstarch is dredged in it: what is
   granular may carry a thing.)
 
-An appliance switched on and off again with nothing heated, mixed or worked in or on it in
-between was switched on for nothing: its switching on is a NO_OP, named once the switching
-off shows it. (A thing carried away and brought back with nothing done to it is no such
-thing: meat set aside to rest goes back to the pan.)
+An appliance switched on and off again, or left on at the end, with nothing heated, mixed
+or worked in or on it since was switched on for nothing: its switching on is a NO_OP, named
+once the switching off (or the end) shows it. (A thing carried away and brought back with
+nothing done to it is no such thing: meat set aside to rest goes back to the pan.)
 
 The recipe's own sequence (`gold`) is the cook's reference for what the dish repeats: a
 step the recipe takes n times is no no-op the first n times the plan takes it (a recipe
@@ -144,6 +144,9 @@ def check_sense(world: World, plan: Sequence[Subgoal], allowed: Iterable[str],
         if found is not None:
             kind, message = found
             findings[index] = Finding(index, kind, f"step {index} {subgoal}: {message}")
+    for on in _left_on_idle(kitchen):
+        findings.setdefault(on, Finding(on, NO_OP, f"step {on} {plan[on]}: {plan[on].object!r} is left on "
+                                        "at the end with nothing worked in or on it"))
     return SenseReport(tuple(findings[i] for i in sorted(findings)))
 
 
@@ -252,6 +255,21 @@ def _idle_since(kitchen: _Kitchen, step: Step) -> int | None:
         kitchen.idle_allowed[x] -= 1
         return None
     return on
+
+
+def _left_on_idle(kitchen: _Kitchen) -> list[int]:
+    """The steps that switched on an appliance the plan leaves on, nothing worked in or on it
+    since, beyond the times the recipe itself does so (the oven of a garlic toast the
+    toaster made instead)."""
+    idle = []
+    for appliance, on in kitchen.switched_on.items():
+        if appliance not in kitchen.powered or kitchen.worked.get(appliance, -1) > on:
+            continue
+        if kitchen.idle_allowed[appliance] > 0:
+            kitchen.idle_allowed[appliance] -= 1
+        else:
+            idle.append(on)
+    return idle
 
 
 def _mark_worked(kitchen: _Kitchen, world: World, index: int, places: Iterable[str]) -> None:

@@ -7,8 +7,9 @@ dressed as on a shopping list is read for its ingredient ("2 cups flour, sifted"
 singular where only that form is in the catalogue ("tomatoes" -> "tomato", "olive" ->
 "olives"). Two names that normalise to one
 ingredient are an error, as two identical names are: the request is ambiguous about how
-much was meant, and guessing would hide a typo. Torch-free, so the command line can check
-a request before loading any model.
+much was meant, and guessing would hide a typo. A shopping list is what is at hand, so its
+repeats ("tomatoes", "1 can diced tomatoes") are read once, with a notice (`merge_repeats`).
+Torch-free, so the command line can check a request before loading any model.
 """
 
 from __future__ import annotations
@@ -138,6 +139,29 @@ def _pair(piece: str) -> list[str]:
         return [piece]
     known = all(_normal_ingredient(half, CATALOGUE) in CATALOGUE for half in halves)
     return halves if known else [piece]
+
+
+def merge_repeats(names: Sequence[str], start: int = 0) -> tuple[list[str], list[str]]:
+    """`names` without each one from index `start` on that is the same ingredient as an
+    earlier one, and a notice for each: a shopping list that has "tomatoes" and "1 can diced
+    tomatoes" has tomatoes, once. Names before `start` (given one by one) are left to
+    `normal_request`, which refuses their repeats; a name that is no name at all is kept for
+    it to refuse."""
+    kept: list[str] = []
+    notices: list[str] = []
+    first: dict[str, str] = {}
+    for index, name in enumerate(names):
+        try:
+            normal = _normal_ingredient(check_name(name, "ingredient"), CATALOGUE)
+        except InvalidInputError:
+            kept.append(name)
+            continue
+        if index >= start and normal in first:
+            notices.append(f"{shown(name)} is {shown(normal)} again (as {shown(first[normal])}): read once")
+            continue
+        first.setdefault(normal, name)
+        kept.append(name)
+    return kept, notices
 
 
 @dataclass(frozen=True)

@@ -128,3 +128,13 @@ def test_a_list_written_as_people_write_it_gives_its_catalogue_names(tmp_path):
         "onion", "garlic", "tomato", "lime", "cheddar cheese", "milk", "egg", "salt", "pepper", "rice",
         "butter")
     assert notices == ["'salt & pepper' read as 2 ingredients: 'salt', 'pepper'"]
+
+
+def test_a_lists_repeats_are_read_once_and_said(capsys, tmp_path):
+    listed = tmp_path / "list.txt"
+    listed.write_text("bread\n2 slices of bread\npeanut butter\njelly\nbanana\nhoney\n")
+    code, report, err = plan_json(capsys, "--ingredients-file", str(listed))
+    assert code == 0 and report["ingredients"] == PBJ
+    assert err.splitlines() == ["notice: '2 slices of bread' is 'bread' again (as 'bread'): read once"]
+    # names given one by one are not guessed at: a repeat among them is refused
+    assert main(["plan", "peanut butter and jelly sandwich", "-i", "bread", "-i", "breads"]) == 2

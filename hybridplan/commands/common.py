@@ -8,7 +8,7 @@ import tempfile
 from pathlib import Path
 
 from domains.errors import InvalidInputError
-from hybridplan.request import MAX_BEAMS, check_limits, normal_request, split_names
+from hybridplan.request import MAX_BEAMS, check_limits, merge_repeats, normal_request, split_names
 from hybridplan.shopping_list import read_shopping_list
 
 OPTION_NAMES = ("--beams", "--time-limit", "--planner-seconds")
@@ -49,12 +49,14 @@ def add_request_options(p: argparse.ArgumentParser, recipe_optional: bool = Fals
 
 
 def checked_ingredients(args: argparse.Namespace, planner_seconds: float = 0.0) -> list[str]:
-    """The `-i` names, then the `--ingredients-file` list's, with commas split (a notice on
-    stderr for each), every name and limit checked as plan_and_verify will check them."""
+    """The `-i` names, then the `--ingredients-file` list's, with commas split and the list's
+    repeats read once (a notice on stderr for each), every name and limit checked as
+    plan_and_verify will check them."""
     check_limits(args.beams, args.time_limit, planner_seconds, OPTION_NAMES)
     listed = read_shopping_list(args.ingredients_file) if args.ingredients_file is not None else []
     parts, notices = split_names([*args.ingredient, *listed])
-    for notice in notices:
+    parts, repeats = merge_repeats(parts, start=len(split_names(args.ingredient)[0]))
+    for notice in (*notices, *repeats):
         print(f"notice: {notice}", file=sys.stderr)
     if args.recipe is not None or parts:
         normal_request(args.recipe or "recipe", parts)

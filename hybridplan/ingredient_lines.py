@@ -110,6 +110,7 @@ _SIZE = re.compile(rf"^(?P<size>{_NUMBER}\s*-?\s*(?P<measure>[A-Za-z.]+))-?\s+")
 _PARENTHESES = re.compile(r"\(([^()]*)\)|\[([^\[\]]*)\]")
 _JUICE_OF = re.compile(r"^(?P<part>juice|zest|zest and juice|juice and zest)\s+(?:of|from)\s+(?P<rest>.+)$",
                        re.IGNORECASE)
+_FAT_SHARE = re.compile(r"\d+(?:\.\d+)?\s*%")  # "2% milk", "35% cream"
 _LABEL = re.compile(r"^(?P<label>[A-Za-z][A-Za-z ]{0,30}):\s*(?P<rest>.+)$")
 MAX_LINE_CHARS = 500  # a line past this is a paragraph pasted into the list: read its start
 
@@ -151,7 +152,7 @@ def describes_only(text: str) -> bool:
     bare, asides = _take_parentheses(text)
     if asides and not bare.strip(" ,;"):
         return True  # "potatoes, (russet or yukon gold)": an aside alone
-    words = _grammar_name(re.sub(r"\d+(?:\.\d+)?\s*%", " ", text)).split()  # "whole or 2%": fat
+    words = _grammar_name(_FAT_SHARE.sub(" ", text)).split()  # "whole or 2%": a fat, no name
     if not words:
         return False
     if TRAILING_QUALIFIERS.fullmatch(" ".join(words)):
@@ -205,7 +206,7 @@ def _plain(text: str) -> str:
     text = text.replace("⁄", "/").replace("–", "-").replace("—", "-").replace("‑", "-")
     text = text.replace("(s)", "s").replace("”", '"').replace("“", '"').replace("’", "'")
     text = re.sub(r"\(\s*\$[\d.]+\s*\)|\$[\d.]+", " ", text)  # a price is not an ingredient
-    text = re.sub(r"(?<![\w(])(\d+(?:\.\d+)?\s*%)(?![\w)])", r"(\1)", text)  # "2% milk": a fat, no amount
+    text = re.sub(rf"(?<![\w(])({_FAT_SHARE.pattern})(?![\w)])", r"(\1)", text)  # "2% milk": no amount
     text = re.sub(r"^[\s\-*•·~▢☐]+", "", text).replace("*", " ")
     text = re.sub(r"^(?:about|approximately|approx\.?|around|roughly)\s+", "", text, flags=re.I)
     text = re.sub(r"(\d)([a-zA-Z]{1,5}\b)", r"\1 \2", text)  # "100g" is 100 g

@@ -123,13 +123,21 @@ def check_sense(world: World, plan: Sequence[Subgoal], allowed: Iterable[str],
     `gold` is the recipe's own sequence, for what the recipe itself repeats; without it,
     nothing is known to be repeated."""
     names = set(allowed)
+    findings, _ = _replay(world, plan, names, gold, _idle_switches(world, gold, names))
+    return SenseReport(tuple(findings[i] for i in sorted(findings)))
+
+
+def _replay(world: World, plan: Sequence[Subgoal], names: set[str], gold: Sequence[Subgoal] | None,
+            idle_allowed: Counter[str]) -> tuple[dict[int, Finding], list[int]]:
+    """The findings of `plan` by step, and the steps among them that switched an appliance
+    on for nothing (`idle_allowed` of them per appliance are the recipe's own and stand)."""
     gold_steps = [_resolved(world, s) for s in gold or ()]
     kitchen = _Kitchen({thing: place for thing, (_, place) in world.locations.items()},
                        set(world.powered), set(world.closed),
                        {thing for thing, state in world.states if state == "cooked"},
-                       Counter(gold_steps), _refills(world, gold_steps),
-                       idle_allowed=_idle_switches(world, gold, names))
+                       Counter(gold_steps), _refills(world, gold_steps), idle_allowed=idle_allowed)
     findings: dict[int, Finding] = {}
+    idle_ons: list[int] = []
     for index, subgoal in enumerate(plan):
         step = _resolved(world, subgoal)
         found = _unknown(world, names, subgoal, step) or _wrong_kind(world, subgoal, step)
@@ -137,17 +145,24 @@ def check_sense(world: World, plan: Sequence[Subgoal], allowed: Iterable[str],
             found = _wrong_food(kitchen, world, subgoal, step) or _gone(kitchen, subgoal, step) \
                 or _repeated(kitchen, step) or _no_op(kitchen, subgoal, step)
             idle = _idle_since(kitchen, step)
-            if idle is not None and idle not in findings:
-                findings[idle] = Finding(idle, NO_OP, f"step {idle} {plan[idle]}: {plan[idle].object!r} is "
-                                         f"switched off at step {index} with nothing worked in or on it")
+            if idle is not None:
+                idle_ons.append(idle)
+                then = f"is switched off at step {index}"
+                findings.setdefault(idle, _switched_on_for_nothing(plan, idle, then))
             _apply(kitchen, world, index, step)
         if found is not None:
             kind, message = found
             findings[index] = Finding(index, kind, f"step {index} {subgoal}: {message}")
     for on in _left_on_idle(kitchen):
-        findings.setdefault(on, Finding(on, NO_OP, f"step {on} {plan[on]}: {plan[on].object!r} is left on "
-                                        "at the end with nothing worked in or on it"))
-    return SenseReport(tuple(findings[i] for i in sorted(findings)))
+        idle_ons.append(on)
+        findings.setdefault(on, _switched_on_for_nothing(plan, on, "is left on at the end"))
+    return findings, idle_ons
+
+
+def _switched_on_for_nothing(plan: Sequence[Subgoal], on: int, then: str) -> Finding:
+    """The NO_OP of the switching on at step `on`, which `then` shows was for nothing."""
+    return Finding(on, NO_OP, f"step {on} {plan[on]}: {plan[on].object!r} {then} "
+                              "with nothing worked in or on it")
 
 
 def _resolved(world: World, subgoal: Subgoal) -> Step:
@@ -238,8 +253,8 @@ def _idle_switches(world: World, gold: Sequence[Subgoal] | None, names: set[str]
     or on it between (FOON turns the faucet on and off to wash what it names nowhere)."""
     if not gold:
         return Counter()
-    idle = (f for f in check_sense(world, gold, names).findings if f.kind == NO_OP)
-    return Counter(_resolved(world, gold[f.step])[1] for f in idle if "switch" in gold[f.step].actions)
+    _, idle_ons = _replay(world, gold, names, None, Counter())
+    return Counter(_resolved(world, gold[on])[1] for on in idle_ons)
 
 
 def _idle_since(kitchen: _Kitchen, step: Step) -> int | None:

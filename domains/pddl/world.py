@@ -103,7 +103,8 @@ def build_world(reading: Reading, kitchen: Kitchen,
             locations[place(label, label) if kinds[label] != ITEM else label] = (
                 relation, place(where, label))
     kinds = split_instances(kinds, instances)
-    for label in _place_labels(reading):
+    places = _place_labels(reading)
+    for label in places:
         kinds.setdefault(place(label, label), _place_kind(label, kitchen))
     # The kitchen's tools (a cut needs a knife even where FOON names none) and whatever
     # else the caller may name; other kitchen objects stay out to keep the problem small.
@@ -123,7 +124,7 @@ def build_world(reading: Reading, kitchen: Kitchen,
         kinds.setdefault(target, CONTAINER)
     first = reading.first_nodes
     appliances = {n for n, k in kinds.items() if k == APPLIANCE}
-    named = set(first) | _place_labels(reading)
+    named = set(first) | places
     return World(
         name=subgraph.name,
         kinds=kinds,

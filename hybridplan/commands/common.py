@@ -54,9 +54,10 @@ def checked_ingredients(args: argparse.Namespace, planner_seconds: float = 0.0) 
     plan_and_verify will check them."""
     check_limits(args.beams, args.time_limit, planner_seconds, OPTION_NAMES)
     listed = read_shopping_list(args.ingredients_file) if args.ingredients_file is not None else []
-    parts, notices = split_names([*args.ingredient, *listed])
-    parts, repeats = merge_repeats(parts, start=len(split_names(args.ingredient)[0]))
-    for notice in (*notices, *repeats):
+    given, given_notices = split_names(args.ingredient)
+    on_list, list_notices = split_names(listed)
+    parts, repeats = merge_repeats([*given, *on_list], start=len(given))
+    for notice in (*given_notices, *list_notices, *repeats):
         print(f"notice: {notice}", file=sys.stderr)
     if args.recipe is not None or parts:
         normal_request(args.recipe or "recipe", parts)

@@ -81,10 +81,10 @@ DEFAULT_VESSEL = {"mix": ("mixing bowl", "large bowl", "small bowl"),
                   "fry": ("frying pan", "saucepan", "pot"), "boil": ("pot", "saucepan"),
                   "bake": ("baking pan", "baking dish"), "melt": ("saucepan", "frying pan"),
                   "microwave": ("mixing bowl", "small bowl")}
-# The kind of vessel each heating verb works in (a key of DEFAULT_VESSEL).
 # What a stirring waits for that only heat brings about ("stir until set", "until thick").
 DONE_WORDS = frozenset("set cooked thickened thick golden browned bubbly done tender melted "
                        "heated warm hot boiling simmering reduced crisp crispy opaque wilted".split())
+# The kind of vessel each heating verb works in (a key of DEFAULT_VESSEL).
 HEAT_DEFAULT = {"fry": "fry", "saute": "fry", "sear": "fry", "toast": "fry", "cook": "fry",
                 "scramble": "fry", "stir-fry": "fry", "brown": "fry", "heat": "fry",
                 "warm": "melt", "boil": "boil", "simmer": "boil", "poach": "boil",
